@@ -1,0 +1,19 @@
+# Message generation: msg/*.msg -> C++ headers, the topic table, ULog formats and OMG IDL.
+set(APFLIGHT_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+file(GLOB APFLIGHT_MSG_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/msg/*.msg)
+list(SORT APFLIGHT_MSG_FILES)
+set(_msg_gen ${CMAKE_SOURCE_DIR}/tools/msg_gen.py)
+set(APFLIGHT_MSG_OUTPUTS ${APFLIGHT_GENERATED_DIR}/apflight/msg/topics.hpp ${APFLIGHT_GENERATED_DIR}/apflight/msg/topics.cpp)
+foreach(f ${APFLIGHT_MSG_FILES})
+  get_filename_component(n ${f} NAME_WE)
+  list(APPEND APFLIGHT_MSG_OUTPUTS ${APFLIGHT_GENERATED_DIR}/apflight/msg/${n}.hpp ${APFLIGHT_GENERATED_DIR}/idl/${n}.idl)
+endforeach()
+if(APFLIGHT_MSG_FILES)
+  add_custom_command(
+    OUTPUT ${APFLIGHT_MSG_OUTPUTS}
+    COMMAND ${APFLIGHT_PYTHON} ${_msg_gen} --out ${APFLIGHT_GENERATED_DIR} ${APFLIGHT_MSG_FILES}
+    DEPENDS ${_msg_gen} ${APFLIGHT_MSG_FILES}
+    COMMENT "Generating message headers, topic table and IDL"
+    VERBATIM)
+  add_custom_target(apflight_msg_gen DEPENDS ${APFLIGHT_MSG_OUTPUTS})
+endif()

@@ -1,0 +1,2 @@
+# Command-line programs (apflight-plan, apflight-sitl, apflight-gcs, ...).
+apflight_add_subdirs()

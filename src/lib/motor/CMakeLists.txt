@@ -1,0 +1,2 @@
+apflight_library(NAME motor)
+apflight_test(NAME motor SOURCES test/motor_curve_test.cpp DEPENDS apflight::motor)

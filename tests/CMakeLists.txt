@@ -1,0 +1,1 @@
+# Integration tests that span several libraries and modules.

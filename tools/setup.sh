@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Installs what apflight needs on Debian 12. Idempotent: when everything is
+# present it only runs a few dpkg queries (well under a second).
+#
+# SUNDIALS: Debian's libsundials-dev depends on MPI, PETSc, hypre and gfortran
+# (~570 MB). We only need CVODE + the serial N_Vector, both shipped as static
+# libraries inside the libsundials-dev .deb itself, so we download that one
+# package and unpack it into a project-local sysroot (build/deps/sundials).
+set -euo pipefail
+top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+packages=(
+  cmake ninja-build g++ pkg-config python3 git
+  libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  cyclonedds-dev cyclonedds-tools
+  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
+  python3-kconfiglib python3-matplotlib python3-numpy
+  clang-format
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+apt_updated=0
+apt_update_once() {
+  if [ "$apt_updated" = 0 ]; then
+    apt-get update -qq
+    apt_updated=1
+  fi
+}
+
+# Node.js/npm: the machine image may ship its own; only fall back to Debian's.
+command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  if [ "$(id -u)" != 0 ]; then
+    echo "setup: need root to install packages (run: sudo $0)" >&2
+    exit 1
+  fi
+  apt_update_once
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Project-local SUNDIALS sysroot.
+sundials_root="$top/build/deps/sundials"
+if [ ! -f "$sundials_root/usr/lib/x86_64-linux-gnu/libsundials_cvode.a" ]; then
+  echo "setup: unpacking libsundials-dev into $sundials_root"
+  tmp="$(mktemp -d)"
+  chmod 777 "$tmp"
+  ( cd "$tmp" && { apt-get download -qq libsundials-dev 2>/dev/null || { apt_update_once; apt-get download -qq libsundials-dev; }; } )
+  mkdir -p "$sundials_root"
+  dpkg-deb -x "$tmp"/libsundials-dev_*.deb "$sundials_root"
+  rm -rf "$tmp"
+fi
+
+# The independent ULog reader used by the logger compatibility test.
+ulog_dir="$top/build/deps/ulog_reader"
+if [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ]; then
+  echo "setup: installing @foxglove/ulog into $ulog_dir"
+  mkdir -p "$ulog_dir"
+  cp "$top/tools/ulog_reader/package.json" "$ulog_dir/"
+  [ -f "$top/tools/ulog_reader/package-lock.json" ] && cp "$top/tools/ulog_reader/package-lock.json" "$ulog_dir/"
+  ( cd "$ulog_dir" && npm install --no-audit --no-fund --loglevel=error >/dev/null ) ||
+    echo "setup: warning: npm install of @foxglove/ulog failed; the ULog compatibility test will fail" >&2
+fi
