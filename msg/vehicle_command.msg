@@ -1,0 +1,17 @@
+# A command to the vehicle (from the ground station over DDS, the CLI or the simulator script).
+# QUEUE_LENGTH 4
+uint64 timestamp            # [us]
+float64[4] param            # command parameters (meaning per command)
+uint32 sequence             # echoed in vehicle_command_ack
+uint16 command              # CMD_* below
+uint8 source                # SOURCE_* below
+uint16 CMD_ARM = 1
+uint16 CMD_DISARM = 2
+uint16 CMD_TAKEOFF = 3          # param[0]: height above ground [m] (0: default)
+uint16 CMD_MISSION_START = 4    # fly the loaded trajectory
+uint16 CMD_HOLD = 5
+uint16 CMD_LAND = 6
+uint16 CMD_LINK_HEARTBEAT = 7   # offboard link keep-alive
+uint8 SOURCE_INTERNAL = 0
+uint8 SOURCE_CLI = 1
+uint8 SOURCE_OFFBOARD = 2
