@@ -1,0 +1,45 @@
+# apflight, PX4 habit: `make sitl` flies, `make test` tests. Everything sets itself up.
+#
+#   make sitl            set-up, build build/sitl_default, fly the default SITL flight
+#   make test            set-up, build, run every test (ctest)
+#   make bench           the Google Benchmark suite (JSON in build/sitl_default/bench.json)
+#   make format          clang-format the tree
+#   make <board>         e.g. make companion_aarch64 (boards/<dir>/<name>.conf)
+
+BOARD ?= sitl/default
+BUILD_DIR ?= build/$(subst /,_,$(BOARD))
+JOBS ?= $(shell nproc)
+CTEST_JOBS ?= $(JOBS)
+ifeq ($(CI),true)
+WERROR ?= ON
+endif
+WERROR ?= OFF
+SITL_ARGS ?=
+
+.PHONY: all setup configure build test sitl bench format clean
+
+all: build
+
+setup:
+	@bash tools/setup.sh
+
+configure: setup
+	@cmake -S . -B $(BUILD_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) -DAPFLIGHT_WERROR=$(WERROR) $(CMAKE_ARGS) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(CTEST_JOBS) --timeout 900
+
+sitl: build
+	@bash tools/run_sitl.sh $(BUILD_DIR) $(SITL_ARGS)
+
+bench: build
+	@$(BUILD_DIR)/apflight_bench --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json $(BENCH_ARGS)
+
+format:
+	@git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format -i
+
+clean:
+	@rm -rf $(BUILD_DIR)

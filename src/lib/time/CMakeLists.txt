@@ -1,0 +1,1 @@
+apflight_library(NAME time SOURCES clock.cpp)
