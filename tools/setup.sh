@@ -14,7 +14,7 @@ packages=(
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
-  python3-kconfiglib python3-matplotlib python3-numpy
+  python3-kconfiglib python3-matplotlib python3-numpy python3-yaml
   clang-format
 )
 

@@ -1,0 +1,160 @@
+#include "param/param.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace apflight::param {
+
+namespace {
+
+constexpr int kStorage = kParamCount > 0 ? kParamCount : 1;
+
+struct Store {
+  Store() { reset(); }
+  void reset() {
+    for (int i = 0; i < kParamCount; ++i) values[i].store(kDefs[i].default_value, std::memory_order_relaxed);
+  }
+  std::array<std::atomic<double>, kStorage> values{};
+  std::atomic<uint32_t> changes{0};
+};
+
+Store& store() {
+  static Store s;
+  return s;
+}
+
+bool valid(Id id) { return static_cast<int>(id) < kParamCount; }  // Id is unsigned
+
+SetResult check(const Def& d, double v) {
+  if (!std::isfinite(v)) return SetResult::kNotFinite;
+  if (d.type != Type::kFloat && v != std::floor(v)) return SetResult::kWrongType;
+  if (v < d.min || v > d.max) return SetResult::kOutOfRange;
+  return SetResult::kOk;
+}
+
+// Parses a scalar for the given type; false if it is not of that type.
+bool parse_value(const Def& d, const YAML::Node& n, double* out) {
+  if (!n.IsScalar()) return false;
+  const std::string& s = n.Scalar();
+  if (d.type == Type::kBool) {
+    if (s == "true" || s == "1") {
+      *out = 1.0;
+      return true;
+    }
+    if (s == "false" || s == "0") {
+      *out = 0.0;
+      return true;
+    }
+    return false;
+  }
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0') return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+double get(Id id) { return valid(id) ? store().values[static_cast<int>(id)].load(std::memory_order_relaxed) : 0.0; }
+
+const char* to_string(SetResult r) {
+  switch (r) {
+    case SetResult::kOk: return "ok";
+    case SetResult::kUnknown: return "unknown parameter";
+    case SetResult::kOutOfRange: return "out of range";
+    case SetResult::kWrongType: return "wrong type";
+    case SetResult::kNotFinite: return "not a finite number";
+  }
+  return "?";
+}
+
+SetResult set(Id id, double value) {
+  if (!valid(id)) return SetResult::kUnknown;
+  const SetResult r = check(kDefs[static_cast<int>(id)], value);
+  if (r != SetResult::kOk) return r;
+  store().values[static_cast<int>(id)].store(value, std::memory_order_relaxed);
+  store().changes.fetch_add(1, std::memory_order_acq_rel);
+  return SetResult::kOk;
+}
+
+bool find(std::string_view name, Id* id) {
+  for (int i = 0; i < kParamCount; ++i) {
+    if (name == kDefs[i].name) {
+      *id = static_cast<Id>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+const Def* definition(Id id) { return valid(id) ? &kDefs[static_cast<int>(id)] : nullptr; }
+
+uint32_t change_count() { return store().changes.load(std::memory_order_acquire); }
+
+void reset_all_to_defaults() {
+  store().reset();
+  store().changes.fetch_add(1, std::memory_order_acq_rel);
+}
+
+bool load_string(std::string_view yaml_text, const std::string& origin, std::string* error) {
+  auto fail = [&](int line, const std::string& what) {
+    if (error) {
+      std::ostringstream os;
+      os << origin << ":" << line << ": " << what;
+      *error = os.str();
+    }
+    return false;
+  };
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::Exception& e) {
+    return fail(e.mark.line + 1, std::string("malformed YAML: ") + e.msg);
+  }
+  if (root.IsNull()) return true;  // an empty file sets nothing
+  if (!root.IsMap()) return fail(root.Mark().line + 1, "expected a mapping of NAME: value");
+  std::vector<std::pair<Id, double>> pending;
+  for (const auto& kv : root) {
+    const int line = kv.first.Mark().line + 1;
+    if (!kv.first.IsScalar()) return fail(line, "parameter names must be scalars");
+    const std::string name = kv.first.Scalar();
+    Id id{};
+    if (!find(name, &id)) return fail(line, name + ": unknown parameter");
+    const Def& d = kDefs[static_cast<int>(id)];
+    double v = 0.0;
+    if (!parse_value(d, kv.second, &v)) return fail(line, name + ": wrong type (expected " +
+                                                        (d.type == Type::kBool ? "bool" : d.type == Type::kInt32 ? "int32" : "float") + ")");
+    const SetResult r = check(d, v);
+    if (r != SetResult::kOk) {
+      std::ostringstream os;
+      os << name << ": " << to_string(r) << " (" << kv.second.Scalar() << ", allowed " << d.min << " .. " << d.max
+         << ")";
+      return fail(line, os.str());
+    }
+    pending.emplace_back(id, v);
+  }
+  for (const auto& [id, v] : pending) store().values[static_cast<int>(id)].store(v, std::memory_order_relaxed);
+  if (!pending.empty()) store().changes.fetch_add(1, std::memory_order_acq_rel);
+  return true;
+}
+
+bool load_file(const std::string& path, std::string* error) {
+  std::ifstream f(path);
+  if (!f) {
+    if (error) *error = path + ": cannot open parameter file";
+    return false;
+  }
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return load_string(ss.str(), path, error);
+}
+
+}  // namespace apflight::param
