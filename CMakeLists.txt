@@ -30,6 +30,7 @@ endif()
 
 add_subdirectory(src/lib)
 add_subdirectory(src/modules)
+apflight_finalize_modules()
 add_subdirectory(sitl)
 add_subdirectory(src/apps)
 if(APFLIGHT_BUILD_TESTS)

@@ -1,0 +1,1 @@
+apflight_library(NAME module SOURCES module.cpp)

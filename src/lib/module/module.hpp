@@ -1,0 +1,43 @@
+#pragma once
+// Modules: thin layers that wire a library to topics and a work queue (PX4's ModuleBase,
+// without its heap). Each module folder defines one class and registers it with
+// APFLIGHT_MODULE(name, Class); the board's Kconfig decides which are linked, and the
+// generated table lists them. Instances live in static storage.
+#include <cstdio>
+
+namespace apflight::module {
+
+struct StartContext {
+  const char* output_dir = ".";  // where modules that write files (logger) put them
+  bool lockstep = false;          // SITL lockstep: deterministic, synchronous I/O
+};
+
+class Module {
+ public:
+  virtual ~Module() = default;
+  virtual const char* name() const = 0;
+  // Subscribes, schedules its work items. False (with a message on stderr) if it cannot run.
+  virtual bool start(const StartContext& ctx) = 0;
+  virtual void stop() {}
+  virtual void print_status(std::FILE* out) const { std::fprintf(out, "%s: running\n", name()); }
+};
+
+using Factory = Module* (*)();
+struct Registration {
+  const char* name;
+  Factory factory;
+};
+
+// The board's modules (generated from the Kconfig selection).
+extern const Registration kModules[];
+extern const int kModuleCount;
+
+Module* find(const char* name);
+
+}  // namespace apflight::module
+
+#define APFLIGHT_MODULE(module_name, Class)                      \
+  apflight::module::Module* apflight_module_factory_##module_name() { \
+    static Class instance;                                       \
+    return &instance;                                            \
+  }
