@@ -1,0 +1,2 @@
+# SITL board parameters (the defaults of every module.yaml apply unless set here).
+LOG_ENABLE: true

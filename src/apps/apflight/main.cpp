@@ -1,0 +1,70 @@
+// apflight: the flight stack on a companion computer. Loads the board parameters, starts the
+// board's modules on real-time work queues, and runs until SIGINT/SIGTERM.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <string>
+
+#include "module/module.hpp"
+#include "param/param.hpp"
+#include "work_queue/work_queue.hpp"
+
+#ifndef APFLIGHT_DEFAULT_PARAMS
+#define APFLIGHT_DEFAULT_PARAMS ""
+#endif
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace apflight;
+  CLI::App app{"apflight flight stack (companion computer)"};
+  std::string params_file = APFLIGHT_DEFAULT_PARAMS;
+  std::string log_dir = "/var/log/apflight";
+  bool realtime = true;
+  bool list = false;
+  app.add_option("--params", params_file, "board parameter file (YAML NAME: value)");
+  app.add_option("--log-dir", log_dir, "directory for ULog files");
+  app.add_flag("!--no-realtime", realtime, "run the work queues at normal priority");
+  app.add_flag("--list-modules", list, "print the modules of this board and exit");
+  CLI11_PARSE(app, argc, argv);
+
+  if (list) {
+    for (int i = 0; i < module::kModuleCount; ++i) std::printf("%s\n", module::kModules[i].name);
+    return 0;
+  }
+  if (!params_file.empty()) {
+    std::string err;
+    if (!param::load_file(params_file, &err)) {
+      std::fprintf(stderr, "apflight: %s\n", err.c_str());
+      return 2;
+    }
+  }
+  module::StartContext ctx;
+  ctx.output_dir = log_dir.c_str();
+  ctx.lockstep = false;
+  int failed = 0;
+  for (int i = 0; i < module::kModuleCount; ++i) {
+    module::Module* m = module::kModules[i].factory();
+    if (!m->start(ctx)) {
+      std::fprintf(stderr, "apflight: module %s failed to start\n", m->name());
+      ++failed;
+    }
+  }
+  wq::ThreadOptions opt;
+  opt.realtime = realtime;
+  wq::WorkQueueManager::instance().start_threads(opt);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::printf("apflight: %d modules running%s\n", module::kModuleCount - failed, failed ? " (some failed)" : "");
+  while (!g_stop) pause();
+  wq::WorkQueueManager::instance().stop_threads();
+  for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
+  char status[8192];
+  wq::WorkQueueManager::instance().format_status(status, sizeof(status));
+  std::fputs(status, stdout);
+  return failed ? 1 : 0;
+}
