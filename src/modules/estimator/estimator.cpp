@@ -1,0 +1,184 @@
+// estimator: runs the EKF on every IMU sample (a callback on sensor_imu, estimator queue) and
+// publishes vehicle_state and estimator_status. EST_SOURCE = 1 replaces the estimate by the
+// simulator's ground truth for controller-only studies.
+#include <cmath>
+#include <cstring>
+
+#include "apflight/msg/topics.hpp"
+#include "bus/topic.hpp"
+#include "ekf/ekf.hpp"
+#include "module/module.hpp"
+#include "param/param.hpp"
+#include "time/clock.hpp"
+#include "work_queue/work_queue.hpp"
+
+namespace apflight::estimator {
+
+namespace {
+
+ekf::EkfConfig config_from_params() {
+  ekf::EkfConfig c;
+  c.gyro_noise_radps_rthz = param::get(param::Id::EKF_GYR_NOISE);
+  c.accel_noise_mps2_rthz = param::get(param::Id::EKF_ACC_NOISE);
+  c.fusion_delay_s = param::get(param::Id::EKF_GNSS_DELAY);
+  c.gnss_pos_gate = param::get(param::Id::EKF_GNSS_GATE);
+  c.gnss_vel_gate = param::get(param::Id::EKF_GNSS_GATE);
+  c.mag_declination_rad = param::get(param::Id::EKF_MAG_DECL);
+  c.mag_inclination_rad = param::get(param::Id::EKF_MAG_INCL);
+  return c;
+}
+
+template <class V>
+void put3(const V& v, double* out) {
+  for (int i = 0; i < 3; ++i) out[i] = v[i];
+}
+template <class V>
+void put3f(const V& v, float* out) {
+  for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(v[i]);
+}
+
+}  // namespace
+
+class Estimator final : public module::Module, public wq::WorkItem {
+ public:
+  Estimator() : WorkItem("estimator", wq::QueueId::kEstimator) {}
+  const char* name() const override { return "estimator"; }
+
+  bool start(const module::StartContext&) override {
+    use_truth_ = param::get_int(param::Id::EST_SOURCE) == 1;
+    ekf_ = ekf::Ekf(config_from_params());
+    if (ekf_.configError() != nullptr) {
+      std::fprintf(stderr, "estimator: invalid EKF configuration: %s\n", ekf_.configError());
+      return false;
+    }
+    return ScheduleOnPublish(bus::topic_storage<msg::SensorImu>(), 0);
+  }
+
+  void print_status(std::FILE* out) const override {
+    const ekf::EkfStatus& s = ekf_.status();
+    std::fprintf(out, "estimator: %s, init %d, gnss %u/%u accepted/rejected, dead reckoning %d\n",
+                 use_truth_ ? "ground truth" : "ekf", s.initialized, s.gnss_pos.accepted, s.gnss_pos.rejected,
+                 s.dead_reckoning);
+  }
+
+ private:
+  void Run() override {
+    msg::SensorImu imu{};
+    bool got_imu = false;
+    while (imu_sub_.update(&imu)) {
+      got_imu = true;
+      if (!use_truth_) {
+        ekf::ImuSample s;
+        s.time_us = imu.timestamp_sample;
+        s.gyro_radps = Eigen::Vector3f(imu.gyro_radps[0], imu.gyro_radps[1], imu.gyro_radps[2]).cast<double>();
+        s.accel_mps2 = Eigen::Vector3f(imu.accel_mps2[0], imu.accel_mps2[1], imu.accel_mps2[2]).cast<double>();
+        // Aiding samples that arrived since the last IMU sample go in first (time-ordered buffers).
+        push_aiding();
+        ekf_.update(s);
+      }
+    }
+    if (!got_imu) return;
+    if (use_truth_) {
+      publish_truth(imu);
+    } else {
+      publish_estimate(imu);
+    }
+  }
+
+  void push_aiding() {
+    msg::SensorGnss g{};
+    while (gnss_sub_.update(&g)) {
+      if (g.fix_type < msg::SensorGnss::FIX_3D) continue;
+      ekf::GnssSample s;
+      s.time_us = g.timestamp_sample;
+      s.pos_ned_m = Eigen::Vector3d(g.position_m[0], g.position_m[1], g.position_m[2]);
+      s.vel_ned_mps = Eigen::Vector3f(g.velocity_mps[0], g.velocity_mps[1], g.velocity_mps[2]).cast<double>();
+      s.pos_std_m.setConstant(g.position_std_m);
+      s.vel_std_mps.setConstant(g.velocity_std_mps);
+      ekf_.pushGnss(s);
+    }
+    msg::SensorBaro b{};
+    while (baro_sub_.update(&b)) ekf_.pushBaro({b.timestamp_sample, static_cast<double>(b.altitude_m)});
+    msg::SensorMag m{};
+    while (mag_sub_.update(&m)) {
+      ekf::MagSample s;
+      s.time_us = m.timestamp_sample;
+      s.field_body = Eigen::Vector3f(m.field_gauss[0], m.field_gauss[1], m.field_gauss[2]).cast<double>();
+      ekf_.pushMag(s);
+    }
+  }
+
+  void publish_estimate(const msg::SensorImu& imu) {
+    const ekf::EkfOutput& o = ekf_.output();
+    const ekf::EkfStatus& st = ekf_.status();
+    msg::VehicleState v{};
+    v.timestamp = time::now_us();
+    v.timestamp_sample = imu.timestamp_sample;
+    put3(o.pos_ned_m, v.position_m);
+    put3(o.vel_ned_mps, v.velocity_mps);
+    v.q[0] = o.att.w();
+    v.q[1] = o.att.x();
+    v.q[2] = o.att.y();
+    v.q[3] = o.att.z();
+    put3(o.rate_body_radps, v.angular_velocity_radps);
+    put3(o.specific_force_body_mps2, v.specific_force_mps2);
+    put3f(o.pos_std_m, v.position_std_m);
+    put3f(o.vel_std_mps, v.velocity_std_mps);
+    put3f(o.att_std_rad, v.attitude_std_rad);
+    v.attitude_valid = st.attitude_valid;
+    v.velocity_valid = st.velocity_valid;
+    v.position_valid = st.position_valid;
+    v.dead_reckoning = st.dead_reckoning;
+    state_pub_.publish(v);
+
+    msg::EstimatorStatus es{};
+    es.timestamp = v.timestamp;
+    put3f(st.gnss_pos.innovation, es.gnss_pos_innov_m);
+    put3f(st.gnss_vel.innovation, es.gnss_vel_innov_mps);
+    es.baro_innov_m = static_cast<float>(st.baro.innovation[0]);
+    es.mag_innov = static_cast<float>(st.mag.innovation[0]);
+    es.gnss_pos_test_ratio = static_cast<float>(st.gnss_pos.test_ratio);
+    es.gnss_vel_test_ratio = static_cast<float>(st.gnss_vel.test_ratio);
+    es.baro_test_ratio = static_cast<float>(st.baro.test_ratio);
+    es.mag_test_ratio = static_cast<float>(st.mag.test_ratio);
+    es.gnss_accepted = st.gnss_pos.accepted;
+    es.gnss_rejected = st.gnss_pos.rejected;
+    es.baro_accepted = st.baro.accepted;
+    es.baro_rejected = st.baro.rejected;
+    es.mag_accepted = st.mag.accepted;
+    es.mag_rejected = st.mag.rejected;
+    es.imu_rejected = st.imu_rejected_nan + st.imu_rejected_time;
+    es.initialised = st.initialized;
+    es.dead_reckoning = st.dead_reckoning;
+    status_pub_.publish(es);
+  }
+
+  void publish_truth(const msg::SensorImu& imu) {
+    msg::SimGroundTruth gt{};
+    if (!truth_sub_.copy(&gt)) return;
+    msg::VehicleState v{};
+    v.timestamp = time::now_us();
+    v.timestamp_sample = imu.timestamp_sample;
+    std::memcpy(v.position_m, gt.position_m, sizeof(v.position_m));
+    std::memcpy(v.velocity_mps, gt.velocity_mps, sizeof(v.velocity_mps));
+    std::memcpy(v.q, gt.q, sizeof(v.q));
+    std::memcpy(v.angular_velocity_radps, gt.angular_velocity_radps, sizeof(v.angular_velocity_radps));
+    std::memcpy(v.specific_force_mps2, gt.specific_force_mps2, sizeof(v.specific_force_mps2));
+    v.attitude_valid = v.velocity_valid = v.position_valid = true;
+    state_pub_.publish(v);
+  }
+
+  bool use_truth_ = false;
+  ekf::Ekf ekf_;
+  bus::Subscription<msg::SensorImu> imu_sub_{0};
+  bus::Subscription<msg::SensorGnss> gnss_sub_{0};
+  bus::Subscription<msg::SensorBaro> baro_sub_{0};
+  bus::Subscription<msg::SensorMag> mag_sub_{0};
+  bus::Subscription<msg::SimGroundTruth> truth_sub_{0};
+  bus::Publication<msg::VehicleState> state_pub_{0};
+  bus::Publication<msg::EstimatorStatus> status_pub_{0};
+};
+
+}  // namespace apflight::estimator
+
+APFLIGHT_MODULE(estimator, apflight::estimator::Estimator)
