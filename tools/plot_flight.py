@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""Flight figures from an apflight SITL run, like the paper's flight figures.
+
+usage: plot_flight.py RUN_DIR        (RUN_DIR holds csv/<topic>.csv from apflight-ulog csv)
+
+Writes into RUN_DIR:
+  top_view.png        reference vs flown path (north-east)
+  position_error.png  |p - p_ref| vs time, phases shaded
+  speed.png           speed vs time (flown, reference)
+  attitude.png        pitch of the thrust axis and tilt of the lateral axis (flown, reference)
+  sideslip.png        sideslip angle vs time
+  body_rates.png      body rates (flown, MPC command)
+  cz.png              online c_z estimate
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PHASE_COLOURS = {1: ("#fde0c5", "forward transition"), 2: ("#d6ecd2", "level flight"),
+                 3: ("#d7e3f4", "backward transition")}
+
+
+def load(run, topic):
+    path = os.path.join(run, "csv", topic + ".csv")
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if len(rows) < 2:
+        return None
+    cols = {name: [] for name in rows[0]}
+    for r in rows[1:]:
+        for name, v in zip(rows[0], r):
+            cols[name].append(float(v))
+    return cols
+
+
+def interp(t_src, y_src, t):
+    """Linear interpolation without numpy (t_src increasing)."""
+    out, j = [], 0
+    for x in t:
+        while j + 1 < len(t_src) and t_src[j + 1] < x:
+            j += 1
+        if j + 1 >= len(t_src):
+            out.append(y_src[-1])
+            continue
+        t0, t1 = t_src[j], t_src[j + 1]
+        a = 0.0 if t1 == t0 else min(max((x - t0) / (t1 - t0), 0.0), 1.0)
+        out.append(y_src[j] * (1 - a) + y_src[j + 1] * a)
+    return out
+
+
+def shade_phases(ax, ref):
+    if ref is None:
+        return
+    t, ph = ref["t_s"], ref["phase"]
+    start = 0
+    seen = set()
+    for i in range(1, len(t) + 1):
+        if i == len(t) or ph[i] != ph[start]:
+            p = int(ph[start])
+            if p in PHASE_COLOURS:
+                colour, label = PHASE_COLOURS[p]
+                ax.axvspan(t[start], t[i - 1], color=colour, label=None if p in seen else label, zorder=0)
+                seen.add(p)
+            start = i
+
+
+def quat_to_axes(w, x, y, z):
+    # columns x_b and y_b of R (body -> world)
+    xb = (1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y))
+    yb = (2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x))
+    return xb, yb
+
+
+def save(fig, run, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, name), dpi=110)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        return 2
+    run = sys.argv[1]
+    gt = load(run, "sim_ground_truth")
+    ref = load(run, "trajectory_reference")
+    if gt is None:
+        print(f"plot_flight: no ground truth in {run}/csv", file=sys.stderr)
+        return 1
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    if ref is not None:
+        ax.plot(ref["position_m[1]"], ref["position_m[0]"], "k--", lw=1.2, label="reference")
+    ax.plot(gt["position_m[1]"], gt["position_m[0]"], "C0", lw=1.0, label="flown")
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend()
+    ax.set_title("Top view")
+    save(fig, run, "top_view.png")
+
+    if ref is not None:
+        t = ref["t_s"]
+        err = []
+        for k in range(3):
+            err.append([a - b for a, b in zip(interp(gt["t_s"], gt[f"position_m[{k}]"], t), ref[f"position_m[{k}]"])])
+        norm = [math.sqrt(ex * ex + ey * ey + ez * ez) for ex, ey, ez in zip(*err)]
+        fig, ax = plt.subplots(figsize=(9, 4))
+        shade_phases(ax, ref)
+        ax.plot(t, norm, "C3", lw=1.0, label="|p - p_ref|")
+        for k, name in enumerate("NED"):
+            ax.plot(t, err[k], lw=0.7, alpha=0.7, label=f"error {name}")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("position error [m]")
+        ax.legend(loc="upper right", fontsize=8)
+        ax.set_title("Position error")
+        save(fig, run, "position_error.png")
+
+    speed = [math.sqrt(a * a + b * b + c * c) for a, b, c in
+             zip(gt["velocity_mps[0]"], gt["velocity_mps[1]"], gt["velocity_mps[2]"])]
+    fig, ax = plt.subplots(figsize=(9, 4))
+    shade_phases(ax, ref)
+    ax.plot(gt["t_s"], speed, "C0", label="flown")
+    if ref is not None:
+        rs = [math.sqrt(a * a + b * b + c * c) for a, b, c in
+              zip(ref["velocity_mps[0]"], ref["velocity_mps[1]"], ref["velocity_mps[2]"])]
+        ax.plot(ref["t_s"], rs, "k--", lw=1.0, label="reference")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("speed [m/s]")
+    ax.legend()
+    ax.set_title("Speed")
+    save(fig, run, "speed.png")
+
+    pitch, tilt = [], []
+    for w, x, y, z in zip(gt["q[0]"], gt["q[1]"], gt["q[2]"], gt["q[3]"]):
+        xb, yb = quat_to_axes(w, x, y, z)
+        pitch.append(math.degrees(math.asin(max(-1.0, min(1.0, -xb[2])))))
+        tilt.append(math.degrees(math.asin(max(-1.0, min(1.0, yb[2])))))
+    fig, ax = plt.subplots(figsize=(9, 4))
+    shade_phases(ax, ref)
+    ax.plot(gt["t_s"], pitch, "C0", label="thrust-axis pitch")
+    ax.plot(gt["t_s"], tilt, "C1", label="lateral-axis tilt")
+    if ref is not None:
+        rt = [math.degrees(math.asin(max(-1.0, min(1.0, v)))) for v in ref["lateral_axis[2]"]]
+        ax.plot(ref["t_s"], rt, "k--", lw=1.0, label="lateral-axis tilt (reference)")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("angle [deg]")
+    ax.legend(fontsize=8)
+    ax.set_title("Attitude")
+    save(fig, run, "attitude.png")
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    shade_phases(ax, ref)
+    beta = [math.degrees(b) if v > 3.0 else float("nan") for b, v in zip(gt["beta_rad"], gt["airspeed_mps"])]
+    ax.plot(gt["t_s"], beta, "C2")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("sideslip [deg] (airspeed > 3 m/s)")
+    ax.set_title("Sideslip")
+    save(fig, run, "sideslip.png")
+
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    cmd = load(run, "mpc_command")
+    for k, name in enumerate("xyz"):
+        shade_phases(axes[k], ref)
+        axes[k].plot(gt["t_s"], gt[f"angular_velocity_radps[{k}]"], "C0", lw=0.8, label="flown")
+        if cmd is not None:
+            axes[k].plot(cmd["t_s"], cmd[f"angular_velocity_radps[{k}]"], "k--", lw=0.8, label="MPC command")
+        axes[k].set_ylabel(f"omega_{name} [rad/s]")
+    axes[0].legend(fontsize=8)
+    axes[2].set_xlabel("time [s]")
+    axes[0].set_title("Body rates")
+    save(fig, run, "body_rates.png")
+
+    cz = load(run, "aero_estimate")
+    if cz is not None:
+        fig, ax = plt.subplots(figsize=(9, 4))
+        shade_phases(ax, ref)
+        ax.plot(cz["t_s"], cz["c_z"], "C4")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("c_z [1/m]")
+        ax.set_title("Online aerodynamic estimate c_z")
+        save(fig, run, "cz.png")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
