@@ -1,0 +1,43 @@
+#pragma once
+// Wind-tunnel wing at all angles of attack (sitl/airframes/ma_bspline.yaml):
+//   F_B = scale_factor V^2 cos(beta) [Cx(alpha), 0, Cz(alpha)],  no moment,
+// Cx, Cz clamped cubic B-splines over alpha in [-pi, pi]. Stall break near 15-20 deg and
+// post-stall plateaus.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aero/aero_model.hpp"
+#include "aero/bspline.hpp"
+
+namespace apflight::aero {
+
+struct MaBsplineParams {
+  double scale_factor = 0.0;  // N s^2 / m^2 per unit coefficient
+  std::vector<double> cx_knots_rad, cx_coefs;
+  std::vector<double> cz_knots_rad, cz_coefs;
+};
+
+class MaBsplineModel final : public AeroModel {
+ public:
+  // Both splines must pass ClampedCubicBSpline::create and span [-pi, pi] (to 1e-9 rad);
+  // scale_factor finite. Otherwise nullptr and *error names the offending field.
+  static std::unique_ptr<MaBsplineModel> create(const MaBsplineParams& params, std::string* error);
+
+  AeroWrench wrench(const Eigen::Vector3d& v_air_b_mps) const override;
+  const char* name() const override { return "ma_bspline"; }
+
+  // The splines, dimensionless; F_B / (V^2 cos(beta)) = scale_factor [cx, 0, cz].
+  double cx(double alpha_rad) const { return cx_.evaluate(alpha_rad); }
+  double cz(double alpha_rad) const { return cz_.evaluate(alpha_rad); }
+  double scale_factor() const { return scale_factor_; }
+
+ private:
+  MaBsplineModel(double scale_factor, ClampedCubicBSpline cx, ClampedCubicBSpline cz)
+      : scale_factor_(scale_factor), cx_(std::move(cx)), cz_(std::move(cz)) {}
+  double scale_factor_;
+  ClampedCubicBSpline cx_;
+  ClampedCubicBSpline cz_;
+};
+
+}  // namespace apflight::aero

@@ -1,0 +1,30 @@
+// wrench() must not touch the heap (it runs inside the plant's ODE right-hand side at kHz).
+// Every global allocation in this binary is counted; the count must not move across calls.
+#include <gtest/gtest.h>
+
+#include "allocation_counter.hpp"
+
+#include "aero/air_angles.hpp"
+#include "aero/airframe_loader.hpp"
+
+namespace {
+
+TEST(AeroAllocation, WrenchDoesNotAllocate) {
+  namespace aero = apflight::aero;
+  for (const std::string& name : aero::airframe_names()) {
+    std::string error;
+    const auto model = aero::load_airframe(name, aero::default_airframe_dir(), &error);
+    ASSERT_TRUE(model) << error;
+    const long before = allocation_count();
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 1000; ++i) {
+      const double alpha = -3.14 + 0.00628 * i;
+      sum += model->wrench(aero::air_velocity_b(0.3 + 0.02 * i, alpha, 0.001 * i - 0.5)).force_b_n;
+    }
+    EXPECT_EQ(allocation_count(), before) << name;
+    EXPECT_TRUE(sum.allFinite());
+    EXPECT_GT(allocation_count(), 0);  // the counter is live: loading allocated
+  }
+}
+
+}  // namespace
