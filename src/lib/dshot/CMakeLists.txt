@@ -1,0 +1,5 @@
+apflight_library(NAME dshot SOURCES dshot_frame.cpp dshot_line.cpp motor_output.cpp
+  DEPENDS apflight::motor)
+apflight_test(NAME dshot
+  SOURCES test/dshot_frame_test.cpp test/dshot_line_test.cpp test/motor_output_test.cpp
+  DEPENDS apflight::dshot)
