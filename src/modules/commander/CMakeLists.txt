@@ -1,0 +1,1 @@
+apflight_module(NAME commander SOURCES commander_module.cpp DEPENDS apflight::commander)

@@ -1,0 +1,245 @@
+// commander module: the vehicle state machine on the lp_default queue. Runs on every
+// vehicle_command and at 50 Hz; publishes vehicle_status (what to fly), command acks and a
+// log_message for every transition.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "apflight/msg/topics.hpp"
+#include "bus/topic.hpp"
+#include "commander/commander.hpp"
+#include "module/module.hpp"
+#include "param/param.hpp"
+#include "time/clock.hpp"
+#include "work_queue/work_queue.hpp"
+
+namespace apflight::commander_module {
+
+using commander::Commander;
+using commander::State;
+
+namespace {
+
+constexpr uint32_t kIntervalUs = 20000;       // 50 Hz
+constexpr uint64_t kStatusPeriodUs = 200000;  // 5 Hz when nothing changes
+constexpr double kLandedHeightM = 0.25;       // above the take-off point
+constexpr double kLandedSpeedMps = 0.3;
+
+uint8_t nav_state(State s) {
+  switch (s) {
+    case State::kDisarmed: return msg::VehicleStatus::NAV_DISARMED;
+    case State::kArmed: return msg::VehicleStatus::NAV_ARMED;
+    case State::kTakeoff: return msg::VehicleStatus::NAV_TAKEOFF;
+    case State::kHold: return msg::VehicleStatus::NAV_HOLD;
+    case State::kMission: return msg::VehicleStatus::NAV_MISSION;
+    case State::kLand: return msg::VehicleStatus::NAV_LAND;
+  }
+  return msg::VehicleStatus::NAV_DISARMED;
+}
+
+commander::CommanderConfig config_from_params() {
+  commander::CommanderConfig c;
+  c.takeoff_height_m = param::get(param::Id::COM_TKO_HEIGHT);
+  c.takeoff_climb_speed_mps = param::get(param::Id::COM_TKO_SPEED);
+  c.land_descent_speed_mps = param::get(param::Id::COM_LAND_SPEED);
+  c.max_mission_start_distance_m = param::get(param::Id::COM_MIS_DIST);
+  c.mpc_failure_land_timeout_s = param::get(param::Id::COM_MPC_LAND_T);
+  c.link_loss_action = static_cast<commander::LinkLossAction>(param::get_int(param::Id::COM_LINK_ACT));
+  c.auto_disarm_delay_s = param::get(param::Id::COM_DISARM_LAND);
+  return c;
+}
+
+}  // namespace
+
+class CommanderModule final : public module::Module, public wq::WorkItem {
+ public:
+  CommanderModule() : WorkItem("commander", wq::QueueId::kLpDefault) {}
+  const char* name() const override { return "commander"; }
+
+  bool start(const module::StartContext&) override {
+    config_ = config_from_params();
+    if (!commander_.configure(config_)) {
+      std::fprintf(stderr, "commander: invalid parameters\n");
+      return false;
+    }
+    mpc_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_MPC_TOUT) * 1e6);
+    link_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_LINK_TOUT) * 1e6);
+    publish_status(time::now_us());
+    return ScheduleOnPublish(bus::topic_storage<msg::VehicleCommand>(), 0) && ScheduleOnInterval(kIntervalUs);
+  }
+
+  void print_status(std::FILE* out) const override {
+    std::fprintf(out, "commander: %s, %u transitions\n", commander::to_string(commander_.state()), transitions_);
+  }
+
+ private:
+  void Run() override {
+    const uint64_t now = time::now_us();
+    commander::VehicleStatus s = snapshot(now);
+    msg::VehicleCommand cmd{};
+    while (command_sub_.update(&cmd)) handle(cmd, s);
+    s = snapshot(now);
+    if (auto ev = commander_.update(s)) on_transition(*ev, s);
+    if (changed_ || now - last_status_us_ >= kStatusPeriodUs) publish_status(now);
+  }
+
+  commander::VehicleStatus snapshot(uint64_t now) {
+    commander::VehicleStatus s;
+    s.time_us = now;
+    state_sub_.copy(&state_);
+    const bool have_state = state_.timestamp != 0 && now - state_.timestamp < 100000;
+    s.estimate_valid = have_state && state_.attitude_valid && state_.velocity_valid && state_.position_valid;
+    s.dead_reckoning = state_.dead_reckoning;
+    s.position_ned_m = Eigen::Vector3d(state_.position_m[0], state_.position_m[1], state_.position_m[2]);
+    msg::MpcStatus ms{};
+    msg::MpcCommand mc{};
+    const bool have_status = mpc_status_sub_.copy(&ms);
+    const bool have_cmd = mpc_command_sub_.copy(&mc);
+    s.mpc_ok = have_status && (ms.status == msg::MpcStatus::STATUS_OK || ms.status == msg::MpcStatus::STATUS_QP_MAX_ITER);
+    s.mpc_command_fresh = have_cmd && mc.valid && now - mc.timestamp <= mpc_timeout_us_;
+    if (trajectory_sub_.update(&trajectory_) || trajectory_.piece_count > 0) {
+      s.trajectory_loaded = trajectory_.piece_count > 0;
+      s.trajectory_start_ned_m =
+          Eigen::Vector3d(trajectory_.start_position_m[0], trajectory_.start_position_m[1], trajectory_.start_position_m[2]);
+    }
+    if (commander_.state() == State::kMission) {
+      double total_s = 0.0;
+      for (int i = 0; i < trajectory_.piece_count && i < 64; ++i) total_s += trajectory_.duration_s[i];
+      s.trajectory_complete = static_cast<double>(now - mission_start_us_) * 1e-6 >= total_s;
+    }
+    s.offboard_link_alive = !link_seen_ || now - last_heartbeat_us_ <= link_timeout_us_;
+    const double speed = std::sqrt(state_.velocity_mps[0] * state_.velocity_mps[0] +
+                                   state_.velocity_mps[1] * state_.velocity_mps[1] +
+                                   state_.velocity_mps[2] * state_.velocity_mps[2]);
+    s.landed = have_state && (home_down_m_ - state_.position_m[2]) < kLandedHeightM && speed < kLandedSpeedMps;
+    return s;
+  }
+
+  void handle(const msg::VehicleCommand& c, const commander::VehicleStatus& s) {
+    if (c.source == msg::VehicleCommand::SOURCE_OFFBOARD) {
+      link_seen_ = true;
+      last_heartbeat_us_ = time::now_us();
+    }
+    if (c.command == msg::VehicleCommand::CMD_LINK_HEARTBEAT) return;
+    commander::Command cmd;
+    switch (c.command) {
+      case msg::VehicleCommand::CMD_ARM: cmd.type = commander::CommandType::kArm; break;
+      case msg::VehicleCommand::CMD_DISARM:
+        cmd.type = commander::CommandType::kDisarm;
+        cmd.force = c.param[0] > 0.5;
+        break;
+      case msg::VehicleCommand::CMD_TAKEOFF: cmd.type = commander::CommandType::kTakeoff; break;
+      case msg::VehicleCommand::CMD_MISSION_START: cmd.type = commander::CommandType::kMissionStart; break;
+      case msg::VehicleCommand::CMD_HOLD: cmd.type = commander::CommandType::kHold; break;
+      case msg::VehicleCommand::CMD_LAND: cmd.type = commander::CommandType::kLand; break;
+      default:
+        ack(c, false, 255, "unknown command");
+        return;
+    }
+    if (cmd.type == commander::CommandType::kTakeoff) {
+      commander::CommanderConfig cfg = config_;
+      if (std::isfinite(c.param[0]) && c.param[0] > 0.0) cfg.takeoff_height_m = c.param[0];
+      commander_.configure(cfg);
+    }
+    if (cmd.type == commander::CommandType::kArm) home_down_m_ = s.position_ned_m.z();
+    const commander::CommandResult r = commander_.handle_command(cmd, s);
+    ack(c, r.accepted, static_cast<uint8_t>(r.reason), r.accepted ? "accepted" : r.message);
+    if (r.event) on_transition(*r.event, s);
+  }
+
+  void on_transition(const commander::TransitionEvent& ev, const commander::VehicleStatus& s) {
+    ++transitions_;
+    changed_ = true;
+    previous_ = ev.from;
+    reason_ = static_cast<uint8_t>(ev.reason);
+    entered_us_ = ev.time_us;
+    if (ev.to == State::kMission) {
+      mission_start_us_ = ev.time_us;
+      mission_trajectory_id_ = trajectory_.trajectory_id;
+    }
+    if (ev.to == State::kHold) hold_position_ = s.position_ned_m;
+    msg::LogMessage lm{};
+    lm.timestamp = ev.time_us;
+    lm.severity = (ev.reason == commander::TransitionReason::kCommand ||
+                   ev.reason == commander::TransitionReason::kTakeoffComplete ||
+                   ev.reason == commander::TransitionReason::kMissionComplete ||
+                   ev.reason == commander::TransitionReason::kLanded)
+                      ? 6
+                      : 4;
+    std::snprintf(lm.text, sizeof(lm.text), "commander: %s -> %s (%s)", commander::to_string(ev.from),
+                  commander::to_string(ev.to), commander::to_string(ev.reason));
+    log_pub_.publish(lm);
+  }
+
+  void ack(const msg::VehicleCommand& c, bool accepted, uint8_t reason, const char* text) {
+    msg::VehicleCommandAck a{};
+    a.timestamp = time::now_us();
+    a.sequence = c.sequence;
+    a.command = c.command;
+    a.result = accepted ? msg::VehicleCommandAck::RESULT_ACCEPTED : msg::VehicleCommandAck::RESULT_REFUSED;
+    a.reason = reason;
+    std::snprintf(a.reason_text, sizeof(a.reason_text), "%s", text);
+    ack_pub_.publish(a);
+  }
+
+  void publish_status(uint64_t now) {
+    msg::VehicleStatus v{};
+    v.timestamp = now;
+    v.state_entered_us = entered_us_;
+    v.mission_start_us = mission_start_us_;
+    for (int i = 0; i < 3; ++i) v.hold_position_m[i] = hold_position_[i];
+    v.transition_count = transitions_;
+    v.trajectory_id = mission_trajectory_id_;
+    v.nav_state = nav_state(commander_.state());
+    v.previous_nav_state = nav_state(previous_);
+    v.last_reason = reason_;
+    const commander::ControlRequest r = commander_.control_request();
+    v.control_source = static_cast<uint8_t>(r.source);  // same numbering as CONTROL_*
+    v.vertical_mode = r.vertical == commander::HoverVertical::kVerticalSpeed ? msg::VehicleStatus::VERTICAL_SPEED
+                                                                              : msg::VehicleStatus::VERTICAL_HOLD_ALTITUDE;
+    v.vertical_speed_down_mps = static_cast<float>(r.vertical_speed_down_mps);
+    v.takeoff_target_down_m = static_cast<float>(commander_.takeoff_target_down_m());
+    v.armed = commander_.state() != State::kDisarmed;
+    v.trajectory_loaded = trajectory_.piece_count > 0;
+    v.mission_complete = reason_ == static_cast<uint8_t>(commander::TransitionReason::kMissionComplete);
+    status_pub_.publish(v);
+    last_status_us_ = now;
+    changed_ = false;
+  }
+
+  Commander commander_;
+  commander::CommanderConfig config_;
+  uint64_t mpc_timeout_us_ = 60000;
+  uint64_t link_timeout_us_ = 2000000;
+  bool link_seen_ = false;
+  uint64_t last_heartbeat_us_ = 0;
+  double home_down_m_ = 0.0;
+  uint64_t entered_us_ = 0;
+  uint64_t mission_start_us_ = 0;
+  uint32_t mission_trajectory_id_ = 0;
+  Eigen::Vector3d hold_position_ = Eigen::Vector3d::Zero();
+  State previous_ = State::kDisarmed;
+  uint8_t reason_ = 0;
+  uint32_t transitions_ = 0;
+  bool changed_ = false;
+  uint64_t last_status_us_ = 0;
+  msg::VehicleState state_{};
+  msg::Trajectory trajectory_{};
+  bus::Subscription<msg::VehicleCommand> command_sub_{0};
+  bus::Subscription<msg::VehicleState> state_sub_{0};
+  bus::Subscription<msg::MpcStatus> mpc_status_sub_{0};
+  bus::Subscription<msg::MpcCommand> mpc_command_sub_{0};
+  bus::Subscription<msg::Trajectory> trajectory_sub_{0};
+  bus::Publication<msg::VehicleStatus> status_pub_{0};
+  bus::Publication<msg::VehicleCommandAck> ack_pub_{0};
+  bus::Publication<msg::LogMessage> log_pub_{0};
+};
+
+static_assert(static_cast<int>(commander::ControlSource::kMotorsOff) == msg::VehicleStatus::CONTROL_MOTORS_OFF);
+static_assert(static_cast<int>(commander::ControlSource::kIdle) == msg::VehicleStatus::CONTROL_IDLE);
+static_assert(static_cast<int>(commander::ControlSource::kHover) == msg::VehicleStatus::CONTROL_HOVER);
+static_assert(static_cast<int>(commander::ControlSource::kMpc) == msg::VehicleStatus::CONTROL_MPC);
+
+}  // namespace apflight::commander_module
+
+APFLIGHT_MODULE(commander, apflight::commander_module::CommanderModule)

@@ -1,0 +1,42 @@
+module_name: rate_control
+parameters:
+  RC_KP:
+    type: float
+    default: 45.0
+    min: 1.0
+    max: 500.0
+    unit: 1/s
+    description: Body-rate proportional gain (angular acceleration per rate error), all axes.
+  RC_KI:
+    type: float
+    default: 100.0
+    min: 0.0
+    max: 2000.0
+    unit: 1/s^2
+    description: Body-rate integral gain, all axes.
+  RC_KD:
+    type: float
+    default: 1.8
+    min: 0.0
+    max: 20.0
+    description: Body-rate derivative gain (on the measurement), all axes.
+  RC_THR_KP:
+    type: float
+    default: 0.5
+    min: 0.0
+    max: 5.0
+    description: Thrust-axis specific-force proportional gain.
+  RC_THR_KI:
+    type: float
+    default: 6.0
+    min: 0.0
+    max: 100.0
+    unit: 1/s
+    description: Thrust-axis specific-force integral gain (rejects the axial aerodynamic force c_x).
+  RC_HOV_DAMP:
+    type: float
+    default: 0.6
+    min: 0.0
+    max: 5.0
+    unit: 1/s
+    description: Hover fallback horizontal velocity damping (0 = pure nose-up).

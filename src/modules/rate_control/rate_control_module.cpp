@@ -1,0 +1,202 @@
+// rate_control: the 400 Hz inner loop on the rate_ctrl queue, run on every vehicle_state
+// (one per IMU sample). Tracks the MPC's body-rate and thrust-axis acceleration commands;
+// falls back to the nose-up hover controller when they are stale or the commander asks for
+// hover (take-off, landing, MPC failure). Publishes actuator_motors and rate_setpoint.
+#include <cmath>
+
+#include "apflight/msg/topics.hpp"
+#include "bus/topic.hpp"
+#include "mixer/mixer.hpp"
+#include "module/module.hpp"
+#include "param/param.hpp"
+#include "rate_control/hover_controller.hpp"
+#include "rate_control/rate_controller.hpp"
+#include "rate_control/thrust_controller.hpp"
+#include "time/clock.hpp"
+#include "vehicle/vehicle_params.hpp"
+#include "work_queue/work_queue.hpp"
+
+namespace apflight::rate_control_module {
+
+using msg::VehicleStatus;
+
+class RateControlModule final : public module::Module, public wq::WorkItem {
+ public:
+  RateControlModule() : WorkItem("rate_control", wq::QueueId::kRateCtrl) {}
+  const char* name() const override { return "rate_control"; }
+
+  bool start(const module::StartContext&) override {
+    rate_control::RateControlConfig rc;
+    rc.kp_per_s.setConstant(param::get(param::Id::RC_KP));
+    rc.ki_per_s2.setConstant(param::get(param::Id::RC_KI));
+    rc.kd.setConstant(param::get(param::Id::RC_KD));
+    rc.inertia_kg_m2 = vehicle::inertia_diag_kgm2();
+    rc.motor_time_constant_s = vehicle::motor_time_constant_s();
+    rate_control::ThrustControlConfig tc;
+    tc.mass_kg = vehicle::mass_kg();
+    tc.kp = param::get(param::Id::RC_THR_KP);
+    tc.ki_per_s = param::get(param::Id::RC_THR_KI);
+    tc.max_thrust_n = 4.0 * vehicle::motor_curve().max_thrust_n;
+    rate_control::HoverControlConfig hc;
+    hc.horizontal_damping_per_s = param::get(param::Id::RC_HOV_DAMP);
+    mixer::MixerConfig mc;
+    mc.d_y_m = vehicle::arm_y_m();
+    mc.d_z_m = vehicle::arm_z_m();
+    mc.c_m_m = vehicle::torque_coefficient_m();
+    mc.max_thrust_n = vehicle::motor_curve().max_thrust_n;
+    mc.min_thrust_n = vehicle::idle_thrust_n();
+    mixer_cfg_ = mc;
+    mpc_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_MPC_TOUT) * 1e6);
+    if (!rate_.configure(rc) || !thrust_.configure(tc) || !hover_.configure(hc) || !mixer_.configure(mc)) {
+      std::fprintf(stderr, "rate_control: invalid configuration\n");
+      return false;
+    }
+    return ScheduleOnPublish(bus::topic_storage<msg::VehicleState>(), 0);
+  }
+
+  void print_status(std::FILE* out) const override {
+    std::fprintf(out, "rate_control: %llu fallback cycles, %llu invalid inputs\n",
+                 static_cast<unsigned long long>(fallback_cycles_), static_cast<unsigned long long>(invalid_inputs_));
+  }
+
+ private:
+  enum class Mode { kOff, kIdle, kHover, kMpc };
+
+  void Run() override {
+    msg::VehicleState s{};
+    if (!state_sub_.update(&s)) return;
+    status_sub_.copy(&status_);
+    const uint64_t now = time::now_us();
+    const bool have_cmd = mpc_sub_.copy(&cmd_);
+    const bool mpc_fresh = have_cmd && cmd_.valid && now - cmd_.timestamp <= mpc_timeout_us_;
+
+    Mode mode = Mode::kOff;
+    uint8_t source = msg::RateSetpoint::SOURCE_IDLE;
+    bool fallback = false;
+    switch (status_.control_source) {
+      case VehicleStatus::CONTROL_MOTORS_OFF: mode = Mode::kOff; break;
+      case VehicleStatus::CONTROL_IDLE: mode = Mode::kIdle; break;
+      case VehicleStatus::CONTROL_HOVER:
+        // Hold flies the MPC's position hold when it is healthy; take-off and landing fly the
+        // hover controller's vertical-speed mode.
+        if (status_.nav_state == VehicleStatus::NAV_HOLD && mpc_fresh) {
+          mode = Mode::kMpc;
+        } else {
+          mode = Mode::kHover;
+        }
+        break;
+      case VehicleStatus::CONTROL_MPC:
+        mode = mpc_fresh ? Mode::kMpc : Mode::kHover;
+        fallback = !mpc_fresh;
+        break;
+      default: mode = Mode::kOff; break;
+    }
+
+    const Eigen::Quaterniond q(s.q[0], s.q[1], s.q[2], s.q[3]);
+    const Eigen::Vector3d rate(s.angular_velocity_radps[0], s.angular_velocity_radps[1], s.angular_velocity_radps[2]);
+    Eigen::Vector3d rate_sp = Eigen::Vector3d::Zero();
+    double thrust_acc_sp = 0.0;
+    if (mode == Mode::kHover) {
+      if (last_mode_ != Mode::kHover || status_.vertical_mode != last_vertical_mode_) {
+        hover_.reset(q.normalized(), s.position_m[2]);
+      }
+      rate_control::HoverInput hi;
+      hi.attitude = q;
+      hi.velocity_ned_mps = Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
+      hi.position_down_m = s.position_m[2];
+      hi.mode = status_.vertical_mode == VehicleStatus::VERTICAL_SPEED ? rate_control::VerticalMode::kVerticalSpeed
+                                                                       : rate_control::VerticalMode::kHoldAltitude;
+      hi.vertical_speed_down_sp_mps = status_.vertical_speed_down_mps;
+      const rate_control::HoverOutput ho = hover_.update(hi);
+      rate_sp = ho.rate_sp_rad_s;
+      thrust_acc_sp = ho.thrust_accel_sp_mps2;
+      source = fallback ? msg::RateSetpoint::SOURCE_HOVER_FALLBACK : msg::RateSetpoint::SOURCE_TAKEOFF_LAND;
+      if (fallback) ++fallback_cycles_;
+    } else if (mode == Mode::kMpc) {
+      rate_sp = Eigen::Vector3d(cmd_.angular_velocity_radps[0], cmd_.angular_velocity_radps[1],
+                                cmd_.angular_velocity_radps[2]);
+      thrust_acc_sp = cmd_.thrust_acc_mps2;
+      source = msg::RateSetpoint::SOURCE_MPC;
+    }
+    last_vertical_mode_ = status_.vertical_mode;
+
+    mixer::MixerOutput out{};
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    double thrust_n = 0.0;
+    if (mode == Mode::kHover || mode == Mode::kMpc) {
+      if (last_mode_ != Mode::kHover && last_mode_ != Mode::kMpc) {
+        rate_.reset();
+        thrust_.reset(s.specific_force_mps2[0]);
+      }
+      rate_control::RateControlInput ri;
+      ri.rate_sp_rad_s = rate_sp;
+      ri.rate_rad_s = rate;
+      ri.saturation = saturation_;
+      const rate_control::RateControlOutput ro = rate_.update(ri);
+      rate_control::ThrustControlInput ti;
+      ti.thrust_accel_sp_mps2 = thrust_acc_sp;
+      ti.specific_force_x_mps2 = s.specific_force_mps2[0];
+      ti.saturation = saturation_;
+      const rate_control::ThrustControlOutput to = thrust_.update(ti);
+      if (ro.input_invalid || to.input_invalid) ++invalid_inputs_;
+      moment = ro.moment_nm;
+      thrust_n = to.thrust_n;
+      out = mixer_.mix(mixer::Wrench(thrust_n, moment.x(), moment.y(), moment.z()));
+      saturation_ = out.saturation;
+    } else {
+      saturation_ = {};
+      const double idle = mode == Mode::kIdle ? mixer_cfg_.min_thrust_n : 0.0;
+      out.thrust_n.setConstant(idle);
+      out.achieved = mixer_.effectiveness() * out.thrust_n;
+    }
+    last_mode_ = mode;
+
+    msg::ActuatorMotors am{};
+    am.timestamp = now;
+    for (int i = 0; i < 4; ++i) {
+      am.thrust_n[i] = static_cast<float>(out.thrust_n[i]);
+      am.wrench_achieved[i] = static_cast<float>(out.achieved[i]);
+    }
+    am.saturation_mask = static_cast<uint8_t>((out.saturation.upper[0] || out.saturation.lower[0] ? 1 : 0) |
+                                              (out.saturation.upper[1] || out.saturation.lower[1] ? 2 : 0) |
+                                              (out.saturation.upper[2] || out.saturation.lower[2] ? 4 : 0) |
+                                              (out.saturation.upper[3] || out.saturation.lower[3] ? 8 : 0));
+    am.armed = mode != Mode::kOff;
+    am.fallback_active = fallback;
+    motors_pub_.publish(am);
+
+    msg::RateSetpoint rs{};
+    rs.timestamp = now;
+    for (int i = 0; i < 3; ++i) {
+      rs.angular_velocity_radps[i] = static_cast<float>(rate_sp[i]);
+      rs.moment_nm[i] = static_cast<float>(moment[i]);
+    }
+    rs.thrust_n = static_cast<float>(thrust_n);
+    rs.thrust_acc_mps2 = static_cast<float>(thrust_acc_sp);
+    rs.source = source;
+    setpoint_pub_.publish(rs);
+  }
+
+  rate_control::RateController rate_;
+  rate_control::ThrustController thrust_;
+  rate_control::HoverController hover_;
+  mixer::Mixer mixer_;
+  mixer::MixerConfig mixer_cfg_;
+  mixer::SaturationFlags saturation_{};
+  uint64_t mpc_timeout_us_ = 60000;
+  Mode last_mode_ = Mode::kOff;
+  uint8_t last_vertical_mode_ = 255;
+  uint64_t fallback_cycles_ = 0;
+  uint64_t invalid_inputs_ = 0;
+  msg::VehicleStatus status_{};
+  msg::MpcCommand cmd_{};
+  bus::Subscription<msg::VehicleState> state_sub_{0};
+  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  bus::Subscription<msg::MpcCommand> mpc_sub_{0};
+  bus::Publication<msg::ActuatorMotors> motors_pub_{0};
+  bus::Publication<msg::RateSetpoint> setpoint_pub_{0};
+};
+
+}  // namespace apflight::rate_control_module
+
+APFLIGHT_MODULE(rate_control, apflight::rate_control_module::RateControlModule)
