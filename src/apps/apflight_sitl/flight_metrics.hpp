@@ -1,0 +1,63 @@
+#pragma once
+// Tracking, estimation and computation metrics of one SITL flight (metrics.json).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace apflight::sitl_app {
+
+enum class FlightPhase { kForwardTransition = 0, kLevel = 1, kBackwardTransition = 2 };
+
+struct ErrorAccumulator {
+  double sum_sq = 0.0;
+  double max_abs = 0.0;
+  long n = 0;
+  void add(double e) {
+    sum_sq += e * e;
+    if (e > max_abs) max_abs = e;
+    ++n;
+  }
+  double rms() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0; }
+};
+
+class FlightMetrics {
+ public:
+  // Phase boundaries along the trajectory (seconds from its start): forward transition until
+  // the reference first reaches 90 % of its peak speed, backward transition after it last
+  // leaves it, level flight between (the planner's definition).
+  void set_phases(double forward_end_s, double backward_start_s);
+  FlightPhase phase_at(double t_s) const;
+
+  void add_tracking(double t_traj_s, const Eigen::Vector3d& p_true, const Eigen::Vector3d& p_ref,
+                    double beta_rad, double airspeed_mps, double speed_mps);
+  void add_estimator(const Eigen::Vector3d& p_est, const Eigen::Vector3d& p_true, const Eigen::Vector3d& v_est,
+                     const Eigen::Vector3d& v_true, const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q_true);
+  void add_mpc_timing(double total_us) { mpc_us_.push_back(total_us); }
+  void add_mpc_status(int status) { ++mpc_status_[status]; }
+  void mark_crash(const std::string& reason);
+  bool crashed() const { return crashed_; }
+  const std::string& crash_reason() const { return crash_reason_; }
+  const ErrorAccumulator& whole() const { return whole_; }
+  double last_error_m() const { return last_error_m_; }
+
+  nlohmann::json to_json() const;
+
+ private:
+  double fwd_end_s_ = 0.0, bwd_start_s_ = 0.0;
+  ErrorAccumulator whole_;
+  std::array<ErrorAccumulator, 3> phase_{};
+  double max_sideslip_level_deg_ = 0.0;
+  double peak_speed_mps_ = 0.0;
+  double last_error_m_ = 0.0;
+  ErrorAccumulator est_pos_, est_vel_, est_att_deg_;
+  std::vector<double> mpc_us_;
+  std::map<int, long> mpc_status_;
+  bool crashed_ = false;
+  std::string crash_reason_;
+};
+
+}  // namespace apflight::sitl_app

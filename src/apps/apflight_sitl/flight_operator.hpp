@@ -1,0 +1,55 @@
+#pragma once
+// The SITL operator: what a pilot with a ground station would do, as a script over the bus.
+// arm -> take off to the scenario's hover point -> settle -> upload the trajectory -> start
+// the mission -> wait for its end -> settle -> land -> wait for the disarm.
+#include <cstdint>
+#include <string>
+
+#include "apflight/msg/topics.hpp"
+#include "bus/topic.hpp"
+#include "trajectory/poly_trajectory.hpp"
+
+namespace apflight::sitl_app {
+
+enum class OperatorPhase { kWaitEstimate, kArm, kTakeoff, kSettleBeforeMission, kMission, kSettleAfterMission,
+                           kLand, kDone, kFailed };
+const char* to_string(OperatorPhase p);
+
+class FlightOperator {
+ public:
+  FlightOperator(const trajectory::PolyTrajectory& traj, double takeoff_height_m);
+  // Called once per physics step after the firmware ran.
+  void step(uint64_t now_us);
+  OperatorPhase phase() const { return phase_; }
+  bool finished() const { return phase_ == OperatorPhase::kDone || phase_ == OperatorPhase::kFailed; }
+  const std::string& failure() const { return failure_; }
+  uint64_t mission_start_us() const { return mission_start_us_; }
+  bool in_mission() const { return mission_start_us_ != 0 && !mission_done_; }
+  uint8_t nav_state() const { return status_.nav_state; }
+
+ private:
+  void send(uint16_t command, double param0 = 0.0);
+  void enter(OperatorPhase p, uint64_t now_us);
+  bool wait_ack(uint64_t now_us);
+
+  const trajectory::PolyTrajectory& traj_;
+  double takeoff_height_m_;
+  OperatorPhase phase_ = OperatorPhase::kWaitEstimate;
+  uint64_t phase_since_us_ = 0;
+  uint32_t sequence_ = 0;
+  uint32_t pending_seq_ = 0;
+  uint16_t pending_cmd_ = 0;
+  uint64_t sent_us_ = 0;
+  int retries_ = 0;
+  uint64_t mission_start_us_ = 0;
+  bool mission_done_ = false;
+  std::string failure_;
+  msg::VehicleStatus status_{};
+  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  bus::Subscription<msg::VehicleState> state_sub_{0};
+  bus::Subscription<msg::VehicleCommandAck> ack_sub_{0};
+  bus::Publication<msg::VehicleCommand> command_pub_{0};
+  bus::Publication<msg::Trajectory> trajectory_pub_{0};
+};
+
+}  // namespace apflight::sitl_app

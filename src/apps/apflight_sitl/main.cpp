@@ -1,0 +1,340 @@
+// apflight-sitl: the whole stack against the simulated vehicle, in lockstep.
+//
+//   apflight-sitl --scenario circle --speed 12 --airframe lyu_global --out out/sitl
+//
+// Plans (or loads) the trajectory, then flies: arm, take off, hover, the full-envelope
+// trajectory, hover, land, disarm. Writes DIR/metrics.json, the ULog, the trajectory and the
+// figures; prints a metrics table. Exit status: 0 flown, 1 crashed or failed, 2 bad input.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apflight/msg/topics.hpp"
+#include "apflight_sitl/flight_metrics.hpp"
+#include "apflight_sitl/flight_operator.hpp"
+#include "bus/topic.hpp"
+#include "module/module.hpp"
+#include "param/param.hpp"
+#include "planner/planner.hpp"
+#include "planner/scenario.hpp"
+#include "time/clock.hpp"
+#include "trajectory/trajectory_json.hpp"
+#include "vehicle/sitl_vehicle.hpp"
+#include "work_queue/work_queue.hpp"
+
+#ifndef APFLIGHT_SOURCE_DIR
+#define APFLIGHT_SOURCE_DIR "."
+#endif
+#ifndef APFLIGHT_BIN_DIR
+#define APFLIGHT_BIN_DIR "."
+#endif
+
+namespace fs = std::filesystem;
+using namespace apflight;
+
+namespace {
+
+struct Options {
+  std::string scenario = "circle";
+  std::string scenario_dir = std::string(APFLIGHT_SOURCE_DIR) + "/sitl/scenarios";
+  double speed_mps = 12.0;
+  double radius_m = 0.0;
+  std::string airframe = "lyu_global";
+  std::string wind = "0,0,0";
+  std::string estimator = "ekf";
+  std::string controller = "ap-mpc";
+  std::string sensors = "default";
+  uint64_t seed = 1;
+  bool realtime = false;
+  std::string out = "out/sitl";
+  std::string trajectory_file;
+  std::string params_file = std::string(APFLIGHT_SOURCE_DIR) + "/boards/sitl/default.params.yaml";
+  std::vector<std::string> param_overrides;
+  bool plots = true;
+  bool quiet = false;
+};
+
+bool parse_vec3(const std::string& s, Eigen::Vector3d* v) {
+  std::stringstream ss(s);
+  std::string a, b, c;
+  if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c)) return false;
+  try {
+    *v = Eigen::Vector3d(std::stod(a), std::stod(b), std::stod(c));
+  } catch (...) {
+    return false;
+  }
+  return v->allFinite();
+}
+
+int fail_input(const std::string& what) {
+  std::fprintf(stderr, "apflight-sitl: %s\n", what.c_str());
+  return 2;
+}
+
+// Trajectory time at which the reference speed first reaches / last leaves 90 % of its peak.
+void transition_times(const trajectory::PolyTrajectory& t, double* fwd_end, double* bwd_start) {
+  const double total = t.total_duration_s();
+  double peak = 0.0;
+  for (double s = 0.0; s <= total; s += 0.01) peak = std::max(peak, t.velocity(s).norm());
+  *fwd_end = 0.0;
+  *bwd_start = total;
+  bool first = true;
+  for (double s = 0.0; s <= total; s += 0.01) {
+    if (t.velocity(s).norm() >= 0.9 * peak) {
+      if (first) *fwd_end = s;
+      first = false;
+      *bwd_start = s;
+    }
+  }
+}
+
+uint64_t deadline_misses(wq::QueueId q) {
+  auto& queue = wq::WorkQueueManager::instance().queue(q);
+  uint64_t n = 0;
+  for (int i = 0; i < queue.item_count(); ++i) n += queue.item(i)->stats().deadline_misses;
+  return n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"apflight SITL: fly the whole stack against the simulated tail-sitter"};
+  app.add_option("--scenario", o.scenario, "scenario name (sitl/scenarios) or YAML path");
+  app.add_option("--scenario-dir", o.scenario_dir, "directory of scenario files");
+  app.add_option("--speed", o.speed_mps, "cruise speed [m/s]")->check(CLI::Range(0.5, 40.0));
+  app.add_option("--radius", o.radius_m, "circle / figure-eight radius [m] (0: scenario's)");
+  app.add_option("--airframe", o.airframe, "phi_theory | ma_bspline | lyu_global");
+  app.add_option("--wind", o.wind, "constant wind N,E,D [m/s]");
+  app.add_option("--estimator", o.estimator, "ekf | truth")->check(CLI::IsMember({"ekf", "truth"}));
+  app.add_option("--controller", o.controller, "ap-mpc")->check(CLI::IsMember({"ap-mpc"}));
+  app.add_option("--sensors", o.sensors, "default | ideal")->check(CLI::IsMember({"default", "ideal"}));
+  app.add_option("--seed", o.seed, "random seed of sensors and wind");
+  app.add_flag("--realtime", o.realtime, "pace the simulation with the wall clock");
+  app.add_option("--out", o.out, "output directory");
+  app.add_option("--trajectory", o.trajectory_file, "fly this trajectory JSON instead of planning");
+  app.add_option("--params", o.params_file, "board parameter file");
+  app.add_option("--param", o.param_overrides, "NAME=VALUE parameter override (repeatable)");
+  app.add_flag("!--no-plots", o.plots, "skip the figures");
+  app.add_flag("--quiet", o.quiet, "no progress line");
+  CLI11_PARSE(app, argc, argv);
+
+  // ---- parameters
+  std::string err;
+  if (!o.params_file.empty() && !param::load_file(o.params_file, &err)) return fail_input(err);
+  for (const std::string& kv : o.param_overrides) {
+    const auto eq = kv.find('=');
+    param::Id id{};
+    if (eq == std::string::npos || !param::find(kv.substr(0, eq), &id)) return fail_input("bad --param " + kv);
+    char* end = nullptr;
+    const double v = std::strtod(kv.c_str() + eq + 1, &end);
+    if (*end != '\0') return fail_input("bad value in --param " + kv);
+    const param::SetResult r = param::set(id, v);
+    if (r != param::SetResult::kOk) return fail_input("--param " + kv + ": " + param::to_string(r));
+  }
+  param::set(param::Id::EST_SOURCE, o.estimator == "truth" ? 1.0 : 0.0);
+  Eigen::Vector3d wind_ned;
+  if (!parse_vec3(o.wind, &wind_ned)) return fail_input("--wind expects N,E,D in m/s");
+
+  // ---- scenario and trajectory
+  planner::ScenarioOverrides ov;
+  ov.speed_mps = o.speed_mps;
+  if (o.radius_m > 0.0) ov.radius_m = o.radius_m;
+  const planner::ScenarioLoadResult sc = planner::load_scenario_file(planner::scenario_path(o.scenario_dir, o.scenario), ov);
+  if (!sc.ok) return fail_input(sc.error);
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) return fail_input("cannot create " + o.out + ": " + ec.message());
+  trajectory::PolyTrajectory traj;
+  double plan_ms = 0.0;
+  if (!o.trajectory_file.empty()) {
+    const auto r = trajectory::read_trajectory_file(o.trajectory_file);
+    if (!r.ok) return fail_input(r.error);
+    traj = r.file.trajectory;
+  } else {
+    const planner::ProblemBuildResult pb = planner::make_problem(sc.scenario);
+    if (!pb.ok) return fail_input(pb.error);
+    const planner::PlanResult pr = planner::plan(pb.problem, sc.scenario.planner, false);
+    if (!pr.ok) return fail_input("planning failed: " + pr.error);
+    traj = pr.trajectory;
+    plan_ms = pr.plan_ms;
+  }
+  {
+    const std::string path = o.out + "/trajectory.json";
+    const nlohmann::json planner_params = {{"scenario", sc.scenario.name}, {"speed_mps", o.speed_mps}};
+    if (!trajectory::write_trajectory_file(path, traj, planner_params, &err)) return fail_input(err);
+  }
+  const Eigen::Vector3d start = traj.position(0.0);
+  double fwd_end = 0.0, bwd_start = 0.0;
+  transition_times(traj, &fwd_end, &bwd_start);
+
+  // ---- vehicle
+  sitl::SitlVehicleConfig vc = sitl::SitlVehicleConfig::from_params();
+  vc.airframe = o.airframe;
+  vc.seed = o.seed;
+  vc.wind.constant_ned_mps = wind_ned;
+  if (o.sensors == "ideal") vc.noise = sitl::sensors::SensorNoise::ideal();
+  vc.start_position_ned_m = Eigen::Vector3d(start.x(), start.y(), 0.0);
+  sitl::SitlVehicle vehicle;
+  if (!vehicle.init(vc, &err)) return fail_input(err);
+
+  // ---- firmware
+  time::enable_lockstep(0);
+  module::StartContext ctx;
+  ctx.output_dir = o.out.c_str();
+  ctx.lockstep = true;
+  for (int i = 0; i < module::kModuleCount; ++i) {
+    module::Module* m = module::kModules[i].factory();
+    if (!m->start(ctx)) return fail_input(std::string("module ") + m->name() + " failed to start");
+  }
+
+  // ---- fly
+  sitl_app::FlightOperator op(traj, -start.z());
+  sitl_app::FlightMetrics metrics;
+  metrics.set_phases(fwd_end, bwd_start);
+  bus::Subscription<msg::MpcTiming> timing_sub{0};
+  bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
+  bus::Subscription<msg::VehicleState> state_sub{0};
+  bus::Subscription<msg::SimGroundTruth> truth_sub{0};
+  auto& mgr = wq::WorkQueueManager::instance();
+  const uint64_t dt_us = vehicle.step_us();
+  const uint64_t max_us = static_cast<uint64_t>((traj.total_duration_s() + 150.0) * 1e6);
+  const bool tty = !o.quiet && isatty(STDERR_FILENO);
+  const auto wall0 = std::chrono::steady_clock::now();
+  uint64_t t_us = 0;
+  uint64_t next_progress_us = 0;
+  for (; t_us <= max_us && !op.finished() && !metrics.crashed(); t_us += dt_us) {
+    vehicle.publish_sensors(t_us);
+    mgr.advance_to(t_us);
+    vehicle.apply_actuators(t_us);
+    op.step(t_us);
+
+    msg::MpcTiming mt{};
+    while (timing_sub.update(&mt)) metrics.add_mpc_timing(mt.total_us);
+    msg::MpcStatus ms{};
+    while (mpc_status_sub.update(&ms)) {
+      if (op.in_mission()) metrics.add_mpc_status(ms.status);
+    }
+
+    const sitl::PlantState& ps = vehicle.plant().state();
+    const sitl::PlantOutputs& po = vehicle.outputs();
+    const bool airborne_phase = op.phase() == sitl_app::OperatorPhase::kSettleBeforeMission ||
+                                op.phase() == sitl_app::OperatorPhase::kMission ||
+                                op.phase() == sitl_app::OperatorPhase::kSettleAfterMission;
+    // crash detection: NaN, attitude loss (nose more than 45 deg below the horizon or
+    // tumbling), ground contact outside take-off and landing
+    if (!ps.position_ned_m.allFinite() || !ps.attitude_b_to_ned.coeffs().allFinite()) {
+      metrics.mark_crash("non-finite plant state");
+    } else if ((ps.attitude_b_to_ned * Eigen::Vector3d::UnitX()).z() > 0.707 || ps.body_rate_radps.norm() > 10.0) {
+      metrics.mark_crash("attitude loss");
+    } else if (airborne_phase && po.ground_contact) {
+      metrics.mark_crash("ground contact in flight");
+    }
+
+    if (op.in_mission() && t_us >= op.mission_start_us() && (t_us - op.mission_start_us()) % 10000 == 0) {
+      const double tt = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
+      if (tt <= traj.total_duration_s()) {
+        metrics.add_tracking(tt, ps.position_ned_m, traj.position(tt), po.air.beta_rad, po.air.airspeed_mps,
+                             ps.velocity_ned_mps.norm());
+      }
+    }
+    msg::VehicleState vs{};
+    if (airborne_phase && t_us % 10000 == 0 && state_sub.copy(&vs)) {
+      metrics.add_estimator(Eigen::Vector3d(vs.position_m[0], vs.position_m[1], vs.position_m[2]), ps.position_ned_m,
+                            Eigen::Vector3d(vs.velocity_mps[0], vs.velocity_mps[1], vs.velocity_mps[2]),
+                            ps.velocity_ned_mps, Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
+                            ps.attitude_b_to_ned);
+    }
+    if (!vehicle.step()) {
+      metrics.mark_crash(std::string("plant integration failed: ") + vehicle.plant().error());
+    }
+    if (tty && t_us >= next_progress_us) {
+      next_progress_us = t_us + 250000;
+      std::fprintf(stderr, "\r  t %6.1f s  %-8s  speed %5.1f m/s  alt %5.1f m  err %5.2f m   ",
+                   static_cast<double>(t_us) * 1e-6, sitl_app::to_string(op.phase()), ps.velocity_ned_mps.norm(),
+                   -ps.position_ned_m.z(), op.in_mission() ? metrics.last_error_m() : 0.0);
+    }
+    if (o.realtime) {
+      const auto target = wall0 + std::chrono::microseconds(t_us);
+      std::this_thread::sleep_until(target);
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
+
+  bool ok = !metrics.crashed() && op.phase() == sitl_app::OperatorPhase::kDone;
+  if (!metrics.crashed() && !op.finished()) metrics.mark_crash("flight did not finish in time");
+
+  // ---- report
+  nlohmann::json j = metrics.to_json();
+  if (!ok && !metrics.crashed() && !op.failure().empty()) j["failure"] = op.failure();
+  j["scenario"] = sc.scenario.name;
+  j["speed_mps"] = o.speed_mps;
+  j["airframe"] = o.airframe;
+  j["estimator"]["source"] = o.estimator;
+  j["controller"] = o.controller;
+  j["seed"] = o.seed;
+  j["wind_mps"] = {wind_ned.x(), wind_ned.y(), wind_ned.z()};
+  j["trajectory_s"] = traj.total_duration_s();
+  j["deadline_misses"] = {{"rate_ctrl", deadline_misses(wq::QueueId::kRateCtrl)},
+                          {"estimator", deadline_misses(wq::QueueId::kEstimator)},
+                          {"mpc", deadline_misses(wq::QueueId::kMpc)},
+                          {"lp_default", deadline_misses(wq::QueueId::kLpDefault)},
+                          {"logger", deadline_misses(wq::QueueId::kLogger)}};
+  j["dshot"] = {{"frames", vehicle.stats().dshot_frames}, {"bad_crc", vehicle.stats().dshot_bad_crc}};
+  j["sim_s"] = static_cast<double>(t_us) * 1e-6;
+  j["wall_s"] = wall_s;
+  j["realtime_factor"] = wall_s > 0 ? static_cast<double>(t_us) * 1e-6 / wall_s : 0.0;
+  j["plan_ms"] = plan_ms;
+  {
+    std::ofstream f(o.out + "/metrics.json");
+    f << j.dump(2) << "\n";
+  }
+  std::printf("\napflight-sitl: %s at %.1f m/s on %s (%s estimator, seed %llu)\n", sc.scenario.name.c_str(),
+              o.speed_mps, o.airframe.c_str(), o.estimator.c_str(), static_cast<unsigned long long>(o.seed));
+  std::printf("  %-22s %10s %10s\n", "phase", "RMSE [m]", "MaxAE [m]");
+  std::printf("  %-22s %10.3f %10.3f\n", "whole trajectory", j["rmse_m"].get<double>(), j["maxae_m"].get<double>());
+  for (const char* p : {"forward_transition", "level", "backward_transition"}) {
+    std::printf("  %-22s %10.3f %10.3f\n", p, j["phases"][p]["rmse_m"].get<double>(),
+                j["phases"][p]["maxae_m"].get<double>());
+  }
+  std::printf("  max sideslip (level) %.2f deg, peak speed %.2f m/s\n", j["max_sideslip_deg"].get<double>(),
+              j["peak_speed_mps"].get<double>());
+  std::printf("  MPC solve: median %.0f us, p99 %.0f us, max %.0f us; failures %ld\n",
+              j["mpc_solve_us"]["median"].get<double>(), j["mpc_solve_us"]["p99"].get<double>(),
+              j["mpc_solve_us"]["max"].get<double>(), j["mpc_failures"].get<long>());
+  std::printf("  estimator error RMS: pos %.3f m, vel %.3f m/s, att %.2f deg\n",
+              j["estimator"]["pos_rms_m"].get<double>(), j["estimator"]["vel_rms_mps"].get<double>(),
+              j["estimator"]["att_rms_deg"].get<double>());
+  std::printf("  sim %.1f s in %.1f s wall (%.0fx real time)\n", j["sim_s"].get<double>(), wall_s,
+              j["realtime_factor"].get<double>());
+  if (metrics.crashed()) std::printf("  CRASHED: %s\n", metrics.crash_reason().c_str());
+  if (!op.failure().empty()) std::printf("  operator: %s\n", op.failure().c_str());
+
+  if (o.plots) {
+    // ULog -> CSV (our reader) -> matplotlib figures.
+    const std::string csv = o.out + "/csv";
+    fs::create_directories(csv, ec);
+    std::string ulog;
+    for (const auto& e : fs::directory_iterator(o.out)) {
+      if (e.path().extension() == ".ulg") ulog = e.path().string();
+    }
+    if (!ulog.empty()) {
+      const std::string cmd = std::string(APFLIGHT_BIN_DIR) + "/apflight-ulog csv " + ulog + " " + csv +
+                              " && /usr/bin/python3 " + APFLIGHT_SOURCE_DIR + "/tools/plot_flight.py " + o.out;
+      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "apflight-sitl: warning: plotting failed\n");
+    }
+  }
+  std::printf("  results in %s\n", o.out.c_str());
+  return ok ? 0 : 1;
+}
