@@ -1,0 +1,9 @@
+apflight_library(NAME planner SOURCES corridor.cpp planner.cpp scenario.cpp
+  DEPENDS apflight::minco apflight::trajectory apflight::flatness apflight::lbfgs yaml-cpp Eigen3::Eigen)
+apflight_test(NAME planner SOURCES test/corridor_test.cpp test/planner_test.cpp test/scenario_test.cpp
+  DEPENDS apflight::planner TIMEOUT 300)
+apflight_benchmark(SOURCES bench/planner_bench.cpp DEPENDS apflight::planner)
+if(TARGET apflight_bench)
+  set_source_files_properties(bench/planner_bench.cpp TARGET_DIRECTORY apflight_bench
+    PROPERTIES COMPILE_DEFINITIONS "APFLIGHT_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
+endif()

@@ -1,0 +1,112 @@
+#pragma once
+// Aerodynamic-prior-free spatial-temporal trajectory planner (paper Sec. III-B, Algorithm 1):
+// GCOPTER-style optimisation of a MINCO s = 4 spline over the intermediate waypoints (each kept
+// inside its corridor by a smooth surjection) and the piece durations (through the tau map).
+//
+//   min  int ||p^(4)||^2 dt + rho T_f + sum of exterior penalties, sampled K + 1 times per
+//        piece with trapezoidal weights, on
+//          |v| <= V_max,  -a_min <= a_t <= a_max,  |Omega_B,i| <= Omega_max,i
+// where a_t and Omega_B come from the coordinated-flight flatness map (flatness::forward), and
+// their gradients from flatness::forward_with_jacobian and the MINCO adjoint.
+// Set-up / ground-station code: allocates, runs for milliseconds, not for the flight loops.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "flatness/flatness.hpp"
+#include "lbfgs/lbfgs.hpp"
+#include "planner/corridor.hpp"
+#include "trajectory/poly_trajectory.hpp"
+
+namespace apflight::planner {
+
+// L-BFGS stopping rules tuned for this cost: stop when the cost fell by less than 1e-4
+// (relative) over the last 3 iterations; tighter tolerances cost ~3x the iterations for
+// < 1 % of cost (measured on the 12 m/s circle).
+inline lbfgs::Params default_planner_lbfgs() {
+  lbfgs::Params p;
+  p.mem_size = 8;
+  p.past = 3;
+  p.delta = 1e-4;
+  p.max_iterations = 2000;
+  return p;
+}
+
+struct PlannerConfig {
+  double v_max_mps = 10.0;  // speed bound (the cruise speed)
+  double a_max_mps2 = 3.0;  // tangential acceleration bound (forward transition)
+  double a_min_mps2 = 3.0;  // tangential deceleration bound, magnitude (backward transition)
+  Eigen::Vector3d omega_max_radps{1.5, 2.5, 1.5};  // body-rate bounds (paper's MPC bounds)
+  // rho, weight of the total time against the snap energy (m^2/s^7 per s). 100 saturates the
+  // speed bound on 25 m circles up to ~15 m/s (rho >= 7 V^8 / R^6 for a circle).
+  double time_weight = 100.0;
+  int samples_per_piece = 12;  // K: constraint samples per piece (K + 1 points, trapezoidal)
+  // Weights of the smoothed-L1 penalties; each constraint is normalised by its bound, so a
+  // weight multiplies "fraction of the bound violated" times seconds.
+  double weight_speed = 2000.0;
+  double weight_tangential_acc = 2000.0;
+  double weight_omega = 2000.0;
+  double penalty_smoothing = 0.03;  // mu of the smoothed L1 (normalised units)
+  // The penalties act on bounds shrunk by this fraction, so sampling gaps and the smoothing
+  // band stay inside the true bounds.
+  double constraint_margin = 0.015;
+  double corridor_norm_weight = 1e3;    // keeps |xi| near 1 for the corridor surjection
+  flatness::FlatnessConfig flatness{};  // phi coefficients (planner_phi()) and regularisation
+  lbfgs::Params lbfgs = default_planner_lbfgs();
+};
+
+// Returns an empty string when cfg is usable, else what is wrong.
+std::string validate(const PlannerConfig& cfg);
+
+// The optimisation problem: rest-to-rest from start to end through M-1 intermediate waypoints.
+struct PlanProblem {
+  Eigen::Vector3d start_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d end_ned_m = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> waypoints_ned_m;  // initial guess of the intermediate waypoints
+  std::vector<HPolytope> corridors;              // one per intermediate waypoint, must contain it
+  std::vector<double> initial_durations_s;       // M entries (empty: trapezoidal speed profile)
+  // For a problem with no motion (no waypoints, start == end): length of the hover trajectory.
+  double hover_duration_s = 10.0;
+};
+
+struct ConstraintViolation {
+  double abs = 0.0;   // largest amount beyond the bound (units of the constraint), 0 if satisfied
+  double frac = 0.0;  // abs / bound
+};
+
+struct TrajectoryMetrics {
+  double total_time_s = 0.0;
+  double peak_speed_mps = 0.0;
+  // Time from rest to first reaching 90 % of the peak speed, and from last leaving 90 % of the
+  // peak speed to the end (the transitions between hover and level flight).
+  double forward_transition_s = 0.0;
+  double backward_transition_s = 0.0;
+  double peak_tangential_acc_mps2 = 0.0, min_tangential_acc_mps2 = 0.0;
+  Eigen::Vector3d peak_abs_omega_radps = Eigen::Vector3d::Zero();
+  double min_alpha_rad = 0.0;  // smallest angle of attack (level flight)
+  ConstraintViolation speed, tangential_acc, omega_x, omega_y, omega_z;
+  double max_violation_frac = 0.0;
+  int num_samples = 0;
+};
+
+// Dense check of a trajectory against the bounds of cfg with the double-precision flatness map.
+TrajectoryMetrics evaluate_trajectory(const trajectory::PolyTrajectory& traj,
+                                      const PlannerConfig& cfg, double rate_hz = 1000.0);
+
+struct PlanResult {
+  bool ok = false;
+  std::string error;
+  trajectory::PolyTrajectory trajectory;
+  lbfgs::Status status = lbfgs::Status::kInvalidParameters;
+  int iterations = 0;
+  int evaluations = 0;
+  double cost = 0.0;
+  double plan_ms = 0.0;  // wall time of the optimisation (excludes the dense check)
+  TrajectoryMetrics metrics;
+};
+
+// Plans; on success result.trajectory is valid and, with dense_check, result.metrics holds the
+// 1 kHz check of evaluate_trajectory().
+PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense_check = true);
+
+}  // namespace apflight::planner

@@ -1,0 +1,348 @@
+#include "planner/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "planner/speed_profile.hpp"
+
+namespace apflight::planner {
+
+const char* to_string(PathType t) {
+  switch (t) {
+    case PathType::kCircle: return "circle";
+    case PathType::kFigure8: return "figure8";
+    case PathType::kLine: return "line";
+    case PathType::kHover: return "hover";
+  }
+  return "unknown";
+}
+
+namespace {
+
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void check_keys(const YAML::Node& n, const std::set<std::string>& allowed,
+                const std::string& where) {
+  if (!n.IsMap()) throw ScenarioError(where + " must be a mapping");
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>();
+    if (!allowed.count(key)) throw ScenarioError("unknown key '" + key + "' in " + where);
+  }
+}
+
+double read_double(const YAML::Node& n, const std::string& where) {
+  double v = 0.0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw ScenarioError(where + " must be a number");
+  }
+  if (!std::isfinite(v)) throw ScenarioError(where + " must be finite (got NaN or inf)");
+  return v;
+}
+
+void maybe(const YAML::Node& parent, const char* key, const std::string& where, double* out) {
+  if (parent[key]) *out = read_double(parent[key], where + "." + key);
+}
+
+Eigen::Vector3d read_vec3(const YAML::Node& n, const std::string& where) {
+  if (!n.IsSequence() || n.size() != 3) throw ScenarioError(where + " must be a list of 3 numbers");
+  return {read_double(n[0], where + "[0]"), read_double(n[1], where + "[1]"),
+          read_double(n[2], where + "[2]")};
+}
+
+void require_positive(double v, const std::string& what) {
+  if (!(v > 0.0)) throw ScenarioError(what + " must be positive (got " + std::to_string(v) + ")");
+}
+
+void read_planner(const YAML::Node& n, Scenario* s) {
+  check_keys(n,
+             {"a_max_mps2", "a_min_mps2", "omega_max_radps", "time_weight", "samples_per_piece",
+              "piece_duration_s", "weight_speed", "weight_tangential_acc", "weight_omega",
+              "penalty_smoothing", "constraint_margin", "corridor_norm_weight", "phi", "lbfgs"},
+             "planner");
+  PlannerConfig& c = s->planner;
+  maybe(n, "a_max_mps2", "planner", &c.a_max_mps2);
+  maybe(n, "a_min_mps2", "planner", &c.a_min_mps2);
+  if (n["omega_max_radps"])
+    c.omega_max_radps = read_vec3(n["omega_max_radps"], "planner.omega_max_radps");
+  maybe(n, "time_weight", "planner", &c.time_weight);
+  if (n["samples_per_piece"]) {
+    const double k = read_double(n["samples_per_piece"], "planner.samples_per_piece");
+    if (k != std::floor(k) || k < 2 || k > 1000) {
+      throw ScenarioError("planner.samples_per_piece must be an integer in 2..1000");
+    }
+    c.samples_per_piece = static_cast<int>(k);
+  }
+  maybe(n, "piece_duration_s", "planner", &s->piece_duration_s);
+  maybe(n, "weight_speed", "planner", &c.weight_speed);
+  maybe(n, "weight_tangential_acc", "planner", &c.weight_tangential_acc);
+  maybe(n, "weight_omega", "planner", &c.weight_omega);
+  maybe(n, "penalty_smoothing", "planner", &c.penalty_smoothing);
+  maybe(n, "constraint_margin", "planner", &c.constraint_margin);
+  maybe(n, "corridor_norm_weight", "planner", &c.corridor_norm_weight);
+  if (n["phi"]) {
+    const YAML::Node p = n["phi"];
+    check_keys(p, {"phi11", "phi13", "phi31", "phi33"}, "planner.phi");
+    maybe(p, "phi11", "planner.phi", &c.flatness.phi.phi11);
+    maybe(p, "phi13", "planner.phi", &c.flatness.phi.phi13);
+    maybe(p, "phi31", "planner.phi", &c.flatness.phi.phi31);
+    maybe(p, "phi33", "planner.phi", &c.flatness.phi.phi33);
+  }
+  if (n["lbfgs"]) {
+    const YAML::Node l = n["lbfgs"];
+    check_keys(l, {"mem_size", "g_epsilon", "past", "delta", "max_iterations"}, "planner.lbfgs");
+    auto read_int = [&](const char* key, int* out, int lo, int hi) {
+      if (!l[key]) return;
+      const double v = read_double(l[key], std::string("planner.lbfgs.") + key);
+      if (v != std::floor(v) || v < lo || v > hi) {
+        throw ScenarioError(std::string("planner.lbfgs.") + key + " must be an integer in " +
+                            std::to_string(lo) + ".." + std::to_string(hi));
+      }
+      *out = static_cast<int>(v);
+    };
+    read_int("mem_size", &c.lbfgs.mem_size, 1, 64);
+    read_int("past", &c.lbfgs.past, 0, 100);
+    read_int("max_iterations", &c.lbfgs.max_iterations, 1, 100000);
+    maybe(l, "g_epsilon", "planner.lbfgs", &c.lbfgs.g_epsilon);
+    maybe(l, "delta", "planner.lbfgs", &c.lbfgs.delta);
+    if (c.lbfgs.g_epsilon < 0.0 || c.lbfgs.delta < 0.0) {
+      throw ScenarioError("planner.lbfgs tolerances must be >= 0");
+    }
+  }
+}
+
+Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
+  Scenario s;
+  check_keys(root,
+             {"name", "description", "start_ned_m", "speed_mps", "path", "corridor", "planner"},
+             "scenario");
+  if (!root["name"]) throw ScenarioError("missing 'name'");
+  s.name = root["name"].as<std::string>();
+  if (root["description"]) s.description = root["description"].as<std::string>();
+  if (!root["start_ned_m"]) throw ScenarioError("missing 'start_ned_m' (the hover start point)");
+  s.start_ned_m = read_vec3(root["start_ned_m"], "start_ned_m");
+  if (!root["path"]) throw ScenarioError("missing 'path'");
+  const YAML::Node p = root["path"];
+  check_keys(p, {"type", "radius_m", "laps", "length_m", "heading_deg", "turn", "hover_s"}, "path");
+  if (!p["type"]) throw ScenarioError("missing 'path.type'");
+  const std::string type = p["type"].as<std::string>();
+  if (type == "circle")
+    s.path.type = PathType::kCircle;
+  else if (type == "figure8")
+    s.path.type = PathType::kFigure8;
+  else if (type == "line")
+    s.path.type = PathType::kLine;
+  else if (type == "hover")
+    s.path.type = PathType::kHover;
+  else
+    throw ScenarioError("path.type must be circle, figure8, line or hover (got '" + type + "')");
+  maybe(p, "radius_m", "path", &s.path.radius_m);
+  maybe(p, "laps", "path", &s.path.laps);
+  maybe(p, "length_m", "path", &s.path.length_m);
+  maybe(p, "heading_deg", "path", &s.path.heading_deg);
+  maybe(p, "hover_s", "path", &s.path.hover_s);
+  if (p["turn"]) {
+    const std::string turn = p["turn"].as<std::string>();
+    if (turn != "right" && turn != "left") throw ScenarioError("path.turn must be right or left");
+    s.path.turn_right = turn == "right";
+  }
+  if (root["speed_mps"]) s.speed_mps = read_double(root["speed_mps"], "speed_mps");
+  if (root["corridor"]) {
+    const YAML::Node c = root["corridor"];
+    check_keys(c, {"box_half_size_m", "flight_volume"}, "corridor");
+    if (c["box_half_size_m"])
+      s.corridor_half_size_m = read_vec3(c["box_half_size_m"], "corridor.box_half_size_m");
+    if (c["flight_volume"]) {
+      const YAML::Node fv = c["flight_volume"];
+      check_keys(fv, {"A", "b"}, "corridor.flight_volume");
+      if (!fv["A"] || !fv["b"] || !fv["A"].IsSequence() || !fv["b"].IsSequence() ||
+          fv["A"].size() != fv["b"].size() || fv["A"].size() == 0) {
+        throw ScenarioError(
+            "corridor.flight_volume needs lists A (rows of 3) and b of equal length");
+      }
+      HPolytope h;
+      const auto rows = static_cast<Eigen::Index>(fv["A"].size());
+      h.a.resize(rows, 3);
+      h.b.resize(rows);
+      for (Eigen::Index i = 0; i < rows; ++i) {
+        const std::string w = "corridor.flight_volume.A[" + std::to_string(i) + "]";
+        h.a.row(i) = read_vec3(fv["A"][static_cast<size_t>(i)], w).transpose();
+        if (!(h.a.row(i).norm() > 0.0)) throw ScenarioError(w + " is a zero normal");
+        h.b(i) = read_double(fv["b"][static_cast<size_t>(i)], "corridor.flight_volume.b");
+      }
+      s.flight_volume = h;
+    }
+  }
+  if (root["planner"]) read_planner(root["planner"], &s);
+  if (ov.speed_mps) s.speed_mps = *ov.speed_mps;
+  if (ov.radius_m) s.path.radius_m = *ov.radius_m;
+
+  // Validation.
+  if (!std::isfinite(s.speed_mps)) throw ScenarioError("speed must be finite");
+  require_positive(s.speed_mps, "speed_mps");
+  if (s.speed_mps > 40.0)
+    throw ScenarioError("speed_mps above 40 m/s is outside the flight envelope");
+  if (!std::isfinite(s.path.radius_m)) throw ScenarioError("radius must be finite");
+  require_positive(s.path.radius_m, "path.radius_m");
+  require_positive(s.path.laps, "path.laps");
+  require_positive(s.path.length_m, "path.length_m");
+  require_positive(s.path.hover_s, "path.hover_s");
+  if (s.path.hover_s > trajectory::kMaxPieceDuration_s)
+    throw ScenarioError("path.hover_s above 3600 s");
+  for (int i = 0; i < 3; ++i)
+    require_positive(s.corridor_half_size_m(i), "corridor.box_half_size_m");
+  require_positive(s.piece_duration_s, "planner.piece_duration_s");
+  if (s.flight_volume && !contains(*s.flight_volume, s.start_ned_m, 1e-9)) {
+    throw ScenarioError("corridor.flight_volume excludes the start point");
+  }
+  s.planner.v_max_mps = s.speed_mps;
+  if (const std::string e = validate(s.planner); !e.empty()) throw ScenarioError("planner: " + e);
+  return s;
+}
+
+ScenarioLoadResult fail(const std::string& msg) {
+  ScenarioLoadResult r;
+  r.error = msg;
+  return r;
+}
+
+}  // namespace
+
+ScenarioLoadResult parse_scenario_yaml(const std::string& text, const ScenarioOverrides& ov) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    ScenarioLoadResult r;
+    r.scenario = parse(root, ov);
+    r.ok = true;
+    return r;
+  } catch (const ScenarioError& e) {
+    return fail(std::string("scenario: ") + e.what());
+  } catch (const YAML::Exception& e) {
+    return fail(std::string("scenario: YAML error: ") + e.what());
+  } catch (const std::exception& e) {
+    return fail(std::string("scenario: ") + e.what());
+  }
+}
+
+ScenarioLoadResult load_scenario_file(const std::string& path, const ScenarioOverrides& ov) {
+  std::ifstream f(path);
+  if (!f) return fail("scenario: cannot open '" + path + "'");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  ScenarioLoadResult r = parse_scenario_yaml(ss.str(), ov);
+  if (!r.ok) r.error = path + ": " + r.error;
+  return r;
+}
+
+std::string scenario_path(const std::string& dir, const std::string& name) {
+  const bool is_path = name.find('/') != std::string::npos ||
+                       (name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0);
+  return is_path ? name : dir + "/" + name + ".yaml";
+}
+
+std::vector<Eigen::Vector3d> path_polyline(const Scenario& s) {
+  const double psi = s.path.heading_deg * M_PI / 180.0;
+  const Eigen::Vector3d h(std::cos(psi), std::sin(psi), 0.0);
+  const Eigen::Vector3d right(-std::sin(psi), std::cos(psi), 0.0);
+  const double side = s.path.turn_right ? 1.0 : -1.0;
+  std::vector<Eigen::Vector3d> pts;
+  const Eigen::Vector3d p0 = s.start_ned_m;
+  switch (s.path.type) {
+    case PathType::kHover: pts.push_back(p0); break;
+    case PathType::kLine: {
+      const int n = static_cast<int>(std::ceil(s.path.length_m / 0.1));
+      for (int k = 0; k <= n; ++k) pts.push_back(p0 + h * (s.path.length_m * k / n));
+      break;
+    }
+    case PathType::kCircle: {
+      const double r = s.path.radius_m, span = 2.0 * M_PI * s.path.laps;
+      const Eigen::Vector3d c = p0 + side * r * right;
+      const int n = static_cast<int>(std::ceil(span * r / 0.1));
+      for (int k = 0; k <= n; ++k) {
+        const double th = span * k / n;
+        pts.push_back(c + r * (-side * right * std::cos(th) + h * std::sin(th)));
+      }
+      break;
+    }
+    case PathType::kFigure8: {
+      // Two tangent circles through the start point: first a full turn to `side`, then a full
+      // turn to the other side, both leaving the crossing along h (bank reversal at the crossing).
+      const double r = s.path.radius_m;
+      const int laps = std::max(1, static_cast<int>(std::lround(s.path.laps)));
+      const int n = static_cast<int>(std::ceil(2.0 * M_PI * r / 0.1));
+      pts.push_back(p0);
+      for (int lap = 0; lap < laps; ++lap) {
+        for (const double sd : {side, -side}) {
+          const Eigen::Vector3d c = p0 + sd * r * right;
+          for (int k = 1; k <= n; ++k) {
+            const double th = 2.0 * M_PI * k / n;
+            pts.push_back(c + r * (-sd * right * std::cos(th) + h * std::sin(th)));
+          }
+        }
+      }
+      break;
+    }
+  }
+  return pts;
+}
+
+ProblemBuildResult make_problem(const Scenario& s) {
+  ProblemBuildResult r;
+  const std::vector<Eigen::Vector3d> pts = path_polyline(s);
+  PlanProblem& p = r.problem;
+  p.start_ned_m = pts.front();
+  p.end_ned_m = pts.back();
+  p.hover_duration_s = s.path.hover_s;
+  if (pts.size() == 1) {
+    r.ok = true;
+    return r;
+  }
+  std::vector<double> arc(pts.size(), 0.0);
+  double length_m = 0.0;
+  for (size_t i = 1; i < pts.size(); ++i) {
+    length_m += (pts[i] - pts[i - 1]).norm();
+    arc[i] = length_m;
+  }
+  const TrapezoidProfile prof(length_m, 0.97 * s.planner.v_max_mps, 0.85 * s.planner.a_max_mps2,
+                              0.85 * s.planner.a_min_mps2);
+  const int m = std::clamp(static_cast<int>(std::lround(prof.total_s() / s.piece_duration_s)), 2,
+                           trajectory::kMaxPieces);
+  const double dt = prof.total_s() / m;
+  for (int k = 1; k < m; ++k) {
+    const double d = prof.distance_at(k * dt);
+    const size_t idx =
+        static_cast<size_t>(std::lower_bound(arc.begin(), arc.end(), d) - arc.begin());
+    const size_t i1 = std::clamp<size_t>(idx, 1, pts.size() - 1);
+    const double seg = arc[i1] - arc[i1 - 1];
+    const double f = seg > 0.0 ? std::clamp((d - arc[i1 - 1]) / seg, 0.0, 1.0) : 0.0;
+    const Eigen::Vector3d q = pts[i1 - 1] + f * (pts[i1] - pts[i1 - 1]);
+    HPolytope corridor = box_polytope(q - s.corridor_half_size_m, q + s.corridor_half_size_m);
+    if (s.flight_volume) {
+      if (!contains(*s.flight_volume, q, 1e-9)) {
+        r.error = "corridor.flight_volume excludes waypoint " + std::to_string(k) + " of the path";
+        return r;
+      }
+      corridor = intersect(corridor, *s.flight_volume);
+    }
+    p.waypoints_ned_m.push_back(q);
+    p.corridors.push_back(corridor);
+  }
+  p.initial_durations_s.assign(static_cast<size_t>(m), dt);
+  if (s.flight_volume && !contains(*s.flight_volume, p.end_ned_m, 1e-9)) {
+    r.error = "corridor.flight_volume excludes the end point of the path";
+    return r;
+  }
+  r.ok = true;
+  return r;
+}
+
+}  // namespace apflight::planner

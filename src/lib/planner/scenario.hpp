@@ -1,0 +1,90 @@
+#pragma once
+// Flight scenarios (sitl/scenarios/<name>.yaml), shared by apflight-plan and the SITL: where
+// the vehicle takes off to and hovers, the path it flies (every scenario starts and ends in
+// hover at rest), the waypoint corridors and the planner parameters. Set-up code.
+//
+// Keys (unknown keys are rejected; all lengths in metres, NED):
+//   name: circle                      description: "..."
+//   start_ned_m: [0, 0, -10]          hover start point, also the end of closed paths
+//   speed_mps: 10                     cruise speed = planner V_max (--speed overrides)
+//   path:
+//     type: circle | figure8 | line | hover
+//     radius_m: 25       circle radius; figure8: radius of its two tangent circles (--radius)
+//     laps: 1            circle repetitions (any > 0); figure8: whole figures (rounded, >= 1)
+//     length_m: 150      line length
+//     heading_deg: 0     initial direction of travel, clockwise from north
+//     turn: right        circle / figure8 first turn: right | left
+//     hover_s: 10        hover: duration
+//   corridor:
+//     box_half_size_m: [2, 2, 0.5]   axis-aligned box around each initial waypoint
+//     flight_volume: {A: [[nx, ny, nz], ...], b: [...]}   optional H-polytope A x <= b
+//   planner: see PlannerConfig; keys a_max_mps2, a_min_mps2, omega_max_radps, time_weight,
+//     samples_per_piece, piece_duration_s, weight_speed, weight_tangential_acc, weight_omega,
+//     penalty_smoothing, constraint_margin, corridor_norm_weight, phi: {phi11, phi13, phi31,
+//     phi33}, lbfgs: {mem_size, g_epsilon, past, delta, max_iterations}
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planner/corridor.hpp"
+#include "planner/planner.hpp"
+
+namespace apflight::planner {
+
+enum class PathType { kCircle, kFigure8, kLine, kHover };
+const char* to_string(PathType t);
+
+struct PathSpec {
+  PathType type = PathType::kHover;
+  double radius_m = 25.0;
+  double laps = 1.0;
+  double length_m = 150.0;
+  double heading_deg = 0.0;
+  bool turn_right = true;
+  double hover_s = 10.0;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  Eigen::Vector3d start_ned_m{0.0, 0.0, -10.0};
+  double speed_mps = 10.0;
+  PathSpec path;
+  Eigen::Vector3d corridor_half_size_m{2.0, 2.0, 0.5};
+  std::optional<HPolytope> flight_volume;
+  double piece_duration_s = 1.5;  // target piece duration of the initial time allocation
+  PlannerConfig planner;          // v_max_mps = speed_mps
+};
+
+struct ScenarioOverrides {
+  std::optional<double> speed_mps;
+  std::optional<double> radius_m;
+};
+
+struct ScenarioLoadResult {
+  bool ok = false;
+  std::string error;
+  Scenario scenario;
+};
+
+// Parses, applies overrides, validates. Never throws.
+ScenarioLoadResult parse_scenario_yaml(const std::string& text, const ScenarioOverrides& ov = {});
+ScenarioLoadResult load_scenario_file(const std::string& path, const ScenarioOverrides& ov = {});
+// name -> dir/name.yaml; a name ending in .yaml (or containing '/') is used as a path.
+std::string scenario_path(const std::string& dir, const std::string& name_or_path);
+
+// The path as a dense polyline (spacing <= 0.1 m) from start to end; one point for hover.
+std::vector<Eigen::Vector3d> path_polyline(const Scenario& s);
+
+struct ProblemBuildResult {
+  bool ok = false;
+  std::string error;
+  PlanProblem problem;
+};
+// Initial guess: waypoints where a rest-to-rest trapezoidal speed profile puts the vehicle at
+// equal time steps of about piece_duration_s; corridor = box around each, cut by the flight
+// volume.
+ProblemBuildResult make_problem(const Scenario& s);
+
+}  // namespace apflight::planner

@@ -1,0 +1,124 @@
+#include "planner/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+using namespace apflight::planner;
+
+namespace {
+std::string scenario_dir() {
+  const char* src = std::getenv("APFLIGHT_SOURCE_DIR");
+  return std::string(src ? src : ".") + "/sitl/scenarios";
+}
+std::string read(const std::string& name) {
+  std::ifstream f(scenario_path(scenario_dir(), name));
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+const char* kMinimal = R"(
+name: t
+start_ned_m: [0, 0, -10]
+speed_mps: 8
+path: {type: line, length_m: 40}
+)";
+void expect_error(const std::string& yaml, const std::string& needle,
+                  const ScenarioOverrides& ov = {}) {
+  const auto r = parse_scenario_yaml(yaml, ov);
+  EXPECT_FALSE(r.ok) << yaml;
+  EXPECT_NE(r.error.find(needle), std::string::npos) << "error: " << r.error;
+}
+}  // namespace
+
+TEST(Scenario, ShippedScenariosLoadAndBuild) {
+  for (const char* name : {"circle", "figure8", "line", "transition_fast", "hover"}) {
+    const auto r = load_scenario_file(scenario_path(scenario_dir(), name));
+    ASSERT_TRUE(r.ok) << name << ": " << r.error;
+    EXPECT_EQ(r.scenario.name, name);
+    EXPECT_LT(r.scenario.start_ned_m.z(), 0.0) << "start above ground";
+    const auto p = make_problem(r.scenario);
+    ASSERT_TRUE(p.ok) << p.error;
+    EXPECT_EQ(p.problem.waypoints_ned_m.size(), p.problem.corridors.size());
+    EXPECT_TRUE(p.problem.start_ned_m.isApprox(r.scenario.start_ned_m));
+  }
+}
+
+TEST(Scenario, OverridesAndDefaults) {
+  ScenarioOverrides ov;
+  ov.speed_mps = 14.0;
+  ov.radius_m = 40.0;
+  const auto r = parse_scenario_yaml(read("circle"), ov);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_DOUBLE_EQ(r.scenario.speed_mps, 14.0);
+  EXPECT_DOUBLE_EQ(r.scenario.planner.v_max_mps, 14.0);
+  EXPECT_DOUBLE_EQ(r.scenario.path.radius_m, 40.0);
+  const auto m = parse_scenario_yaml(kMinimal);
+  ASSERT_TRUE(m.ok) << m.error;
+  EXPECT_DOUBLE_EQ(m.scenario.planner.omega_max_radps.y(), 2.5);
+  EXPECT_NEAR(m.scenario.planner.flatness.phi.phi33, -0.0941, 1e-4);
+}
+
+TEST(Scenario, PathGeometry) {
+  auto r = parse_scenario_yaml(read("circle"));
+  ASSERT_TRUE(r.ok);
+  auto pts = path_polyline(r.scenario);
+  double len = 0.0;
+  for (size_t i = 1; i < pts.size(); ++i) len += (pts[i] - pts[i - 1]).norm();
+  EXPECT_NEAR(len, 2 * M_PI * 25.0, 0.05);
+  EXPECT_LT((pts.back() - pts.front()).norm(), 1e-9);
+  // Right turn heading north: the centre is 25 m east of the start.
+  EXPECT_NEAR(pts[pts.size() / 2].y(), 50.0, 1e-3);
+  r = parse_scenario_yaml(read("figure8"));
+  ASSERT_TRUE(r.ok);
+  pts = path_polyline(r.scenario);
+  len = 0.0;
+  for (size_t i = 1; i < pts.size(); ++i) len += (pts[i] - pts[i - 1]).norm();
+  EXPECT_NEAR(len, 4 * M_PI * 25.0, 0.1);  // two full circles
+  EXPECT_LT((pts.back() - pts.front()).norm(), 1e-9);
+  // First lobe east of the start (right turn), second lobe west.
+  EXPECT_NEAR(pts[pts.size() / 4].y(), 50.0, 1e-2);
+  EXPECT_NEAR(pts[3 * pts.size() / 4].y(), -50.0, 1e-2);
+}
+
+TEST(Scenario, RejectsBadFiles) {
+  const std::string base = kMinimal;
+  EXPECT_TRUE(parse_scenario_yaml(base).ok);
+  expect_error(base + "colour: red\n", "unknown key 'colour'");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: line, lenght_m: 3}\n",
+               "unknown key 'lenght_m'");
+  expect_error(base + "planner: {a_max: 3}\n", "unknown key 'a_max'");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\nspeed_mps: -3\npath: {type: line}\n",
+               "speed_mps must be positive");
+  ScenarioOverrides neg;
+  neg.speed_mps = -1.0;
+  expect_error(base, "speed_mps must be positive", neg);
+  ScenarioOverrides nan_speed;
+  nan_speed.speed_mps = NAN;
+  expect_error(base, "finite", nan_speed);
+  ScenarioOverrides bad_radius;
+  bad_radius.radius_m = 0.0;
+  expect_error(base, "radius_m must be positive", bad_radius);
+  expect_error("name: t\nstart_ned_m: [0,.nan,-10]\npath: {type: line}\n", "finite");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\nspeed_mps: .inf\npath: {type: line}\n", "finite");
+  expect_error("name: t\nstart_ned_m: [0,0]\npath: {type: line}\n", "3 numbers");
+  expect_error("name: t\npath: {type: line}\n", "start_ned_m");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: spiral}\n", "path.type");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\nspeed_mps: fast\npath: {type: line}\n", "number");
+  expect_error(base + "corridor: {flight_volume: {A: [[0,0,1]], b: [-20]}}\n",
+               "excludes the start");
+  expect_error(base + "corridor: {box_half_size_m: [1, -1, 1]}\n", "box_half_size_m");
+  expect_error(base + "planner: {samples_per_piece: 2.5}\n", "samples_per_piece");
+  expect_error(base + "planner: {omega_max_radps: [1, 0, 1]}\n", "omega_max_radps");
+  expect_error(base + "planner: {lbfgs: {max_iterations: 0}}\n", "max_iterations");
+  expect_error("name: [unclosed\n", "YAML");
+  EXPECT_FALSE(load_scenario_file("/nonexistent/x.yaml").ok);
+  // A flight volume that contains the start but cuts the path: rejected when building.
+  const auto r = parse_scenario_yaml(base + "corridor: {flight_volume: {A: [[1,0,0]], b: [20]}}\n");
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto p = make_problem(r.scenario);
+  EXPECT_FALSE(p.ok);
+  EXPECT_NE(p.error.find("excludes"), std::string::npos);
+}

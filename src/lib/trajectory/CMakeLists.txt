@@ -1,0 +1,5 @@
+apflight_library(NAME trajectory SOURCES poly_trajectory.cpp flight_phases.cpp DEPENDS Eigen3::Eigen)
+apflight_library(NAME trajectory_json SOURCES trajectory_json.cpp
+  DEPENDS apflight::trajectory nlohmann_json::nlohmann_json)
+apflight_test(NAME trajectory SOURCES test/poly_trajectory_test.cpp test/trajectory_json_test.cpp
+  DEPENDS apflight::trajectory_json)
