@@ -1,1 +1,5 @@
-# Integration tests that span several libraries and modules.
+# Integration tests that span several libraries, modules and processes.
+if(TARGET apflight_sitl)
+  apflight_test(NAME sitl_flight SOURCES sitl/sitl_flight_test.cpp DEPENDS nlohmann_json::nlohmann_json TIMEOUT 600 LABELS integration)
+  add_dependencies(test_sitl_flight apflight_sitl apflight_ulog_tool)
+endif()

@@ -37,7 +37,8 @@ bool valid(const MpcParams& p) {
          finite_positive(w.slack_quadratic) && l.body_rate_max_radps.allFinite() &&
          (l.body_rate_max_radps.array() > 0.0).all() && std::isfinite(l.motor_thrust_min_n) &&
          std::isfinite(l.motor_thrust_max_n) && l.motor_thrust_min_n < l.motor_thrust_max_n &&
-         finite_positive(l.thrust_rate_max_mps3) && p.qp.max_iterations >= 1;
+         finite_positive(l.thrust_rate_max_mps3) && p.qp.max_iterations >= 1 &&
+         std::isfinite(p.control_period_s) && p.control_period_s >= 0.0;
 }
 
 const char* to_string(MpcStatus s) {
@@ -229,7 +230,12 @@ MpcStatus TailsitterMpc::feedback(const MpcState& measured, MpcOutput* out) {
   needs_shift_ = true;  // time moves on whether or not this step succeeds
 
   // Initial value: measured (p, v, q, Omega, c_z), f_c from the previous solution.
-  const StateVec x0 = to_augmented(measured, x_[0].segment<4>(sidx::kThrust));
+  Eigen::Vector4d fc0 = x_[0].segment<4>(sidx::kThrust);
+  if (params_.shift_stages == 0 && params_.control_period_s > 0.0) {
+    fc0 += u_[0] * std::min(params_.control_period_s, dt_);
+    fc0 = fc0.cwiseMax(params_.limits.motor_thrust_min_n).cwiseMin(params_.limits.motor_thrust_max_n);
+  }
+  const StateVec x0 = to_augmented(measured, fc0);
   qp_.x0 = boxminus(x0, x_[0]);
   if (params_.qp.warm_start) {
     // The zero step is the shifted previous solution.

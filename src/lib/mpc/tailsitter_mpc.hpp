@@ -69,6 +69,11 @@ struct MpcParams {
   // Stages the previous solution is shifted by in prepare(): 1 when the MPC runs once per stage
   // (20 Hz with the defaults), 0 when it runs much faster than the stage rate.
   int shift_stages = 1;
+  // Time between feedback() calls. With shift_stages = 0 (the MPC runs faster than its stage
+  // rate), the unmeasured thrusts f_c,0 are advanced along the previous solution by this much
+  // at every feedback (f_c,0 <- f_c,0 + u_0 * period), so they follow the thrust the MPC
+  // commanded instead of freezing at their first value. 0: not advanced.
+  double control_period_s = 0.0;
   // QP solver settings. Tolerances 1e-6 (solver default 1e-8): one QP per control step is solved
   // around an inexact linearisation point, so more accuracy buys nothing (saves ~1 iteration).
   qp::IpmSettings qp = default_qp_settings();

@@ -1,1 +1,1 @@
-apflight_module(NAME estimator SOURCES estimator.cpp DEPENDS apflight::ekf)
+apflight_module(NAME estimator SOURCES estimator.cpp DEPENDS apflight::ekf apflight::aero_estimator)

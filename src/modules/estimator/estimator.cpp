@@ -6,6 +6,7 @@
 
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
+#include "aero_estimator/cz_estimator.hpp"
 #include "ekf/ekf.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -51,6 +52,14 @@ class Estimator final : public module::Module, public wq::WorkItem {
       std::fprintf(stderr, "estimator: invalid EKF configuration: %s\n", ekf_.configError());
       return false;
     }
+    aero_estimator::CzEstimatorParams cp;
+    cp.cutoff_hz = param::get(param::Id::AER_CUTOFF_HZ);
+    cp.speed_offset_mps = param::get(param::Id::AER_V0);
+    cz_ = aero_estimator::CzEstimator(cp);
+    if (!cz_.params_valid()) {
+      std::fprintf(stderr, "estimator: invalid c_z estimator parameters\n");
+      return false;
+    }
     return ScheduleOnPublish(bus::topic_storage<msg::SensorImu>(), 0);
   }
 
@@ -88,6 +97,23 @@ class Estimator final : public module::Module, public wq::WorkItem {
     } else {
       publish_estimate(imu);
     }
+    publish_aero(last_state_);
+  }
+
+  // c_z = a_p,Bz / V^2 on the estimate's specific force, at the IMU rate (paper Sec. IV-C).
+  // Ground speed stands in for airspeed: the framework's wind-free assumption.
+  void publish_aero(const msg::VehicleState& v) {
+    const double speed = std::sqrt(v.velocity_mps[0] * v.velocity_mps[0] + v.velocity_mps[1] * v.velocity_mps[1] +
+                                   v.velocity_mps[2] * v.velocity_mps[2]);
+    const aero_estimator::CzEstimate e = cz_.update(v.specific_force_mps2[2], speed);
+    msg::AeroEstimate a{};
+    a.timestamp = v.timestamp;
+    a.c_z = e.cz_per_m;
+    a.specific_force_z_mps2 = cz_.filtered_force_bz_mps2();
+    a.airspeed_mps = speed;
+    a.valid = !e.params_invalid && v.velocity_valid;
+    a.clamped = e.clamped;
+    aero_pub_.publish(a);
   }
 
   void push_aiding() {
@@ -135,6 +161,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
     v.position_valid = st.position_valid;
     v.dead_reckoning = st.dead_reckoning;
     state_pub_.publish(v);
+    last_state_ = v;
 
     msg::EstimatorStatus es{};
     es.timestamp = v.timestamp;
@@ -171,10 +198,14 @@ class Estimator final : public module::Module, public wq::WorkItem {
     std::memcpy(v.specific_force_mps2, gt.specific_force_mps2, sizeof(v.specific_force_mps2));
     v.attitude_valid = v.velocity_valid = v.position_valid = true;
     state_pub_.publish(v);
+    last_state_ = v;
   }
 
   bool use_truth_ = false;
   ekf::Ekf ekf_;
+  aero_estimator::CzEstimator cz_;
+  msg::VehicleState last_state_{};
+  bus::Publication<msg::AeroEstimate> aero_pub_{0};
   bus::Subscription<msg::SensorImu> imu_sub_{0};
   bus::Subscription<msg::SensorGnss> gnss_sub_{0};
   bus::Subscription<msg::SensorBaro> baro_sub_{0};

@@ -1,0 +1,60 @@
+#include "plant/plant_params.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+
+namespace apflight::sitl {
+
+namespace {
+bool positive(double x) {
+  return std::isfinite(x) && x > 0.0;
+}
+bool non_negative(double x) {
+  return std::isfinite(x) && x >= 0.0;
+}
+}  // namespace
+
+const char* plant_params_error(const PlantParams& p) {
+  if (!positive(p.mass_kg)) return "mass_kg must be finite and > 0";
+  if (!p.inertia_kgm2.allFinite()) return "inertia_kgm2 must be finite";
+  if (!p.inertia_kgm2.isApprox(p.inertia_kgm2.transpose(), 1e-12))
+    return "inertia_kgm2 must be symmetric";
+  if (p.inertia_kgm2.llt().info() != Eigen::Success)
+    return "inertia_kgm2 must be positive definite";
+  if (!std::isfinite(p.gravity_mps2)) return "gravity_mps2 must be finite";
+  const MotorGeometry& g = p.geometry;
+  if (!std::isfinite(g.arm_y_m) || !std::isfinite(g.arm_z_m) ||
+      !std::isfinite(g.torque_coefficient_m)) {
+    return "motor geometry must be finite";
+  }
+  if (!positive(p.motor_curve.max_thrust_n)) return "motor_curve.max_thrust_n must be > 0";
+  if (!(p.motor_curve.quadratic_k >= 0.0 && p.motor_curve.quadratic_k <= 1.0)) {
+    return "motor_curve.quadratic_k must be in [0, 1]";
+  }
+  if (!positive(p.motor_time_constant_s)) return "motor_time_constant_s must be > 0";
+  if (p.rotor_gyro.enabled && (!positive(p.rotor_gyro.rotor_inertia_kgm2) ||
+                               !positive(p.rotor_gyro.thrust_coefficient_n_per_radps2))) {
+    return "rotor_gyro inertia and thrust coefficient must be > 0";
+  }
+  const GroundParams& gr = p.ground;
+  if (!non_negative(gr.contact_height_m)) return "ground.contact_height_m must be >= 0";
+  if (!non_negative(gr.friction_coefficient)) return "ground.friction_coefficient must be >= 0";
+  if (!positive(gr.rate_hold_time_constant_s))
+    return "ground.rate_hold_time_constant_s must be > 0";
+  if (!non_negative(gr.contact_tolerance_m)) return "ground.contact_tolerance_m must be >= 0";
+  const IntegratorParams& in = p.integrator;
+  if (!positive(in.relative_tolerance) || !positive(in.absolute_tolerance)) {
+    return "integrator tolerances must be > 0";
+  }
+  if (in.max_internal_steps <= 0) return "integrator.max_internal_steps must be > 0";
+  if (!non_negative(in.wind_step_restart_threshold_mps)) {
+    return "integrator.wind_step_restart_threshold_mps must be >= 0";
+  }
+  if (!non_negative(in.quaternion_renormalization_threshold)) {
+    return "integrator.quaternion_renormalization_threshold must be >= 0";
+  }
+  return nullptr;
+}
+
+}  // namespace apflight::sitl

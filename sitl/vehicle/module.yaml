@@ -1,0 +1,57 @@
+module_name: sitl
+parameters:
+  SIM_PHYS_RATE:
+    type: float
+    default: 2000.0
+    min: 400.0
+    max: 20000.0
+    unit: Hz
+    description: Physics step rate of the plant. 2 kHz puts a 400 Hz IMU sample exactly on every 5th step.
+  SIM_MOT_TAU:
+    type: float
+    default: 0.076
+    min: 0.005
+    max: 0.5
+    unit: s
+    description: Plant truth. First-order motor thrust time constant.
+  SIM_MOT_MAX_N:
+    type: float
+    default: 12.0
+    min: 1.0
+    max: 50.0
+    unit: N
+    description: Plant truth. Thrust of one motor at full throttle.
+  SIM_MOT_QUAD_K:
+    type: float
+    default: 0.7
+    min: 0.0
+    max: 1.0
+    description: Plant truth. Quadratic share of the motor thrust curve.
+  SIM_ARM_Y:
+    type: float
+    default: 0.23
+    min: 0.01
+    max: 1.0
+    unit: m
+    description: Plant truth. Lateral motor displacement d_y.
+  SIM_ARM_Z:
+    type: float
+    default: 0.10
+    min: 0.01
+    max: 1.0
+    unit: m
+    description: Plant truth. Motor displacement toward the belly d_z.
+  SIM_CM:
+    type: float
+    default: 0.016
+    min: 0.0
+    max: 0.1
+    unit: m
+    description: Plant truth. Propeller drag torque per newton of thrust c_M.
+  SIM_DSHOT_TOUT:
+    type: float
+    default: 0.05
+    min: 0.005
+    max: 1.0
+    unit: s
+    description: A motor without a valid DShot frame for longer spins down.

@@ -1,0 +1,203 @@
+#include "vehicle/sitl_vehicle.hpp"
+
+#include <cmath>
+
+#include "aero/airframe_loader.hpp"
+#include "dshot/dshot_frame.hpp"
+#include "param/param.hpp"
+
+namespace apflight::sitl {
+
+SitlVehicleConfig SitlVehicleConfig::from_params() {
+  SitlVehicleConfig c;
+  c.physics_rate_hz = param::get(param::Id::SIM_PHYS_RATE);
+  c.plant.motor_time_constant_s = param::get(param::Id::SIM_MOT_TAU);
+  c.plant.motor_curve.max_thrust_n = param::get(param::Id::SIM_MOT_MAX_N);
+  c.plant.motor_curve.quadratic_k = param::get(param::Id::SIM_MOT_QUAD_K);
+  c.plant.geometry.arm_y_m = param::get(param::Id::SIM_ARM_Y);
+  c.plant.geometry.arm_z_m = param::get(param::Id::SIM_ARM_Z);
+  c.plant.geometry.torque_coefficient_m = param::get(param::Id::SIM_CM);
+  c.dshot_timeout_s = param::get(param::Id::SIM_DSHOT_TOUT);
+  return c;
+}
+
+bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
+  cfg_ = cfg;
+  if (const char* e = plant_params_error(cfg.plant)) {
+    *error = std::string("plant parameters: ") + e;
+    return false;
+  }
+  const double steps = 1e6 / cfg.physics_rate_hz;
+  if (!(cfg.physics_rate_hz > 0.0) || std::fabs(steps - std::round(steps)) > 1e-9) {
+    *error = "physics rate must give a whole number of microseconds per step";
+    return false;
+  }
+  step_us_ = static_cast<uint64_t>(std::llround(steps));
+  dt_s_ = static_cast<double>(step_us_) * 1e-6;
+  const std::filesystem::path dir =
+      cfg.airframe_dir.empty() ? aero::default_airframe_dir() : std::filesystem::path(cfg.airframe_dir);
+  aero_ = aero::load_airframe(cfg.airframe, dir, error);
+  if (!aero_) return false;
+  std::string werr;
+  if (!wind::WindModel::validate(cfg.wind, &werr)) {
+    *error = "wind: " + werr;
+    return false;
+  }
+  wind_ = std::make_unique<wind::WindModel>(cfg.wind);
+  plant_ = std::make_unique<Plant>(cfg.plant, aero_.get());
+  if (!plant_->ok()) {
+    *error = std::string("plant: ") + plant_->error();
+    return false;
+  }
+  PlantState s0;
+  s0.position_ned_m = cfg.start_position_ned_m;
+  s0.attitude_b_to_ned = upright_attitude(cfg.start_heading_rad);
+  if (!plant_->reset(s0)) {
+    *error = std::string("plant reset: ") + plant_->error();
+    return false;
+  }
+  // Each sensor gets its own stream derived from the run seed.
+  sensors::ImuParams ip;
+  ip.noise = cfg.noise.imu;
+  ip.seed = cfg.seed * 1000 + 1;
+  sensors::GnssParams gp;
+  gp.noise = cfg.noise.gnss;
+  gp.seed = cfg.seed * 1000 + 2;
+  sensors::BaroParams bp;
+  bp.noise = cfg.noise.baro;
+  bp.seed = cfg.seed * 1000 + 3;
+  sensors::MagParams mp;
+  mp.noise = cfg.noise.mag;
+  mp.seed = cfg.seed * 1000 + 4;
+  imu_ = std::make_unique<sensors::Imu>(ip);
+  gnss_ = std::make_unique<sensors::Gnss>(gp);
+  baro_ = std::make_unique<sensors::Barometer>(bp);
+  mag_ = std::make_unique<sensors::Magnetometer>(mp);
+  throttle_.fill(0.0);
+  last_valid_frame_us_.fill(0);
+  return true;
+}
+
+sensors::VehicleTruth SitlVehicle::truth(uint64_t t_us) {
+  const PlantState& s = plant_->state();
+  const PlantOutputs& o = plant_->outputs();
+  sensors::VehicleTruth t;
+  t.time_us = t_us;
+  t.position_ned_m = s.position_ned_m;
+  t.velocity_ned_mps = s.velocity_ned_mps;
+  t.attitude_b_to_ned = s.attitude_b_to_ned;
+  t.body_rate_radps = s.body_rate_radps;
+  t.specific_force_b_mps2 = o.specific_force_b_mps2;
+  return t;
+}
+
+void SitlVehicle::publish_sensors(uint64_t t_us) {
+  const sensors::VehicleTruth tr = truth(t_us);
+  const PlantOutputs& o = plant_->outputs();
+  {
+    msg::SimGroundTruth g{};
+    g.timestamp = t_us;
+    for (int i = 0; i < 3; ++i) {
+      g.position_m[i] = tr.position_ned_m[i];
+      g.velocity_mps[i] = tr.velocity_ned_mps[i];
+      g.angular_velocity_radps[i] = tr.body_rate_radps[i];
+      g.specific_force_mps2[i] = tr.specific_force_b_mps2[i];
+      g.wind_mps[i] = wind_ned_[i];
+    }
+    g.q[0] = tr.attitude_b_to_ned.w();
+    g.q[1] = tr.attitude_b_to_ned.x();
+    g.q[2] = tr.attitude_b_to_ned.y();
+    g.q[3] = tr.attitude_b_to_ned.z();
+    for (int i = 0; i < kNumMotors; ++i) g.motor_thrust_n[i] = static_cast<float>(o.motor_thrust_n[i]);
+    g.airspeed_mps = static_cast<float>(o.air.airspeed_mps);
+    g.alpha_rad = static_cast<float>(o.air.alpha_rad);
+    g.beta_rad = static_cast<float>(o.air.beta_rad);
+    g.ground_contact = o.ground_contact;
+    truth_pub_.publish(g);
+  }
+  if (auto s = imu_->update(tr)) {
+    msg::SensorImu m{};
+    m.timestamp = t_us;
+    m.timestamp_sample = s->timestamp_us;
+    m.device_id = 1;
+    m.dt_us = static_cast<uint32_t>(std::llround(1e6 / imu_->params().rate_hz));
+    const Eigen::Vector3d gyro = s->gyro_b_radps + faults_.gyro_offset_radps;
+    const Eigen::Vector3d accel = s->accel_b_mps2 + faults_.accel_offset_mps2;
+    for (int i = 0; i < 3; ++i) {
+      m.gyro_radps[i] = static_cast<float>(gyro[i]);
+      m.accel_mps2[i] = static_cast<float>(accel[i]);
+    }
+    m.clip_mask = static_cast<uint8_t>((s->accel_clipped ? 0x07 : 0) | (s->gyro_clipped ? 0x38 : 0));
+    imu_pub_.publish(m);
+  }
+  gnss_->set_outage(faults_.gnss_outage);
+  if (auto s = gnss_->update(tr)) {
+    msg::SensorGnss m{};
+    m.timestamp = t_us;
+    m.timestamp_sample = s->time_of_validity_us;
+    Eigen::Vector3d p = s->position_ned_m;
+    if (faults_.gnss_spike_pending && s->fix_type != sensors::GnssFixType::kNoFix) {
+      p += faults_.gnss_position_offset_m;
+      faults_.gnss_spike_pending = false;
+    }
+    for (int i = 0; i < 3; ++i) {
+      m.position_m[i] = p[i];
+      m.velocity_mps[i] = static_cast<float>(s->velocity_ned_mps[i]);
+    }
+    m.position_std_m = static_cast<float>(std::max(s->horizontal_accuracy_m, s->vertical_accuracy_m));
+    m.velocity_std_mps = static_cast<float>(s->speed_accuracy_mps);
+    m.fix_type = static_cast<uint8_t>(s->fix_type == sensors::GnssFixType::kNoFix ? 0 : static_cast<int>(s->fix_type));
+    m.satellites_used = s->satellites_used;
+    gnss_pub_.publish(m);
+  }
+  if (auto s = baro_->update(tr)) {
+    msg::SensorBaro m{};
+    m.timestamp = t_us;
+    m.timestamp_sample = s->timestamp_us;
+    m.altitude_m = static_cast<float>(s->altitude_m);
+    m.pressure_pa = static_cast<float>(s->pressure_pa);
+    m.temperature_c = 15.0f;
+    baro_pub_.publish(m);
+  }
+  if (auto s = mag_->update(tr)) {
+    msg::SensorMag m{};
+    m.timestamp = t_us;
+    m.timestamp_sample = s->timestamp_us;
+    for (int i = 0; i < 3; ++i) m.field_gauss[i] = static_cast<float>(s->field_b_gauss[i]);
+    mag_pub_.publish(m);
+  }
+}
+
+void SitlVehicle::apply_actuators(uint64_t t_us) {
+  msg::DshotFrames f{};
+  if (dshot_sub_.update(&f)) {
+    ++stats_.dshot_frames;
+    for (int i = 0; i < kNumMotors; ++i) {
+      const auto d = dshot::decode_frame(f.frame[i]);
+      if (!d) {
+        ++stats_.dshot_bad_crc;  // hold the last good command
+        continue;
+      }
+      throttle_[i] = dshot::value_to_throttle(d->value);
+      last_valid_frame_us_[i] = t_us;
+    }
+  }
+  const uint64_t timeout_us = static_cast<uint64_t>(cfg_.dshot_timeout_s * 1e6);
+  for (int i = 0; i < kNumMotors; ++i) {
+    if (throttle_[i] > 0.0 && t_us - last_valid_frame_us_[i] > timeout_us) {
+      throttle_[i] = 0.0;
+      ++stats_.dshot_timeouts;
+    }
+  }
+  plant_->set_motor_throttle(throttle_);
+}
+
+bool SitlVehicle::step() {
+  const PlantOutputs& o = plant_->outputs();
+  wind_ned_ = wind_->step(dt_s_, -plant_->state().position_ned_m.z(), o.air.airspeed_mps);
+  plant_->set_wind_ned(wind_ned_);
+  ++stats_.steps;
+  return plant_->step(dt_s_);
+}
+
+}  // namespace apflight::sitl

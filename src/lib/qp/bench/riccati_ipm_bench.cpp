@@ -1,0 +1,91 @@
+// BM_QpSolve: the Riccati IPM on the synthetic NMPC-sized QP (NX = 18, NU = 4, N = 20).
+// BM_QpSolveFile: every recorded problem in src/lib/qp/bench/data/*.qp, solved one per
+// benchmark iteration in turn (cold start).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "qp/bench/mpc_like_problem.hpp"
+#include "qp/ocp_qp_io.hpp"
+#include "qp/riccati_ipm.hpp"
+
+namespace {
+
+using apflight::qp::QpStatus;
+using apflight::qp::RiccatiIpm;
+using apflight::qp::bench::kMpcN;
+using apflight::qp::bench::kMpcNu;
+using apflight::qp::bench::kMpcNx;
+using MpcQp = apflight::qp::bench::MpcQp;
+using MpcSol = apflight::qp::OcpQpSolution<kMpcNx, kMpcNu, kMpcN>;
+using MpcIpm = RiccatiIpm<kMpcNx, kMpcNu, kMpcN>;
+
+void BM_QpSolve(benchmark::State& state) {
+  auto qp = std::make_unique<MpcQp>();
+  auto sol = std::make_unique<MpcSol>();
+  auto ipm = std::make_unique<MpcIpm>();
+  apflight::qp::bench::make_mpc_like_problem(*qp);
+  apflight::qp::IpmInfo info;
+  QpStatus status = QpStatus::kSuccess;
+  for (auto _ : state) {
+    status = ipm->solve(*qp, *sol, {}, &info);
+    benchmark::DoNotOptimize(sol->u[0].data());
+  }
+  if (status != QpStatus::kSuccess) state.SkipWithError(apflight::qp::to_string(status));
+  state.counters["iterations"] = info.iterations;
+  state.counters["inequalities"] = ipm->num_inequalities();
+}
+BENCHMARK(BM_QpSolve)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+std::string data_dir() {
+  return std::string(APFLIGHT_QP_BENCH_DATA_DIR);
+}
+
+void BM_QpSolveFile(benchmark::State& state) {
+  std::vector<std::unique_ptr<MpcQp>> problems;
+  std::error_code ec;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(data_dir(), ec)) {
+    if (entry.path().extension() == ".qp") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    auto qp = std::make_unique<MpcQp>();
+    std::string error;
+    if (!apflight::qp::read_ocp_qp(in, *qp, static_cast<MpcSol*>(nullptr), &error)) {
+      state.SkipWithError(("cannot read " + f.string() + ": " + error).c_str());
+      return;
+    }
+    problems.push_back(std::move(qp));
+  }
+  if (problems.empty()) {
+    state.SkipWithError(("no *.qp files in " + data_dir()).c_str());
+    return;
+  }
+  auto sol = std::make_unique<MpcSol>();
+  auto ipm = std::make_unique<MpcIpm>();
+  size_t i = 0;
+  int failures = 0;
+  apflight::qp::IpmInfo info;
+  double iterations = 0.0;
+  for (auto _ : state) {
+    const QpStatus s = ipm->solve(*problems[i], *sol, {}, &info);
+    failures += s != QpStatus::kSuccess ? 1 : 0;
+    iterations += info.iterations;
+    i = (i + 1) % problems.size();
+    benchmark::DoNotOptimize(sol->u[0].data());
+  }
+  state.counters["problems"] = static_cast<double>(problems.size());
+  state.counters["failures"] = failures;
+  state.counters["mean_iterations"] =
+      benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_QpSolveFile)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace

@@ -1,0 +1,799 @@
+#pragma once
+// Primal-dual interior-point solver (Mehrotra predictor-corrector) for the OCP-structured QP of
+// qp/ocp_qp.hpp. Each Newton system is solved by a Riccati recursion over the stages.
+//
+// Formulation (one bound of one element v of u_k or x_k; sigma = +1 lower, -1 upper):
+//   hard:  sigma (v - bound) - t = 0,            t >= 0, multiplier lam >= 0
+//   soft:  sigma (v - bound) + s - t = 0,        t >= 0 (lam), s >= 0 (nu),
+//          slack cost z s + 0.5 Z s^2            (s is sl_k(i) for lower, su_k(i) for upper bounds)
+// Only finite bounds enter the (compact) inequality list; +-inf bounds cost nothing.
+// Lagrangian sign convention for the dynamics multipliers pi_k (k = 0..N-1):
+//   L = cost + sum_k pi_k' (A_k x_k + B_k u_k + b_k - x_{k+1}) - sum_j lam_j (...)
+// so stationarity in x_{k+1} reads  Q x + S'u + q + A_{k+1}' pi_{k+1} - pi_k - (bound terms) = 0.
+//
+// Newton step: the bound multipliers and t enter as diagonal terms lam/t on Q_k and R_k; soft
+// slacks are eliminated analytically (diagonal w1 w2 / (w1 + w2), w1 = lam/t, w2 = Z + nu/s).
+// The resulting equality-constrained QP is solved by the classic Riccati recursion
+//   Ru = R~ + B'PB, Su = S + B'PA, Lu Lu' = Ru, Y = Lu^-1 Su, P <- Q~ + A'PA - Y'Y,
+// which only needs Ru > 0 (P may be singular: zero cost in some state directions is fine).
+// The corrector reuses the factorisation of the predictor; only the vector recursion is redone.
+//
+// Termination (infinity norms; all absolute except stationarity):
+//   stationarity  |grad_z L|  over u_k, x_1..x_N and the soft slacks, compared with
+//                 tol_stationarity * max(1, |cost gradient|_inf, max bound multiplier): the
+//                 rounding error of grad_z L grows with the size of its terms, and with the
+//                 bound weights lam/t ~ 1/mu, so an absolute 1e-8 is unreachable on problems
+//                 with large gradients (res_stationarity in IpmInfo is the absolute value)
+//   equality      |A x + B u + b - x_next|
+//   inequality    |sigma (v - bound) + s - t|
+//   complementarity  mu = mean of t*lam and s*nu
+// Status and what `sol` holds afterwards:
+//   kSuccess          the converged iterate.
+//   kMaxIterations    the best finite iterate (smallest max of the four residuals).
+//   kTimeBudget       the best finite iterate; the budget is checked after each iteration.
+//   kInfeasible       unchanged. Rule: the primal residual has not converged and the current
+//                     multipliers form an approximate Farkas certificate of the hard bounds and
+//                     the dynamics: the largest hard-bound multiplier exceeds 1e4 (1 + |cost
+//                     gradient|), the multipliers' own stationarity terms c (what remains of the
+//                     Lagrangian gradient without the cost) satisfy |c|_inf <= 1e-6 * g and the
+//                     dual objective of the feasibility problem g = sum pi'b + pi_0'A_0 x0 +
+//                     sum lam sigma bound is positive, i.e. no point can meet all hard
+//                     constraints (for every feasible z: 0 >= L_feas(z) = g + c'z). The same
+//                     test with 1e-3 is applied when the iteration limit is reached.
+//   kNumericalFailure unchanged (Ru not positive definite or a non-finite value appeared).
+//   kInvalidInput     unchanged (N out of range, non-finite data, NaN bound, hard lb > ub,
+//                     lb = +inf or ub = -inf, negative or non-finite slack weights).
+// A soft lower bound above the soft upper bound is valid (the penalties trade off).
+// Q_k and R_k are assumed symmetric (only their values as given are used).
+//
+// Flight-path safe: no heap, no exceptions, no I/O in solve(). The object is large (it holds
+// all stage factorisations and three iterates): construct it once, not on a small stack.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "qp/ocp_qp.hpp"
+
+namespace apflight::qp {
+
+struct IpmSettings {
+  int max_iterations = 30;
+  double tol_stationarity = 1e-8, tol_equality = 1e-8, tol_inequality = 1e-8,
+         tol_complementarity = 1e-8;
+  double time_budget_us = 0.0;  // 0 = none; checked between iterations with a monotonic clock
+  bool warm_start = false;      // use sol (x, u, slacks) as the initial primal guess
+};
+
+struct IpmInfo {
+  int iterations = 0;
+  double res_stationarity = 0, res_equality = 0, res_inequality = 0, res_complementarity = 0;
+  double solve_time_us = 0;
+};
+
+template <int NX, int NU, int NMAX>
+class RiccatiIpm {
+ public:
+  using Problem = OcpQp<NX, NU, NMAX>;
+  using Solution = OcpQpSolution<NX, NU, NMAX>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+  using MatUX = Eigen::Matrix<double, NU, NX>;
+  using MatUU = Eigen::Matrix<double, NU, NU>;
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+
+  QpStatus solve(const Problem& qp, Solution& sol, const IpmSettings& settings = {},
+                 IpmInfo* info = nullptr);
+
+  // Number of finite bounds (inequalities) of the last solve.
+  int num_inequalities() const { return m_; }
+
+  // Bound multipliers of the last iterate (>= 0), per stage and element; zero where no bound.
+  // Valid after a solve that returned kSuccess, kMaxIterations or kTimeBudget.
+  void bound_multipliers(std::array<VecU, NMAX>& lam_lbu, std::array<VecU, NMAX>& lam_ubu,
+                         std::array<VecX, NMAX + 1>& lam_lbx,
+                         std::array<VecX, NMAX + 1>& lam_ubx) const;
+
+ private:
+  static constexpr int kMaxIneq = 2 * NMAX * (NU + NX);
+  static constexpr double kStepToBoundary = 0.995;
+  static constexpr double kRefineBelowMu = 1e-2;  // refine Newton steps once mu is small
+  static constexpr double kInitSlack = 1.0;  // t, s (and multipliers) start at >= this
+
+  struct Iterate {
+    std::array<VecX, NMAX + 1> x;
+    std::array<VecU, NMAX> u;
+    std::array<VecX, NMAX> pi;
+    std::array<double, kMaxIneq> t, lam, s, nu;  // s, nu only used by soft inequalities
+  };
+
+  struct Residuals {
+    double stationarity = 0, equality = 0, inequality = 0, complementarity = 0;
+    bool finite = true;
+    double merit() const {
+      return std::max(std::max(stationarity, equality), std::max(inequality, complementarity));
+    }
+  };
+
+  static bool validate(const Problem& qp);
+  void build_inequalities(const Problem& qp);
+  void initialize(const Problem& qp, const Solution& sol, bool warm, Iterate& it) const;
+  Residuals compute_residuals(const Problem& qp, const Iterate& it);
+  bool factorize(const Problem& qp, const Iterate& it);
+  void solve_newton(const Problem& qp, const Iterate& it, bool refine_step);
+  void riccati_solve(int N, const Problem& qp, const std::array<VecX, NMAX + 1>& gq,
+                     const std::array<VecU, NMAX>& gr, const std::array<VecX, NMAX>& rb,
+                     std::array<VecX, NMAX + 1>& dx, std::array<VecU, NMAX>& du,
+                     std::array<VecX, NMAX>& dpi);
+  void refine(const Problem& qp);
+  double max_step(const Iterate& it) const;
+  bool infeasibility_certificate(const Problem& qp, const Iterate& it, double rel_tol) const;
+  void write_solution(const Problem& qp, const Iterate& it, Solution& sol) const;
+
+  static double value(const Iterate& it, int k, int var) {
+    return var < NU ? it.u[k](var) : it.x[k](var - NU);
+  }
+
+  // Compact inequality list, stage-ordered: stage k holds [begin_[k], begin_[k+1]).
+  // var < NU indexes u_k, var >= NU indexes x_k(var - NU).
+  int n_ = 0;        // horizon of the last solve
+  int m_ = 0;        // number of inequalities
+  int m_soft_ = 0;   // number of soft inequalities (each adds one complementarity pair)
+  std::array<int, NMAX + 2> begin_{};
+  std::array<int, kMaxIneq> var_{};
+  std::array<double, kMaxIneq> sign_{}, bound_{}, z_{}, Z_{};
+  std::array<bool, kMaxIneq> soft_{};
+
+  std::array<Iterate, 3> iterates_{};
+
+  // Residuals of the current iterate.
+  std::array<VecX, NMAX + 1> rq_{};  // stationarity in x_k (k >= 1)
+  std::array<VecU, NMAX> rr_{};      // stationarity in u_k
+  std::array<VecX, NMAX> rb_{};      // dynamics
+  std::array<double, kMaxIneq> rp_{}, rs_{};  // inequality, soft-slack stationarity
+  double cost_gradient_inf_ = 0;     // |cost gradient|_inf at the current iterate
+  double stationarity_scale_ = 1;    // max(1, |cost gradient|_inf, max multiplier)
+
+  // Newton system: diagonal weights, complementarity targets, effective gradients.
+  std::array<double, kMaxIneq> w_{}, w1_{}, w2_{}, rc1_{}, rc2_{}, g1_{}, g2_{};
+  std::array<VecX, NMAX + 1> dq_diag_{}, gq_{};
+  std::array<VecU, NMAX> du_diag_{}, gr_{};
+
+  // Riccati factors.
+  std::array<MatXX, NMAX + 1> P_{};
+  std::array<VecX, NMAX + 1> p_{};
+  std::array<Eigen::LLT<MatUU>, NMAX> llt_{};
+  std::array<MatUX, NMAX> Y_{};
+  std::array<VecU, NMAX> l_{};
+
+  // Iterative refinement: residual of the Newton system and its correction.
+  std::array<VecX, NMAX + 1> ex_{}, cx_{};
+  std::array<VecU, NMAX> eu_{}, cu_{};
+  std::array<VecX, NMAX> eb_{}, cpi_{};
+
+  // Search direction (and the affine ineq. direction kept for the corrector).
+  std::array<VecX, NMAX + 1> dx_{};
+  std::array<VecU, NMAX> du_{};
+  std::array<VecX, NMAX> dpi_{};
+  std::array<double, kMaxIneq> dt_{}, dlam_{}, ds_{}, dnu_{};
+  std::array<double, kMaxIneq> dt_aff_{}, dlam_aff_{}, ds_aff_{}, dnu_aff_{};
+
+  int current_ = 0;  // index into iterates_ of the last iterate (for bound_multipliers)
+};
+
+// ------------------------------------------------------------------------------------------
+
+template <int NX, int NU, int NMAX>
+bool RiccatiIpm<NX, NU, NMAX>::validate(const Problem& qp) {
+  if (qp.N < 1 || qp.N > NMAX) return false;
+  if (!qp.x0.allFinite()) return false;
+  const int N = qp.N;
+  for (int k = 0; k < N; ++k) {
+    if (!qp.A[k].allFinite() || !qp.B[k].allFinite() || !qp.b[k].allFinite() ||
+        !qp.S[k].allFinite() || !qp.R[k].allFinite() || !qp.r[k].allFinite()) {
+      return false;
+    }
+    for (int i = 0; i < NU; ++i) {
+      const double lb = qp.lbu[k](i), ub = qp.ubu[k](i);
+      // NaN fails every comparison below; +inf lower / -inf upper bounds cannot be met.
+      if (!(lb <= ub) || !(lb < std::numeric_limits<double>::infinity()) ||
+          !(ub > -std::numeric_limits<double>::infinity())) {
+        return false;
+      }
+    }
+  }
+  for (int k = 0; k <= N; ++k) {
+    if (!qp.Q[k].allFinite() || !qp.q[k].allFinite()) return false;
+    if (k == 0) continue;
+    for (int i = 0; i < NX; ++i) {
+      const double lb = qp.lbx[k](i), ub = qp.ubx[k](i);
+      if (std::isnan(lb) || std::isnan(ub)) return false;
+      if (!(lb < std::numeric_limits<double>::infinity()) ||
+          !(ub > -std::numeric_limits<double>::infinity())) {
+        return false;
+      }
+      if (qp.soft_x[k](i)) {
+        const double w[4] = {qp.zl[k](i), qp.zu[k](i), qp.Zl[k](i), qp.Zu[k](i)};
+        for (double v : w) {
+          if (!(v >= 0.0) || !std::isfinite(v)) return false;
+        }
+      } else if (!(lb <= ub)) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::build_inequalities(const Problem& qp) {
+  int j = 0;
+  int soft = 0;
+  auto add = [&](int var, double sgn, double bnd, bool is_soft, double z, double Z) {
+    var_[j] = var;
+    sign_[j] = sgn;
+    bound_[j] = bnd;
+    soft_[j] = is_soft;
+    z_[j] = z;
+    Z_[j] = Z;
+    soft += is_soft ? 1 : 0;
+    ++j;
+  };
+  for (int k = 0; k <= qp.N; ++k) {
+    begin_[k] = j;
+    if (k < qp.N) {
+      for (int i = 0; i < NU; ++i) {
+        if (std::isfinite(qp.lbu[k](i))) add(i, 1.0, qp.lbu[k](i), false, 0.0, 0.0);
+        if (std::isfinite(qp.ubu[k](i))) add(i, -1.0, qp.ubu[k](i), false, 0.0, 0.0);
+      }
+    }
+    if (k >= 1) {
+      for (int i = 0; i < NX; ++i) {
+        const bool sft = qp.soft_x[k](i);
+        if (std::isfinite(qp.lbx[k](i))) {
+          add(NU + i, 1.0, qp.lbx[k](i), sft, qp.zl[k](i), qp.Zl[k](i));
+        }
+        if (std::isfinite(qp.ubx[k](i))) {
+          add(NU + i, -1.0, qp.ubx[k](i), sft, qp.zu[k](i), qp.Zu[k](i));
+        }
+      }
+    }
+  }
+  begin_[qp.N + 1] = j;
+  n_ = qp.N;
+  m_ = j;
+  m_soft_ = soft;
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::initialize(const Problem& qp, const Solution& sol, bool warm,
+                                          Iterate& it) const {
+  const int N = qp.N;
+  bool use_warm = warm;
+  if (use_warm) {
+    // Reject a non-finite guess (fall back to the cold start).
+    for (int k = 0; k <= N && use_warm; ++k) {
+      use_warm = sol.x[k].allFinite() && sol.sl[k].allFinite() && sol.su[k].allFinite();
+      if (k < N) use_warm = use_warm && sol.u[k].allFinite();
+    }
+  }
+  it.x[0] = qp.x0;
+  if (use_warm) {
+    for (int k = 0; k < N; ++k) {
+      it.u[k] = sol.u[k];
+      it.x[k + 1] = sol.x[k + 1];
+    }
+  } else {
+    // Inputs at the point of their box nearest to zero, states simulated: dynamics hold.
+    for (int k = 0; k < N; ++k) {
+      it.u[k] = VecU::Zero().cwiseMax(qp.lbu[k]).cwiseMin(qp.ubu[k]);
+      it.x[k + 1] = qp.b[k];
+      it.x[k + 1].noalias() += qp.A[k] * it.x[k];
+      it.x[k + 1].noalias() += qp.B[k] * it.u[k];
+    }
+  }
+  for (int k = 0; k < N; ++k) it.pi[k].setZero();
+  for (int k = 0; k <= N; ++k) {
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      const double r = sign_[j] * (value(it, k, var_[j]) - bound_[j]);
+      if (soft_[j]) {
+        double s0 = kInitSlack + std::max(0.0, -r);
+        if (use_warm && var_[j] >= NU) {
+          const int i = var_[j] - NU;
+          const double guess = sign_[j] > 0 ? sol.sl[k](i) : sol.su[k](i);
+          s0 = std::max(s0 - kInitSlack + std::max(guess, 0.0), kInitSlack);
+        }
+        it.s[j] = s0;
+        it.t[j] = std::max(r + s0, kInitSlack);
+        it.nu[j] = 1.0;
+      } else {
+        it.s[j] = 0.0;
+        it.nu[j] = 0.0;
+        it.t[j] = std::max(r, kInitSlack);
+      }
+      it.lam[j] = 1.0;
+    }
+  }
+}
+
+template <int NX, int NU, int NMAX>
+typename RiccatiIpm<NX, NU, NMAX>::Residuals RiccatiIpm<NX, NU, NMAX>::compute_residuals(
+    const Problem& qp, const Iterate& it) {
+  const int N = qp.N;
+  Residuals res;
+  double grad_inf = 0.0;
+  double comp = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) {
+      rr_[k] = qp.r[k];
+      rr_[k].noalias() += qp.R[k] * it.u[k];
+      rr_[k].noalias() += qp.S[k] * it.x[k];
+      grad_inf = std::max(grad_inf, rr_[k].template lpNorm<Eigen::Infinity>());
+      rr_[k].noalias() += qp.B[k].transpose() * it.pi[k];
+      rb_[k] = qp.b[k] - it.x[k + 1];
+      rb_[k].noalias() += qp.A[k] * it.x[k];
+      rb_[k].noalias() += qp.B[k] * it.u[k];
+      res.equality = std::max(res.equality, rb_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>());
+    }
+    if (k >= 1) {
+      rq_[k] = qp.q[k];
+      rq_[k].noalias() += qp.Q[k] * it.x[k];
+      if (k < N) rq_[k].noalias() += qp.S[k].transpose() * it.u[k];
+      grad_inf = std::max(grad_inf, rq_[k].template lpNorm<Eigen::Infinity>());
+      rq_[k] -= it.pi[k - 1];
+      if (k < N) rq_[k].noalias() += qp.A[k].transpose() * it.pi[k];
+    }
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      const int var = var_[j];
+      const double v = value(it, k, var);
+      double rp = sign_[j] * (v - bound_[j]) - it.t[j];
+      if (soft_[j]) {
+        rp += it.s[j];
+        rs_[j] = z_[j] + Z_[j] * it.s[j] - it.lam[j] - it.nu[j];
+        res.stationarity = std::max(res.stationarity, std::abs(rs_[j]));
+        comp += it.s[j] * it.nu[j];
+      }
+      rp_[j] = rp;
+      res.inequality = std::max(res.inequality, std::abs(rp));
+      comp += it.t[j] * it.lam[j];
+      if (var < NU) {
+        rr_[k](var) -= sign_[j] * it.lam[j];
+      } else {
+        rq_[k](var - NU) -= sign_[j] * it.lam[j];
+      }
+    }
+  }
+  double fin = comp + res.inequality + res.equality + res.stationarity;
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) {
+      const double a = rr_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>();
+      res.stationarity = std::max(res.stationarity, a);
+      fin += a;
+    }
+    if (k >= 1) {
+      const double a = rq_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>();
+      res.stationarity = std::max(res.stationarity, a);
+      fin += a;
+    }
+  }
+  const int pairs = m_ + m_soft_;
+  res.complementarity = pairs > 0 ? comp / pairs : 0.0;
+  res.finite = std::isfinite(fin);
+  cost_gradient_inf_ = grad_inf;
+  double lam_max = 0.0;
+  for (int j = 0; j < m_; ++j) lam_max = std::max(lam_max, it.lam[j]);
+  stationarity_scale_ = std::max(1.0, std::max(grad_inf, lam_max));
+  return res;
+}
+
+template <int NX, int NU, int NMAX>
+bool RiccatiIpm<NX, NU, NMAX>::factorize(const Problem& qp, const Iterate& it) {
+  const int N = qp.N;
+  for (int k = 0; k <= N; ++k) {
+    dq_diag_[k].setZero();
+    if (k < N) du_diag_[k].setZero();
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      double w;
+      if (soft_[j]) {
+        const double w1 = it.lam[j] / it.t[j];
+        const double w2 = Z_[j] + it.nu[j] / it.s[j];
+        w1_[j] = w1;
+        w2_[j] = w2;
+        w = w1 * w2 / (w1 + w2);
+      } else {
+        w = it.lam[j] / it.t[j];
+      }
+      w_[j] = w;
+      if (var_[j] < NU) {
+        du_diag_[k](var_[j]) += w;
+      } else {
+        dq_diag_[k](var_[j] - NU) += w;
+      }
+    }
+  }
+  P_[N] = qp.Q[N];
+  P_[N].diagonal() += dq_diag_[N];
+  MatXX PA;
+  MatXU PB;
+  MatUU Ru;
+  MatUX Su;
+  for (int k = N - 1; k >= 0; --k) {
+    const MatXX& P = P_[k + 1];
+    PB.noalias() = P * qp.B[k];
+    Ru = qp.R[k];
+    Ru.diagonal() += du_diag_[k];
+    Ru.noalias() += qp.B[k].transpose() * PB;
+    llt_[k].compute(Ru);
+    if (llt_[k].info() != Eigen::Success) {
+      // Rounding can make Ru slightly indefinite once the bound weights are huge (mu -> 0):
+      // one retry with a tiny relative regularisation before giving up.
+      Ru.diagonal().array() += 1e-9 * std::max(1.0, Ru.diagonal().cwiseAbs().maxCoeff());
+      llt_[k].compute(Ru);
+      if (llt_[k].info() != Eigen::Success) return false;
+    }
+    Su = qp.S[k];
+    Su.noalias() += PB.transpose() * qp.A[k];
+    Y_[k] = llt_[k].matrixL().solve(Su);
+    if (k >= 1) {
+      PA.noalias() = P * qp.A[k];
+      P_[k] = qp.Q[k];
+      P_[k].diagonal() += dq_diag_[k];
+      P_[k].noalias() += qp.A[k].transpose() * PA;
+      P_[k].noalias() -= Y_[k].transpose() * Y_[k];
+    }
+  }
+  // A non-finite value anywhere propagates into the stage-0 factors.
+  return Y_[0].allFinite() && llt_[0].matrixLLT().allFinite();
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::riccati_solve(int N, const Problem& qp,
+                                             const std::array<VecX, NMAX + 1>& gq,
+                                             const std::array<VecU, NMAX>& gr,
+                                             const std::array<VecX, NMAX>& rb,
+                                             std::array<VecX, NMAX + 1>& dx,
+                                             std::array<VecU, NMAX>& du,
+                                             std::array<VecX, NMAX>& dpi) {
+  // Backward vector recursion with the stored factors.
+  p_[N] = gq[N];
+  VecX h;
+  VecU gu;
+  for (int k = N - 1; k >= 0; --k) {
+    h = p_[k + 1];
+    h.noalias() += P_[k + 1] * rb[k];
+    gu = gr[k];
+    gu.noalias() += qp.B[k].transpose() * h;
+    l_[k] = llt_[k].matrixL().solve(gu);
+    if (k >= 1) {
+      p_[k] = gq[k];
+      p_[k].noalias() += qp.A[k].transpose() * h;
+      p_[k].noalias() -= Y_[k].transpose() * l_[k];
+    }
+  }
+  // Forward: du = -Lu^-T (Y dx + l), dx+ = A dx + B du + rb, dpi = P+ dx+ + p+.
+  dx[0].setZero();
+  VecU tmp;
+  for (int k = 0; k < N; ++k) {
+    tmp = l_[k];
+    tmp.noalias() += Y_[k] * dx[k];
+    du[k] = -llt_[k].matrixU().solve(tmp);
+    dx[k + 1] = rb[k];
+    dx[k + 1].noalias() += qp.A[k] * dx[k];
+    dx[k + 1].noalias() += qp.B[k] * du[k];
+    dpi[k] = p_[k + 1];
+    dpi[k].noalias() += P_[k + 1] * dx[k + 1];
+  }
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::refine(const Problem& qp) {
+  // Residual of the condensed Newton system at the computed direction, then one correction
+  // with the same factors (the diagonal weights grow like 1/mu: this keeps steps accurate).
+  const int N = qp.N;
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) {
+      eu_[k] = gr_[k] + du_diag_[k].cwiseProduct(du_[k]);
+      eu_[k].noalias() += qp.R[k] * du_[k];
+      if (k >= 1) eu_[k].noalias() += qp.S[k] * dx_[k];
+      eu_[k].noalias() += qp.B[k].transpose() * dpi_[k];
+      eb_[k] = rb_[k] - dx_[k + 1];
+      eb_[k].noalias() += qp.B[k] * du_[k];
+      if (k >= 1) eb_[k].noalias() += qp.A[k] * dx_[k];
+    }
+    if (k >= 1) {
+      ex_[k] = gq_[k] + dq_diag_[k].cwiseProduct(dx_[k]) - dpi_[k - 1];
+      ex_[k].noalias() += qp.Q[k] * dx_[k];
+      if (k < N) {
+        ex_[k].noalias() += qp.S[k].transpose() * du_[k];
+        ex_[k].noalias() += qp.A[k].transpose() * dpi_[k];
+      }
+    }
+  }
+  riccati_solve(N, qp, ex_, eu_, eb_, cx_, cu_, cpi_);
+  for (int k = 0; k < N; ++k) {
+    du_[k] -= cu_[k];
+    dx_[k + 1] -= cx_[k + 1];
+    dpi_[k] -= cpi_[k];
+  }
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::solve_newton(const Problem& qp, const Iterate& it, bool refine_step) {
+  const int N = qp.N;
+  // Effective gradients: residuals plus the eliminated inequality/slack terms.
+  for (int k = 0; k <= N; ++k) {
+    if (k >= 1) gq_[k] = rq_[k];
+    if (k < N) gr_[k] = rr_[k];
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      const double g1 = (rc1_[j] + it.lam[j] * rp_[j]) / it.t[j];
+      g1_[j] = g1;
+      double g;
+      if (soft_[j]) {
+        const double g2 = rs_[j] + rc2_[j] / it.s[j];
+        g2_[j] = g2;
+        g = (g1 * w2_[j] - w1_[j] * g2) / (w1_[j] + w2_[j]);
+      } else {
+        g = g1;
+      }
+      if (var_[j] < NU) {
+        gr_[k](var_[j]) += sign_[j] * g;
+      } else {
+        gq_[k](var_[j] - NU) += sign_[j] * g;
+      }
+    }
+  }
+  riccati_solve(N, qp, gq_, gr_, rb_, dx_, du_, dpi_);
+  if (refine_step) refine(qp);
+  // Recover the inequality directions.
+  for (int k = 0; k <= N; ++k) {
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      const int var = var_[j];
+      const double dv = sign_[j] * (var < NU ? du_[k](var) : dx_[k](var - NU));
+      double dsj = 0.0;
+      if (soft_[j]) {
+        dsj = -(g2_[j] + g1_[j] + w1_[j] * dv) / (w1_[j] + w2_[j]);
+        dnu_[j] = -(rc2_[j] + it.nu[j] * dsj) / it.s[j];
+      } else {
+        dnu_[j] = 0.0;
+      }
+      ds_[j] = dsj;
+      dt_[j] = dv + dsj + rp_[j];
+      dlam_[j] = -(rc1_[j] + it.lam[j] * dt_[j]) / it.t[j];
+    }
+  }
+}
+
+template <int NX, int NU, int NMAX>
+double RiccatiIpm<NX, NU, NMAX>::max_step(const Iterate& it) const {
+  double a = 1.0;
+  for (int j = 0; j < m_; ++j) {
+    if (dt_[j] < 0.0) a = std::min(a, -it.t[j] / dt_[j]);
+    if (dlam_[j] < 0.0) a = std::min(a, -it.lam[j] / dlam_[j]);
+    if (soft_[j]) {
+      if (ds_[j] < 0.0) a = std::min(a, -it.s[j] / ds_[j]);
+      if (dnu_[j] < 0.0) a = std::min(a, -it.nu[j] / dnu_[j]);
+    }
+  }
+  return a;
+}
+
+template <int NX, int NU, int NMAX>
+bool RiccatiIpm<NX, NU, NMAX>::infeasibility_certificate(const Problem& qp, const Iterate& it,
+                                                         double rel_tol) const {
+  const int N = qp.N;
+  double lam_max = 0.0;
+  for (int j = 0; j < m_; ++j) {
+    if (!soft_[j]) lam_max = std::max(lam_max, it.lam[j]);
+  }
+  if (!(lam_max > 1e4 * (1.0 + cost_gradient_inf_))) return false;
+  // Farkas: c = gradient of the multiplier terms of the Lagrangian (cost left out, soft
+  // multipliers left out: they are zero in any certificate), g = its constant part.
+  double c_inf = 0.0;
+  double g = 0.0;
+  VecU cu;
+  VecX cx;
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) {
+      cu.noalias() = qp.B[k].transpose() * it.pi[k];
+      g += it.pi[k].dot(qp.b[k]);
+    }
+    if (k == 0) g += it.pi[0].dot(qp.A[0] * qp.x0);
+    if (k >= 1) {
+      cx = -it.pi[k - 1];
+      if (k < N) cx.noalias() += qp.A[k].transpose() * it.pi[k];
+    }
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      if (soft_[j]) continue;
+      g += it.lam[j] * sign_[j] * bound_[j];
+      if (var_[j] < NU) {
+        cu(var_[j]) -= sign_[j] * it.lam[j];
+      } else {
+        cx(var_[j] - NU) -= sign_[j] * it.lam[j];
+      }
+    }
+    if (k < N) c_inf = std::max(c_inf, cu.template lpNorm<Eigen::Infinity>());
+    if (k >= 1) c_inf = std::max(c_inf, cx.template lpNorm<Eigen::Infinity>());
+  }
+  return g > 0.0 && c_inf <= rel_tol * g;
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::write_solution(const Problem& qp, const Iterate& it,
+                                              Solution& sol) const {
+  const int N = qp.N;
+  for (int k = 0; k <= N; ++k) {
+    sol.x[k] = it.x[k];
+    sol.sl[k].setZero();
+    sol.su[k].setZero();
+    if (k < N) {
+      sol.u[k] = it.u[k];
+      sol.pi[k] = it.pi[k];
+    }
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      if (!soft_[j]) continue;
+      const int i = var_[j] - NU;
+      (sign_[j] > 0 ? sol.sl[k] : sol.su[k])(i) = it.s[j];
+    }
+  }
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::bound_multipliers(std::array<VecU, NMAX>& lam_lbu,
+                                                 std::array<VecU, NMAX>& lam_ubu,
+                                                 std::array<VecX, NMAX + 1>& lam_lbx,
+                                                 std::array<VecX, NMAX + 1>& lam_ubx) const {
+  const Iterate& it = iterates_[current_];
+  for (auto& v : lam_lbu) v.setZero();
+  for (auto& v : lam_ubu) v.setZero();
+  for (auto& v : lam_lbx) v.setZero();
+  for (auto& v : lam_ubx) v.setZero();
+  for (int k = 0; k <= n_; ++k) {
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      const int var = var_[j];
+      if (var < NU) {
+        (sign_[j] > 0 ? lam_lbu[k] : lam_ubu[k])(var) = it.lam[j];
+      } else {
+        (sign_[j] > 0 ? lam_lbx[k] : lam_ubx[k])(var - NU) = it.lam[j];
+      }
+    }
+  }
+}
+
+template <int NX, int NU, int NMAX>
+QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
+                                         const IpmSettings& settings, IpmInfo* info) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const auto elapsed_us = [&start]() {
+    return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+  };
+  IpmInfo local_info;
+  IpmInfo& inf = info != nullptr ? *info : local_info;
+  inf = IpmInfo{};
+  const auto finish = [&](QpStatus status) {
+    inf.solve_time_us = elapsed_us();
+    return status;
+  };
+  if (!validate(qp)) return finish(QpStatus::kInvalidInput);
+
+  build_inequalities(qp);
+  int cur = 0;
+  int best = 0;
+  initialize(qp, sol, settings.warm_start, iterates_[cur]);
+  Residuals res = compute_residuals(qp, iterates_[cur]);
+  Residuals best_res = res;
+  current_ = cur;
+  if (!res.finite) return finish(QpStatus::kNumericalFailure);
+
+  const auto record = [&](const Residuals& r) {
+    inf.res_stationarity = r.stationarity;
+    inf.res_equality = r.equality;
+    inf.res_inequality = r.inequality;
+    inf.res_complementarity = r.complementarity;
+  };
+  const auto converged = [&](const Residuals& r) {
+    return r.stationarity <= settings.tol_stationarity * stationarity_scale_ &&
+           r.equality <= settings.tol_equality &&
+           r.inequality <= settings.tol_inequality &&
+           r.complementarity <= settings.tol_complementarity;
+  };
+  const auto primal_converged = [&](const Residuals& r) {
+    return r.equality <= settings.tol_equality && r.inequality <= settings.tol_inequality;
+  };
+  const int pairs = m_ + m_soft_;
+
+  while (true) {
+    if (converged(res)) {
+      write_solution(qp, iterates_[cur], sol);
+      record(res);
+      return finish(QpStatus::kSuccess);
+    }
+    if (!primal_converged(res) && infeasibility_certificate(qp, iterates_[cur], 1e-6)) {
+      record(res);
+      return finish(QpStatus::kInfeasible);
+    }
+    if (inf.iterations >= settings.max_iterations) {
+      if (!primal_converged(res) && infeasibility_certificate(qp, iterates_[cur], 1e-3)) {
+        record(res);
+        return finish(QpStatus::kInfeasible);
+      }
+      write_solution(qp, iterates_[best], sol);
+      record(best_res);
+      return finish(QpStatus::kMaxIterations);
+    }
+    if (settings.time_budget_us > 0.0 && inf.iterations > 0 &&
+        elapsed_us() >= settings.time_budget_us) {
+      write_solution(qp, iterates_[best], sol);
+      record(best_res);
+      return finish(QpStatus::kTimeBudget);
+    }
+
+    const Iterate& it = iterates_[cur];
+    if (!factorize(qp, it)) return finish(QpStatus::kNumericalFailure);
+    const double mu = res.complementarity;
+    double alpha = 1.0;
+    if (pairs > 0) {
+      // Predictor (affine scaling).
+      for (int j = 0; j < m_; ++j) {
+        rc1_[j] = it.t[j] * it.lam[j];
+        rc2_[j] = soft_[j] ? it.s[j] * it.nu[j] : 0.0;
+      }
+      solve_newton(qp, it, false);
+      const double a_aff = max_step(it);
+      double mu_aff = 0.0;
+      for (int j = 0; j < m_; ++j) {
+        mu_aff += (it.t[j] + a_aff * dt_[j]) * (it.lam[j] + a_aff * dlam_[j]);
+        if (soft_[j]) mu_aff += (it.s[j] + a_aff * ds_[j]) * (it.nu[j] + a_aff * dnu_[j]);
+      }
+      mu_aff /= pairs;
+      const double ratio = mu > 0.0 ? std::min(1.0, mu_aff / mu) : 0.0;
+      const double sigma = ratio * ratio * ratio;
+      // Corrector: same factorisation, new complementarity targets.
+      for (int j = 0; j < m_; ++j) {
+        rc1_[j] = it.t[j] * it.lam[j] + dt_[j] * dlam_[j] - sigma * mu;
+        rc2_[j] = soft_[j] ? it.s[j] * it.nu[j] + ds_[j] * dnu_[j] - sigma * mu : 0.0;
+      }
+      solve_newton(qp, it, mu < kRefineBelowMu);
+      alpha = std::min(1.0, kStepToBoundary * max_step(it));
+    } else {
+      solve_newton(qp, it, true);
+    }
+    if (!std::isfinite(alpha)) return finish(QpStatus::kNumericalFailure);
+
+    // Step into a buffer that is neither the current nor the best iterate.
+    int next = 0;
+    while (next == cur || next == best) ++next;
+    Iterate& nx = iterates_[next];
+    const int N = qp.N;
+    nx.x[0] = it.x[0];
+    for (int k = 0; k < N; ++k) {
+      nx.u[k] = it.u[k] + alpha * du_[k];
+      nx.x[k + 1] = it.x[k + 1] + alpha * dx_[k + 1];
+      nx.pi[k] = it.pi[k] + alpha * dpi_[k];
+    }
+    for (int j = 0; j < m_; ++j) {
+      nx.t[j] = it.t[j] + alpha * dt_[j];
+      nx.lam[j] = it.lam[j] + alpha * dlam_[j];
+      nx.s[j] = it.s[j] + alpha * ds_[j];
+      nx.nu[j] = it.nu[j] + alpha * dnu_[j];
+    }
+    ++inf.iterations;
+    res = compute_residuals(qp, nx);
+    if (!res.finite) {
+      // Keep the last finite iterate as the answer of a failed step.
+      return finish(QpStatus::kNumericalFailure);
+    }
+    cur = next;
+    current_ = cur;
+    if (res.merit() <= best_res.merit()) {
+      best = cur;
+      best_res = res;
+    }
+  }
+}
+
+}  // namespace apflight::qp

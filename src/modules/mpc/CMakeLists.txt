@@ -1,0 +1,2 @@
+apflight_module(NAME mpc SOURCES mpc_module.cpp
+  DEPENDS apflight::mpc apflight::flatness apflight::trajectory apflight::trajectory_msg apflight::vehicle_params)

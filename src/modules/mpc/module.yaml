@@ -1,0 +1,130 @@
+module_name: mpc
+parameters:
+  MPC_RATE_HZ:
+    type: float
+    default: 50.0
+    min: 10.0
+    max: 200.0
+    unit: Hz
+    description: Rate of the MPC work item.
+  MPC_HORIZON:
+    type: float
+    default: 1.0
+    min: 0.2
+    max: 3.0
+    unit: s
+    description: Prediction horizon.
+  MPC_STAGES:
+    type: int32
+    default: 20
+    min: 5
+    max: 40
+    description: Number of shooting stages N over the horizon.
+  MPC_SHIFT:
+    type: int32
+    default: 0
+    min: 0
+    max: 2
+    description: Stages the previous solution is shifted by between cycles (0 when the MPC period is shorter than a stage).
+  MPC_KAPPA:
+    type: float
+    default: -0.1
+    min: -2.0
+    max: 2.0
+    unit: 1/(m rad)
+    description: Gain kappa of the c_z model dc_z/dt = kappa * alpha_dot.
+  MPC_QP_XY:
+    type: float
+    default: 15.0
+    min: 0.0
+    max: 1000.0
+    unit: 1/m^2
+    description: Position weight, north and east (Table I).
+  MPC_QP_Z:
+    type: float
+    default: 10.0
+    min: 0.0
+    max: 1000.0
+    unit: 1/m^2
+    description: Position weight, down (Table I).
+  MPC_QV:
+    type: float
+    default: 1.0
+    min: 0.0
+    max: 1000.0
+    unit: s^2/m^2
+    description: Velocity weight, all axes (Table I).
+  MPC_QYB_XY:
+    type: float
+    default: 52.5
+    min: 0.0
+    max: 10000.0
+    description: Lateral-axis (coordinated flight) weight, north and east components (Table I).
+  MPC_QYB_Z:
+    type: float
+    default: 126.0
+    min: 0.0
+    max: 10000.0
+    description: Lateral-axis weight, down component (Table I).
+  MPC_R:
+    type: float
+    default: 0.03
+    min: 0.00001
+    max: 100.0
+    unit: s^6/m^2
+    description: Weight of the mass-normalised thrust rate u/m (Table I).
+  MPC_U_MAX:
+    type: float
+    default: 5.0
+    min: 0.1
+    max: 100.0
+    unit: m/s^3
+    description: Bound of the mass-normalised thrust rate |u/m| (Table I).
+  MPC_OMX_MAX:
+    type: float
+    default: 1.5
+    min: 0.1
+    max: 10.0
+    unit: rad/s
+    description: Body-rate bound about x_b (Table I).
+  MPC_OMY_MAX:
+    type: float
+    default: 2.5
+    min: 0.1
+    max: 10.0
+    unit: rad/s
+    description: Body-rate bound about y_b (Table I).
+  MPC_OMZ_MAX:
+    type: float
+    default: 1.5
+    min: 0.1
+    max: 10.0
+    unit: rad/s
+    description: Body-rate bound about z_b (Table I).
+  MPC_QP_ITER:
+    type: int32
+    default: 30
+    min: 3
+    max: 200
+    description: Iteration cap of the interior-point QP solver.
+  MPC_PHI33:
+    type: float
+    default: -0.0941
+    min: -1.0
+    max: 0.0
+    unit: 1/m
+    description: Flat-plate coefficient of the reference flatness map (must match the planner's).
+  AER_CUTOFF_HZ:
+    type: float
+    default: 10.0
+    min: 0.5
+    max: 100.0
+    unit: Hz
+    description: Butterworth cut-off of the accelerometer filter of the c_z estimate.
+  AER_V0:
+    type: float
+    default: 1.0
+    min: 0.1
+    max: 10.0
+    unit: m/s
+    description: Denominator offset of the c_z estimate, c_z = f_z / (V^2 + v0^2).

@@ -1,0 +1,299 @@
+// mpc: the aerodynamic-prior-free NMPC on the mpc queue (50 Hz). Samples the active
+// trajectory through the flatness map into per-stage references (p, v, y_b), runs one SQP
+// real-time iteration (feedback now, preparation for the next cycle right after), and
+// publishes the next-stage body rate and thrust acceleration for the 400 Hz loop.
+//
+// Outside a mission it tracks a hold reference (the commander's hold point, or the current
+// position during take-off and landing, when the hover controller flies) so that its
+// solution is warm when it takes over.
+#include <cmath>
+
+#include "apflight/msg/topics.hpp"
+#include "bus/topic.hpp"
+#include "flatness/flatness.hpp"
+#include "module/module.hpp"
+#include "mpc/tailsitter_mpc.hpp"
+#include "param/param.hpp"
+#include "time/clock.hpp"
+#include "trajectory/flight_phases.hpp"
+#include "trajectory/poly_trajectory.hpp"
+#include "trajectory_msg/trajectory_msg.hpp"
+#include "vehicle/vehicle_params.hpp"
+#include "work_queue/work_queue.hpp"
+
+namespace apflight::mpc_module {
+
+using msg::VehicleStatus;
+
+namespace {
+
+mpc::MpcParams params_from_board() {
+  mpc::MpcParams p;
+  p.model.mass_kg = vehicle::mass_kg();
+  p.model.inertia_kgm2 = vehicle::inertia_diag_kgm2();
+  p.model.arm_y_m = vehicle::arm_y_m();
+  p.model.arm_z_m = vehicle::arm_z_m();
+  p.model.torque_coeff_m = vehicle::torque_coefficient_m();
+  p.model.cz_alpha_gain_per_m_rad = param::get(param::Id::MPC_KAPPA);
+  p.weights.position = Eigen::Vector3d(param::get(param::Id::MPC_QP_XY), param::get(param::Id::MPC_QP_XY),
+                                       param::get(param::Id::MPC_QP_Z));
+  p.weights.velocity.setConstant(param::get(param::Id::MPC_QV));
+  p.weights.lateral_axis = Eigen::Vector3d(param::get(param::Id::MPC_QYB_XY), param::get(param::Id::MPC_QYB_XY),
+                                           param::get(param::Id::MPC_QYB_Z));
+  p.weights.thrust_rate = param::get(param::Id::MPC_R);
+  p.limits.body_rate_max_radps = Eigen::Vector3d(param::get(param::Id::MPC_OMX_MAX), param::get(param::Id::MPC_OMY_MAX),
+                                                 param::get(param::Id::MPC_OMZ_MAX));
+  p.limits.motor_thrust_min_n = vehicle::idle_thrust_n();
+  p.limits.motor_thrust_max_n = vehicle::motor_curve().max_thrust_n;
+  p.limits.thrust_rate_max_mps3 = param::get(param::Id::MPC_U_MAX);
+  p.horizon_s = param::get(param::Id::MPC_HORIZON);
+  p.num_stages = param::get_int(param::Id::MPC_STAGES);
+  p.shift_stages = param::get_int(param::Id::MPC_SHIFT);
+  p.qp.max_iterations = param::get_int(param::Id::MPC_QP_ITER);
+  p.control_period_s = 1.0 / param::get(param::Id::MPC_RATE_HZ);
+  return p;
+}
+
+Eigen::Vector3d horizontal_unit(const Eigen::Vector3d& v, const Eigen::Vector3d& fallback) {
+  const Eigen::Vector3d h(v.x(), v.y(), 0.0);
+  return h.norm() > 1e-3 ? Eigen::Vector3d(h / h.norm()) : fallback;
+}
+
+}  // namespace
+
+class MpcModule final : public module::Module, public wq::WorkItem {
+ public:
+  MpcModule() : WorkItem("mpc", wq::QueueId::kMpc), mpc_(params_from_board()) {}
+  const char* name() const override { return "mpc"; }
+
+  bool start(const module::StartContext&) override {
+    // Parameters may have changed since static construction (board file, overrides).
+    new (&mpc_) mpc::TailsitterMpc(params_from_board());
+    if (!mpc_.params_valid()) {
+      std::fprintf(stderr, "mpc: invalid MPC parameters\n");
+      return false;
+    }
+    period_us_ = static_cast<uint64_t>(1e6 / param::get(param::Id::MPC_RATE_HZ));
+    flat_cfg_.phi = flatness::PhiCoefficients{};
+    flat_cfg_.phi.phi33 = param::get(param::Id::MPC_PHI33);
+    return ScheduleOnInterval(period_us_);
+  }
+
+  void print_status(std::FILE* out) const override {
+    std::fprintf(out, "mpc: %llu solves, %llu failures\n", static_cast<unsigned long long>(solves_),
+                 static_cast<unsigned long long>(failures_));
+  }
+
+ private:
+  void Run() override {
+    const uint64_t now = time::now_us();
+    status_sub_.copy(&status_);
+    update_trajectory();
+    msg::VehicleState s{};
+    const bool have_state = state_sub_.copy(&s) && now - s.timestamp < 50000 && s.attitude_valid &&
+                            s.velocity_valid && s.position_valid;
+    const bool flying = status_.nav_state == VehicleStatus::NAV_TAKEOFF || status_.nav_state == VehicleStatus::NAV_HOLD ||
+                        status_.nav_state == VehicleStatus::NAV_MISSION || status_.nav_state == VehicleStatus::NAV_LAND;
+    if (!flying || !have_state) {
+      mpc_.reset();
+      prepared_for_us_ = 0;
+      publish_status(now, have_state ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_NO_STATE, nullptr);
+      publish_invalid_command(now);
+      return;
+    }
+
+    mpc::MpcState ms;
+    ms.position_m = Eigen::Vector3d(s.position_m[0], s.position_m[1], s.position_m[2]);
+    ms.velocity_mps = Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
+    ms.attitude = Eigen::Quaterniond(s.q[0], s.q[1], s.q[2], s.q[3]).normalized();
+    ms.body_rate_radps = Eigen::Vector3d(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
+                                         s.angular_velocity_radps[2]);
+    msg::AeroEstimate ae{};
+    ms.cz_per_m = aero_sub_.copy(&ae) && ae.valid ? ae.c_z : 0.0;
+
+    const uint64_t t0 = time::wall_ns();
+    // f_c is not measured: while the MPC flies, it comes from its own previous solution (the
+    // paper's choice). While another controller flies (take-off, landing, hover fallback), that
+    // guess would drift open-loop, so the MPC restarts every cycle from the thrusts the
+    // allocator actually commands; the hand-over then starts from the real f_c.
+    msg::RateSetpoint rs{};
+    const bool mpc_in_control = setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;
+    if (!mpc_.initialized() || !mpc_in_control) {
+      msg::ActuatorMotors am{};
+      Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * 9.80665 / 4.0);
+      if (motors_sub_.copy(&am) && am.armed) f = Eigen::Vector4d(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3]);
+      if (!mpc_.initialized()) hold_yb_ = horizontal_unit(ms.attitude * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY());
+      mpc_.initialize(ms, f);
+      prepared_for_us_ = 0;
+    }
+    if (prepared_for_us_ != now) {
+      set_references(now, ms);
+      mpc_.prepare();
+    }
+    const uint64_t t1 = time::wall_ns();
+    mpc::MpcOutput out;
+    const mpc::MpcStatus st = mpc_.feedback(ms, &out);
+    const uint64_t t2 = time::wall_ns();
+    ++solves_;
+    publish_command(now, s.timestamp_sample, st, out);
+    publish_status(now, st, &out);
+    publish_reference(now, ms);
+    // Preparation phase for the next cycle, right after the feedback (real-time iteration).
+    set_references(now + period_us_, ms);
+    mpc_.prepare();
+    prepared_for_us_ = now + period_us_;
+    const uint64_t t3 = time::wall_ns();
+    msg::MpcTiming tm{};
+    tm.timestamp = now;
+    tm.prepare_us = static_cast<float>(static_cast<double>((t1 - t0) + (t3 - t2)) * 1e-3);
+    tm.feedback_us = static_cast<float>(static_cast<double>(t2 - t1) * 1e-3);
+    tm.total_us = static_cast<float>(static_cast<double>(t3 - t0) * 1e-3);
+    timing_pub_.publish(tm);
+  }
+
+  void update_trajectory() {
+    msg::Trajectory m{};
+    if (!trajectory_sub_.update(&m)) return;
+    trajectory::PolyTrajectory t;
+    if (trajectory_msg::from_message(m, &t) != trajectory::TrajectoryError::kNone) {
+      ++rejected_trajectories_;
+      return;
+    }
+    trajectory_ = t;
+    trajectory_id_ = m.trajectory_id;
+    phases_ = trajectory::flight_phase_times(trajectory_);
+    // Hover heading of the reference map: the direction the trajectory departs in, so the
+    // reference attitude at rest agrees with how the vehicle will leave.
+    const Eigen::Vector3d v1 = trajectory_.velocity(std::min(1.0, trajectory_.total_duration_s()));
+    if (Eigen::Vector2d(v1.x(), v1.y()).norm() > 1e-3) flat_cfg_.hover_heading_rad = std::atan2(v1.y(), v1.x());
+  }
+
+  bool mission_active() const {
+    return status_.nav_state == VehicleStatus::NAV_MISSION && !trajectory_.empty() &&
+           status_.trajectory_id == trajectory_id_ && status_.mission_start_us != 0;
+  }
+
+  // Reference of stage k at time t_us + k dt.
+  void set_references(uint64_t t_us, const mpc::MpcState& ms) {
+    const double dt = mpc_.stage_dt_s();
+    if (mission_active()) {
+      const double t0 = static_cast<double>(static_cast<int64_t>(t_us - status_.mission_start_us)) * 1e-6;
+      for (int k = 0; k <= mpc_.num_stages(); ++k) {
+        const double t = std::clamp(t0 + k * dt, 0.0, trajectory_.total_duration_s());
+        const trajectory::TrajectorySample smp = trajectory_.sample(t);
+        const Eigen::Vector3d v = t0 + k * dt > trajectory_.total_duration_s() ? Eigen::Vector3d::Zero() : smp.velocity_mps;
+        const flatness::FlatState<double> f = flatness::forward<double>(smp.velocity_mps, smp.acceleration_mps2,
+                                                                        smp.jerk_mps3, flat_cfg_);
+        const Eigen::Vector3d yb = f.finite ? Eigen::Vector3d(f.R_b.col(1)) : hold_yb_;
+        mpc_.set_reference(k, smp.position_m, v, yb);
+        if (k == 0) {
+          ref_p_ = smp.position_m;
+          ref_v_ = v;
+          ref_a_ = smp.acceleration_mps2;
+          ref_yb_ = yb;
+          ref_alpha_ = f.alpha_rad;
+          ref_t_ = t0;
+        }
+      }
+      hold_yb_ = horizontal_unit(ref_yb_, hold_yb_);
+      return;
+    }
+    Eigen::Vector3d p_hold = ms.position_m;
+    if (status_.nav_state == VehicleStatus::NAV_HOLD) {
+      p_hold = Eigen::Vector3d(status_.hold_position_m[0], status_.hold_position_m[1], status_.hold_position_m[2]);
+    }
+    for (int k = 0; k <= mpc_.num_stages(); ++k) mpc_.set_reference(k, p_hold, Eigen::Vector3d::Zero(), hold_yb_);
+    ref_p_ = p_hold;
+    ref_v_.setZero();
+    ref_a_.setZero();
+    ref_yb_ = hold_yb_;
+    ref_alpha_ = M_PI / 2;
+    ref_t_ = -1.0;
+  }
+
+  void publish_command(uint64_t now, uint64_t sample_us, mpc::MpcStatus st, const mpc::MpcOutput& out) {
+    msg::MpcCommand c{};
+    c.timestamp = now;
+    c.timestamp_sample = sample_us;
+    const bool ok = mpc::usable(st) && out.body_rate_radps.allFinite() && std::isfinite(out.thrust_accel_mps2);
+    for (int i = 0; i < 3; ++i) c.angular_velocity_radps[i] = ok ? out.body_rate_radps[i] : 0.0;
+    c.thrust_acc_mps2 = ok ? out.thrust_accel_mps2 : 0.0;
+    for (int i = 0; i < 4; ++i) c.motor_thrust_n[i] = ok ? out.motor_thrust_n[i] : 0.0;
+    c.valid = ok;
+    if (!ok) ++failures_;
+    command_pub_.publish(c);
+  }
+
+  void publish_invalid_command(uint64_t now) {
+    msg::MpcCommand c{};
+    c.timestamp = now;
+    c.valid = false;
+    command_pub_.publish(c);
+  }
+
+  void publish_status(uint64_t now, uint8_t status, const mpc::MpcOutput* out) {
+    msg::MpcStatus m{};
+    m.timestamp = now;
+    m.status = status;
+    if (out != nullptr) {
+      m.qp_status = static_cast<uint8_t>(out->qp_status);
+      m.qp_iterations = static_cast<uint16_t>(out->qp_iterations);
+      m.c_z = out->predicted_state[0][mpc::sidx::kCz];
+    }
+    consecutive_failures_ = status == msg::MpcStatus::STATUS_FAILED ? consecutive_failures_ + 1 : 0;
+    m.failure_count = consecutive_failures_;
+    status_pub_.publish(m);
+  }
+
+  void publish_status(uint64_t now, mpc::MpcStatus st, const mpc::MpcOutput* out) {
+    uint8_t s = msg::MpcStatus::STATUS_OK;
+    if (st == mpc::MpcStatus::kQpMaxIterations) s = msg::MpcStatus::STATUS_QP_MAX_ITER;
+    if (!mpc::usable(st)) s = msg::MpcStatus::STATUS_FAILED;
+    publish_status(now, s, out);
+  }
+
+  void publish_reference(uint64_t now, const mpc::MpcState&) {
+    msg::TrajectoryReference r{};
+    r.timestamp = now;
+    r.time_s = ref_t_;
+    for (int i = 0; i < 3; ++i) {
+      r.position_m[i] = ref_p_[i];
+      r.velocity_mps[i] = ref_v_[i];
+      r.acceleration_mps2[i] = ref_a_[i];
+      r.lateral_axis[i] = ref_yb_[i];
+    }
+    r.alpha_rad = ref_alpha_;
+    r.phase = ref_t_ < 0.0 ? msg::TrajectoryReference::PHASE_HOVER
+                           : static_cast<uint8_t>(trajectory::flight_phase_at(phases_, trajectory_.total_duration_s(), ref_t_));
+    reference_pub_.publish(r);
+  }
+
+  mpc::TailsitterMpc mpc_;
+  flatness::FlatnessConfig flat_cfg_;
+  trajectory::PolyTrajectory trajectory_;
+  trajectory::FlightPhaseTimes phases_;
+  uint32_t trajectory_id_ = 0;
+  uint64_t period_us_ = 20000;
+  uint64_t prepared_for_us_ = 0;
+  uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;
+  uint32_t consecutive_failures_ = 0;
+  Eigen::Vector3d hold_yb_ = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d ref_p_ = Eigen::Vector3d::Zero(), ref_v_ = Eigen::Vector3d::Zero(), ref_a_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ref_yb_ = Eigen::Vector3d::UnitY();
+  double ref_alpha_ = 0.0, ref_t_ = -1.0;
+  msg::VehicleStatus status_{};
+  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  bus::Subscription<msg::VehicleState> state_sub_{0};
+  bus::Subscription<msg::AeroEstimate> aero_sub_{0};
+  bus::Subscription<msg::ActuatorMotors> motors_sub_{0};
+  bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};
+  bus::Subscription<msg::Trajectory> trajectory_sub_{0};
+  bus::Publication<msg::MpcCommand> command_pub_{0};
+  bus::Publication<msg::MpcStatus> status_pub_{0};
+  bus::Publication<msg::MpcTiming> timing_pub_{0};
+  bus::Publication<msg::TrajectoryReference> reference_pub_{0};
+};
+
+}  // namespace apflight::mpc_module
+
+APFLIGHT_MODULE(mpc, apflight::mpc_module::MpcModule)

@@ -1,0 +1,107 @@
+// End-to-end SITL flights through the real apflight-sitl binary (separate processes, the
+// real plant, estimator, MPC and low-level loop), checked against the accuracy targets, and
+// the determinism of lockstep runs (identical metrics and byte-identical ULog files).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string build_dir() {
+  const char* b = std::getenv("APFLIGHT_BUILD_DIR");
+  return b ? b : ".";
+}
+
+struct Run {
+  int exit_code = -1;
+  nlohmann::json metrics;
+  std::string out_dir;
+  std::string output;
+};
+
+Run fly(const std::string& name, const std::string& args) {
+  Run r;
+  r.out_dir = build_dir() + "/test_runs/" + name;
+  fs::remove_all(r.out_dir);
+  const std::string cmd = build_dir() + "/bin/apflight-sitl --quiet --no-plots --out " + r.out_dir + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), p)) r.output += buf;
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream f(r.out_dir + "/metrics.json");
+  if (f) r.metrics = nlohmann::json::parse(f, nullptr, false);
+  return r;
+}
+
+std::vector<char> read_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+void expect_circle_targets(const Run& r) {
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(r.metrics.is_object()) << r.output;
+  EXPECT_FALSE(r.metrics["crashed"].get<bool>()) << r.output;
+  EXPECT_LE(r.metrics["rmse_m"].get<double>(), 0.35) << r.output;
+  EXPECT_LE(r.metrics["maxae_m"].get<double>(), 1.0) << r.output;
+  EXPECT_LE(r.metrics["max_sideslip_deg"].get<double>(), 5.0) << r.output;
+  EXPECT_GE(r.metrics["peak_speed_mps"].get<double>(), 7.5) << r.output;
+  EXPECT_EQ(r.metrics["mpc_failures"].get<long>(), 0) << r.output;
+  EXPECT_EQ(r.metrics["deadline_misses"]["rate_ctrl"].get<long>(), 0) << r.output;
+}
+
+}  // namespace
+
+TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
+  const Run r = fly("hover", "--scenario hover --airframe lyu_global");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(r.metrics["crashed"].get<bool>());
+  EXPECT_LE(r.metrics["maxae_m"].get<double>(), 0.3) << r.output;
+  EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.05) << r.output;
+}
+
+TEST(SitlFlight, Circle8LyuGlobal) { expect_circle_targets(fly("circle8_lyu", "--speed 8 --airframe lyu_global")); }
+TEST(SitlFlight, Circle8MaBspline) { expect_circle_targets(fly("circle8_ma", "--speed 8 --airframe ma_bspline")); }
+TEST(SitlFlight, Circle8PhiTheory) { expect_circle_targets(fly("circle8_phi", "--speed 8 --airframe phi_theory")); }
+
+TEST(SitlFlight, SameSeedGivesIdenticalMetricsAndUlog) {
+  const Run a = fly("det_a", "--scenario hover --seed 7");
+  const Run b = fly("det_b", "--scenario hover --seed 7");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  nlohmann::json ma = a.metrics, mb = b.metrics;
+  // wall-clock measurements are the only fields allowed to differ
+  for (auto* m : {&ma, &mb}) {
+    m->erase("wall_s");
+    m->erase("realtime_factor");
+    m->erase("mpc_solve_us");
+    m->erase("plan_ms");
+  }
+  EXPECT_EQ(ma.dump(), mb.dump());
+  const auto la = read_bytes(a.out_dir + "/flight_000.ulg");
+  const auto lb = read_bytes(b.out_dir + "/flight_000.ulg");
+  ASSERT_GT(la.size(), 1000u);
+  EXPECT_TRUE(la == lb) << "ULog files differ (" << la.size() << " vs " << lb.size() << " bytes)";
+  // and a different seed gives a different flight (the test above could not pass vacuously)
+  const Run c = fly("det_c", "--scenario hover --seed 8");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_FALSE(read_bytes(c.out_dir + "/flight_000.ulg") == la);
+}
+
+TEST(SitlFlight, BadInputIsRejectedWithExitCode2) {
+  EXPECT_EQ(fly("bad1", "--airframe no_such_airframe").exit_code, 2);
+  EXPECT_EQ(fly("bad2", "--scenario no_such_scenario").exit_code, 2);
+  EXPECT_EQ(fly("bad3", "--param MPC_STAGES=1000").exit_code, 2);
+  EXPECT_EQ(fly("bad4", "--wind 1,2").exit_code, 2);
+}
