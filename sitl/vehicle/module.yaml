@@ -36,11 +36,11 @@ parameters:
     description: Plant truth. Lateral motor displacement d_y.
   SIM_ARM_Z:
     type: float
-    default: 0.10
+    default: 0.20
     min: 0.01
     max: 1.0
     unit: m
-    description: Plant truth. Motor displacement toward the belly d_z.
+    description: "Motor displacement toward the belly d_z. 0.2 m (upper and lower motor pairs 0.4 m apart); with 0.1 m the lyu_global airframe's pitching moment (up to 2.8 N m at 12 m/s, alpha 60 deg) exceeds the pitch authority d_z * total thrust."
   SIM_CM:
     type: float
     default: 0.016

@@ -21,15 +21,15 @@ std::string build_dir() {
   return b ? b : ".";
 }
 
-struct Run {
+struct FlightRun {
   int exit_code = -1;
   nlohmann::json metrics;
   std::string out_dir;
   std::string output;
 };
 
-Run fly(const std::string& name, const std::string& args) {
-  Run r;
+FlightRun fly(const std::string& name, const std::string& args) {
+  FlightRun r;
   r.out_dir = build_dir() + "/test_runs/" + name;
   fs::remove_all(r.out_dir);
   const std::string cmd = build_dir() + "/bin/apflight-sitl --quiet --no-plots --out " + r.out_dir + " " + args + " 2>&1";
@@ -49,7 +49,7 @@ std::vector<char> read_bytes(const std::string& path) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-void expect_circle_targets(const Run& r) {
+void expect_circle_targets(const FlightRun& r) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(r.metrics.is_object()) << r.output;
   EXPECT_FALSE(r.metrics["crashed"].get<bool>()) << r.output;
@@ -64,7 +64,7 @@ void expect_circle_targets(const Run& r) {
 }  // namespace
 
 TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
-  const Run r = fly("hover", "--scenario hover --airframe lyu_global");
+  const FlightRun r = fly("hover", "--scenario hover --airframe lyu_global");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(r.metrics["crashed"].get<bool>());
   EXPECT_LE(r.metrics["maxae_m"].get<double>(), 0.3) << r.output;
@@ -76,8 +76,8 @@ TEST(SitlFlight, Circle8MaBspline) { expect_circle_targets(fly("circle8_ma", "--
 TEST(SitlFlight, Circle8PhiTheory) { expect_circle_targets(fly("circle8_phi", "--speed 8 --airframe phi_theory")); }
 
 TEST(SitlFlight, SameSeedGivesIdenticalMetricsAndUlog) {
-  const Run a = fly("det_a", "--scenario hover --seed 7");
-  const Run b = fly("det_b", "--scenario hover --seed 7");
+  const FlightRun a = fly("det_a", "--scenario hover --seed 7");
+  const FlightRun b = fly("det_b", "--scenario hover --seed 7");
   ASSERT_EQ(a.exit_code, 0) << a.output;
   ASSERT_EQ(b.exit_code, 0) << b.output;
   nlohmann::json ma = a.metrics, mb = b.metrics;
@@ -94,7 +94,7 @@ TEST(SitlFlight, SameSeedGivesIdenticalMetricsAndUlog) {
   ASSERT_GT(la.size(), 1000u);
   EXPECT_TRUE(la == lb) << "ULog files differ (" << la.size() << " vs " << lb.size() << " bytes)";
   // and a different seed gives a different flight (the test above could not pass vacuously)
-  const Run c = fly("det_c", "--scenario hover --seed 8");
+  const FlightRun c = fly("det_c", "--scenario hover --seed 8");
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_FALSE(read_bytes(c.out_dir + "/flight_000.ulg") == la);
 }

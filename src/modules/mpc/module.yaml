@@ -28,7 +28,7 @@ parameters:
     description: Stages the previous solution is shifted by between cycles (0 when the MPC period is shorter than a stage).
   MPC_KAPPA:
     type: float
-    default: -0.1
+    default: -0.03
     min: -2.0
     max: 2.0
     unit: 1/(m rad)

@@ -40,3 +40,17 @@ parameters:
     max: 5.0
     unit: 1/s
     description: Hover fallback horizontal velocity damping (0 = pure nose-up).
+  RC_I_LIM:
+    type: float
+    default: 150.0
+    min: 0.0
+    max: 2000.0
+    unit: rad/s^2
+    description: Body-rate integrator limit, as angular acceleration (150 rad/s^2 ~ 2.7 N m about y_b); must cover the airframe's aerodynamic moments, which the stack does not model.
+  RC_ACC_MAX:
+    type: float
+    default: 400.0
+    min: 10.0
+    max: 5000.0
+    unit: rad/s^2
+    description: Clamp of the angular acceleration demand of the rate loop.

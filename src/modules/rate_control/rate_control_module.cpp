@@ -30,6 +30,8 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     rc.kp_per_s.setConstant(param::get(param::Id::RC_KP));
     rc.ki_per_s2.setConstant(param::get(param::Id::RC_KI));
     rc.kd.setConstant(param::get(param::Id::RC_KD));
+    rc.integrator_limit_rad_s2.setConstant(param::get(param::Id::RC_I_LIM));
+    rc.max_angular_accel_rad_s2.setConstant(param::get(param::Id::RC_ACC_MAX));
     rc.inertia_kg_m2 = vehicle::inertia_diag_kgm2();
     rc.motor_time_constant_s = vehicle::motor_time_constant_s();
     rate_control::ThrustControlConfig tc;
