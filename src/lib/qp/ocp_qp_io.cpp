@@ -108,8 +108,7 @@ bool expect_keyword_int(TokenReader& reader, const char* keyword, int& value, st
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(tok.c_str(), &end, 10);
-  if (tok.empty() || end != tok.c_str() + tok.size() || errno != 0 || v < -1000000 ||
-      v > 1000000) {
+  if (tok.empty() || end != tok.c_str() + tok.size() || errno != 0 || v < -1000000 || v > 1000000) {
     return set_error(error, std::string("expected an integer after '") + keyword + "'", reader);
   }
   value = static_cast<int>(v);

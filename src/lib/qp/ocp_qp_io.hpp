@@ -160,8 +160,8 @@ bool read_ocp_qp(std::istream& is, OcpQp<NX, NU, NMAX>& qp, OcpQpSolution<NX, NU
     if (d[0] != nx || d[1] != nu || d[2] != n) return fail("dims must be integers");
   }
   if (nx != NX || nu != NU) {
-    return fail("dims " + std::to_string(nx) + "x" + std::to_string(nu) + " do not match nx=" +
-                std::to_string(NX) + ", nu=" + std::to_string(NU));
+    return fail("dims " + std::to_string(nx) + "x" + std::to_string(nu) +
+                " do not match nx=" + std::to_string(NX) + ", nu=" + std::to_string(NU));
   }
   if (n < 1 || n > NMAX) {
     return fail("horizon N=" + std::to_string(n) + " outside [1, " + std::to_string(NMAX) + "]");
@@ -180,7 +180,8 @@ bool read_ocp_qp(std::istream& is, OcpQp<NX, NU, NMAX>& qp, OcpQpSolution<NX, NU
   for (int k = 0; k <= n; ++k) {
     int idx = -1;
     if (!expect_keyword_int(rd, "stage", idx, error)) return false;
-    if (idx != k) return fail("expected stage " + std::to_string(k) + ", got " + std::to_string(idx));
+    if (idx != k)
+      return fail("expected stage " + std::to_string(k) + ", got " + std::to_string(idx));
     if (k < n) {
       const bool ok = read_matrix(rd, "A", k, Values::kFinite, qp.A[k], error) &&
                       read_matrix(rd, "B", k, Values::kFinite, qp.B[k], error) &&

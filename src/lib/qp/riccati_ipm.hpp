@@ -20,13 +20,15 @@
 //
 // Termination (infinity norms; all absolute except stationarity):
 //   stationarity  |grad_z L|  over u_k, x_1..x_N and the soft slacks, compared with
-//                 tol_stationarity * max(1, |cost gradient|_inf, max bound multiplier): the
-//                 rounding error of grad_z L grows with the size of its terms, and with the
-//                 bound weights lam/t ~ 1/mu, so an absolute 1e-8 is unreachable on problems
-//                 with large gradients (res_stationarity in IpmInfo is the absolute value)
+//                 tol_stationarity * max(1, |cost gradient|_inf): the rounding error of
+//                 grad_z L grows with the size of its terms (and with the bound weights
+//                 lam/t ~ 1/mu), so an absolute 1e-8 is unreachable on problems with large
+//                 gradients (res_stationarity in IpmInfo is the absolute value)
 //   equality      |A x + B u + b - x_next|
 //   inequality    |sigma (v - bound) + s - t|
-//   complementarity  mu = mean of t*lam and s*nu
+//   complementarity  mu = mean of t*lam and s*nu (a single pair can reach m*mu; the
+//                 max is available from max_complementarity(); driving the max to 1e-8
+//                 instead made the bound weights ~1/mu overflow the factorisation's accuracy)
 // Status and what `sol` holds afterwards:
 //   kSuccess          the converged iterate.
 //   kMaxIterations    the best finite iterate (smallest max of the four residuals).
@@ -89,6 +91,9 @@ class RiccatiIpm {
   QpStatus solve(const Problem& qp, Solution& sol, const IpmSettings& settings = {},
                  IpmInfo* info = nullptr);
 
+  // Largest single complementarity product t*lam or s*nu of the last iterate evaluated.
+  double max_complementarity() const { return max_complementarity_; }
+
   // Number of finite bounds (inequalities) of the last solve.
   int num_inequalities() const { return m_; }
 
@@ -102,7 +107,7 @@ class RiccatiIpm {
   static constexpr int kMaxIneq = 2 * NMAX * (NU + NX);
   static constexpr double kStepToBoundary = 0.995;
   static constexpr double kRefineBelowMu = 1e-2;  // refine Newton steps once mu is small
-  static constexpr double kInitSlack = 1.0;  // t, s (and multipliers) start at >= this
+  static constexpr double kInitSlack = 1.0;       // t, s (and multipliers) start at >= this
 
   struct Iterate {
     std::array<VecX, NMAX + 1> x;
@@ -112,7 +117,9 @@ class RiccatiIpm {
   };
 
   struct Residuals {
-    double stationarity = 0, equality = 0, inequality = 0, complementarity = 0;
+    double stationarity = 0, equality = 0, inequality = 0;
+    double complementarity = 0;  // mean of t*lam, s*nu over all pairs (= mu)
+    double mu = 0;
     bool finite = true;
     double merit() const {
       return std::max(std::max(stationarity, equality), std::max(inequality, complementarity));
@@ -140,9 +147,9 @@ class RiccatiIpm {
 
   // Compact inequality list, stage-ordered: stage k holds [begin_[k], begin_[k+1]).
   // var < NU indexes u_k, var >= NU indexes x_k(var - NU).
-  int n_ = 0;        // horizon of the last solve
-  int m_ = 0;        // number of inequalities
-  int m_soft_ = 0;   // number of soft inequalities (each adds one complementarity pair)
+  int n_ = 0;       // horizon of the last solve
+  int m_ = 0;       // number of inequalities
+  int m_soft_ = 0;  // number of soft inequalities (each adds one complementarity pair)
   std::array<int, NMAX + 2> begin_{};
   std::array<int, kMaxIneq> var_{};
   std::array<double, kMaxIneq> sign_{}, bound_{}, z_{}, Z_{};
@@ -151,12 +158,13 @@ class RiccatiIpm {
   std::array<Iterate, 3> iterates_{};
 
   // Residuals of the current iterate.
-  std::array<VecX, NMAX + 1> rq_{};  // stationarity in x_k (k >= 1)
-  std::array<VecU, NMAX> rr_{};      // stationarity in u_k
-  std::array<VecX, NMAX> rb_{};      // dynamics
+  std::array<VecX, NMAX + 1> rq_{};           // stationarity in x_k (k >= 1)
+  std::array<VecU, NMAX> rr_{};               // stationarity in u_k
+  std::array<VecX, NMAX> rb_{};               // dynamics
   std::array<double, kMaxIneq> rp_{}, rs_{};  // inequality, soft-slack stationarity
-  double cost_gradient_inf_ = 0;     // |cost gradient|_inf at the current iterate
-  double stationarity_scale_ = 1;    // max(1, |cost gradient|_inf, max multiplier)
+  double cost_gradient_inf_ = 0;              // |cost gradient|_inf at the current iterate
+  double max_complementarity_ = 0;
+  double stationarity_scale_ = 1;  // max(1, |cost gradient|_inf)
 
   // Newton system: diagonal weights, complementarity targets, effective gradients.
   std::array<double, kMaxIneq> w_{}, w1_{}, w2_{}, rc1_{}, rc2_{}, g1_{}, g2_{};
@@ -327,6 +335,7 @@ typename RiccatiIpm<NX, NU, NMAX>::Residuals RiccatiIpm<NX, NU, NMAX>::compute_r
   Residuals res;
   double grad_inf = 0.0;
   double comp = 0.0;
+  double comp_max = 0.0;
   for (int k = 0; k <= N; ++k) {
     if (k < N) {
       rr_[k] = qp.r[k];
@@ -337,7 +346,8 @@ typename RiccatiIpm<NX, NU, NMAX>::Residuals RiccatiIpm<NX, NU, NMAX>::compute_r
       rb_[k] = qp.b[k] - it.x[k + 1];
       rb_[k].noalias() += qp.A[k] * it.x[k];
       rb_[k].noalias() += qp.B[k] * it.u[k];
-      res.equality = std::max(res.equality, rb_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>());
+      res.equality =
+          std::max(res.equality, rb_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>());
     }
     if (k >= 1) {
       rq_[k] = qp.q[k];
@@ -356,10 +366,12 @@ typename RiccatiIpm<NX, NU, NMAX>::Residuals RiccatiIpm<NX, NU, NMAX>::compute_r
         rs_[j] = z_[j] + Z_[j] * it.s[j] - it.lam[j] - it.nu[j];
         res.stationarity = std::max(res.stationarity, std::abs(rs_[j]));
         comp += it.s[j] * it.nu[j];
+        comp_max = std::max(comp_max, it.s[j] * it.nu[j]);
       }
       rp_[j] = rp;
       res.inequality = std::max(res.inequality, std::abs(rp));
       comp += it.t[j] * it.lam[j];
+      comp_max = std::max(comp_max, it.t[j] * it.lam[j]);
       if (var < NU) {
         rr_[k](var) -= sign_[j] * it.lam[j];
       } else {
@@ -381,12 +393,12 @@ typename RiccatiIpm<NX, NU, NMAX>::Residuals RiccatiIpm<NX, NU, NMAX>::compute_r
     }
   }
   const int pairs = m_ + m_soft_;
-  res.complementarity = pairs > 0 ? comp / pairs : 0.0;
+  res.mu = pairs > 0 ? comp / pairs : 0.0;
+  res.complementarity = res.mu;
+  max_complementarity_ = comp_max;
   res.finite = std::isfinite(fin);
   cost_gradient_inf_ = grad_inf;
-  double lam_max = 0.0;
-  for (int j = 0; j < m_; ++j) lam_max = std::max(lam_max, it.lam[j]);
-  stationarity_scale_ = std::max(1.0, std::max(grad_inf, lam_max));
+  stationarity_scale_ = std::max(1.0, grad_inf);
   return res;
 }
 
@@ -451,13 +463,10 @@ bool RiccatiIpm<NX, NU, NMAX>::factorize(const Problem& qp, const Iterate& it) {
 }
 
 template <int NX, int NU, int NMAX>
-void RiccatiIpm<NX, NU, NMAX>::riccati_solve(int N, const Problem& qp,
-                                             const std::array<VecX, NMAX + 1>& gq,
-                                             const std::array<VecU, NMAX>& gr,
-                                             const std::array<VecX, NMAX>& rb,
-                                             std::array<VecX, NMAX + 1>& dx,
-                                             std::array<VecU, NMAX>& du,
-                                             std::array<VecX, NMAX>& dpi) {
+void RiccatiIpm<NX, NU, NMAX>::riccati_solve(
+    int N, const Problem& qp, const std::array<VecX, NMAX + 1>& gq,
+    const std::array<VecU, NMAX>& gr, const std::array<VecX, NMAX>& rb,
+    std::array<VecX, NMAX + 1>& dx, std::array<VecU, NMAX>& du, std::array<VecX, NMAX>& dpi) {
   // Backward vector recursion with the stored factors.
   p_[N] = gq[N];
   VecX h;
@@ -522,7 +531,8 @@ void RiccatiIpm<NX, NU, NMAX>::refine(const Problem& qp) {
 }
 
 template <int NX, int NU, int NMAX>
-void RiccatiIpm<NX, NU, NMAX>::solve_newton(const Problem& qp, const Iterate& it, bool refine_step) {
+void RiccatiIpm<NX, NU, NMAX>::solve_newton(const Problem& qp, const Iterate& it,
+                                            bool refine_step) {
   const int N = qp.N;
   // Effective gradients: residuals plus the eliminated inequality/slack terms.
   for (int k = 0; k <= N; ++k) {
@@ -697,8 +707,7 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
   };
   const auto converged = [&](const Residuals& r) {
     return r.stationarity <= settings.tol_stationarity * stationarity_scale_ &&
-           r.equality <= settings.tol_equality &&
-           r.inequality <= settings.tol_inequality &&
+           r.equality <= settings.tol_equality && r.inequality <= settings.tol_inequality &&
            r.complementarity <= settings.tol_complementarity;
   };
   const auto primal_converged = [&](const Residuals& r) {
@@ -734,7 +743,7 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
 
     const Iterate& it = iterates_[cur];
     if (!factorize(qp, it)) return finish(QpStatus::kNumericalFailure);
-    const double mu = res.complementarity;
+    const double mu = res.mu;
     double alpha = 1.0;
     if (pairs > 0) {
       // Predictor (affine scaling).

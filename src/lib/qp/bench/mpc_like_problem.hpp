@@ -50,7 +50,7 @@ inline void make_mpc_like_problem(MpcQp& qp, double initial_offset_m = 3.0) {
   for (int k = 0; k < kMpcN; ++k) {
     const double psi = turn_rate * dt * k;
     Eigen::Matrix<double, nx + nu, nx + nu> m = Eigen::Matrix<double, nx + nu, nx + nu>::Zero();
-    m.block<3, 3>(0, 3).setIdentity();                      // p' = v
+    m.block<3, 3>(0, 3).setIdentity();                          // p' = v
     m.block<3, 3>(3, 3) = -0.15 * Eigen::Matrix3d::Identity();  // drag
     // attitude error tilts the thrust vector (heading psi, bank angle in the turn)
     const double c = std::cos(psi), s = std::sin(psi), tb = g / std::cos(bank);
@@ -66,7 +66,7 @@ inline void make_mpc_like_problem(MpcQp& qp, double initial_offset_m = 3.0) {
     m(9, 10) = turn_rate * 0.2;  // gyroscopic coupling in the turn
     m(10, 9) = -turn_rate * 0.2;
     m.block<3, 4>(9, 12) = Eigen::Vector3d(40.0, 30.0, 5.0).asDiagonal() * mix.bottomRows<3>();
-    m.block<1, 4>(5, 12) = -2.0 * mix.row(0);               // collective thrust -> v_z
+    m.block<1, 4>(5, 12) = -2.0 * mix.row(0);  // collective thrust -> v_z
     m.block<4, 4>(12, 12) = -(1.0 / 0.04) * Eigen::Matrix4d::Identity();  // motor lag
     m.block<4, 4>(12, nx) = (1.0 / 0.04) * Eigen::Matrix4d::Identity();
     m.block<2, 2>(16, 0).setIdentity();  // integrators of the horizontal position error
@@ -81,7 +81,8 @@ inline void make_mpc_like_problem(MpcQp& qp, double initial_offset_m = 3.0) {
   for (int k = 0; k <= kMpcN; ++k) {
     qp.Q[k] = qd.asDiagonal();
     if (k == kMpcN) qp.Q[k] *= 10.0;
-    qp.q[k] = -0.1 * qp.Q[k].diagonal().cwiseProduct(Eigen::Matrix<double, nx, 1>::Constant(0.01 * k));
+    qp.q[k] =
+        -0.1 * qp.Q[k].diagonal().cwiseProduct(Eigen::Matrix<double, nx, 1>::Constant(0.01 * k));
     if (k < kMpcN) {
       qp.R[k] = 0.5 * Eigen::Matrix4d::Identity();
       qp.S[k].setZero();

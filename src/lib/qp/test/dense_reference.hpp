@@ -240,8 +240,7 @@ void random_problem(OcpQp<NX, NU, NMAX>& p, int N, unsigned seed) {
   p.x0 = rnd(NX, 1);
   for (int k = 0; k <= N; ++k) {
     const MatrixXd L = rnd(NX + NU, NX + NU);
-    const MatrixXd H = L * L.transpose() / (NX + NU) +
-                       0.5 * MatrixXd::Identity(NX + NU, NX + NU);
+    const MatrixXd H = L * L.transpose() / (NX + NU) + 0.5 * MatrixXd::Identity(NX + NU, NX + NU);
     p.Q[k] = H.topLeftCorner(NX, NX);
     p.q[k] = rnd(NX, 1);
     if (k < N) {
