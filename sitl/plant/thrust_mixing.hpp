@@ -12,7 +12,9 @@
 namespace apflight::sitl {
 
 // Sign of each motor's propeller drag torque about +x_B.
-inline Eigen::Vector4d drag_torque_signs() { return Eigen::Vector4d(1.0, -1.0, -1.0, 1.0); }
+inline Eigen::Vector4d drag_torque_signs() {
+  return Eigen::Vector4d(1.0, -1.0, -1.0, 1.0);
+}
 
 inline Eigen::Matrix4d thrust_mixing_matrix(const MotorGeometry& g) {
   const double cm = g.torque_coefficient_m;
@@ -20,7 +22,7 @@ inline Eigen::Matrix4d thrust_mixing_matrix(const MotorGeometry& g) {
   const double dy = g.arm_y_m;
   const Eigen::Vector4d s = drag_torque_signs();
   Eigen::Matrix4d a;
-  a << 1.0, 1.0, 1.0, 1.0,                       //
+  a << 1.0, 1.0, 1.0, 1.0,                         //
       cm * s[0], cm * s[1], cm * s[2], cm * s[3],  //
       dz, -dz, dz, -dz,                            //
       -dy, -dy, dy, dy;
@@ -28,6 +30,8 @@ inline Eigen::Matrix4d thrust_mixing_matrix(const MotorGeometry& g) {
 }
 
 // Spin direction of each rotor about +x_B (+1 or -1), opposite to its drag-torque sign on the body.
-inline Eigen::Vector4d rotor_spin_directions() { return -drag_torque_signs(); }
+inline Eigen::Vector4d rotor_spin_directions() {
+  return -drag_torque_signs();
+}
 
 }  // namespace apflight::sitl

@@ -34,8 +34,9 @@ bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
   }
   step_us_ = static_cast<uint64_t>(std::llround(steps));
   dt_s_ = static_cast<double>(step_us_) * 1e-6;
-  const std::filesystem::path dir =
-      cfg.airframe_dir.empty() ? aero::default_airframe_dir() : std::filesystem::path(cfg.airframe_dir);
+  const std::filesystem::path dir = cfg.airframe_dir.empty()
+                                        ? aero::default_airframe_dir()
+                                        : std::filesystem::path(cfg.airframe_dir);
   aero_ = aero::load_airframe(cfg.airframe, dir, error);
   if (!aero_) return false;
   std::string werr;
@@ -108,7 +109,8 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
     g.q[1] = tr.attitude_b_to_ned.x();
     g.q[2] = tr.attitude_b_to_ned.y();
     g.q[3] = tr.attitude_b_to_ned.z();
-    for (int i = 0; i < kNumMotors; ++i) g.motor_thrust_n[i] = static_cast<float>(o.motor_thrust_n[i]);
+    for (int i = 0; i < kNumMotors; ++i)
+      g.motor_thrust_n[i] = static_cast<float>(o.motor_thrust_n[i]);
     g.airspeed_mps = static_cast<float>(o.air.airspeed_mps);
     g.alpha_rad = static_cast<float>(o.air.alpha_rad);
     g.beta_rad = static_cast<float>(o.air.beta_rad);
@@ -127,7 +129,8 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
       m.gyro_radps[i] = static_cast<float>(gyro[i]);
       m.accel_mps2[i] = static_cast<float>(accel[i]);
     }
-    m.clip_mask = static_cast<uint8_t>((s->accel_clipped ? 0x07 : 0) | (s->gyro_clipped ? 0x38 : 0));
+    m.clip_mask =
+        static_cast<uint8_t>((s->accel_clipped ? 0x07 : 0) | (s->gyro_clipped ? 0x38 : 0));
     imu_pub_.publish(m);
   }
   gnss_->set_outage(faults_.gnss_outage);
@@ -144,9 +147,11 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
       m.position_m[i] = p[i];
       m.velocity_mps[i] = static_cast<float>(s->velocity_ned_mps[i]);
     }
-    m.position_std_m = static_cast<float>(std::max(s->horizontal_accuracy_m, s->vertical_accuracy_m));
+    m.position_std_m =
+        static_cast<float>(std::max(s->horizontal_accuracy_m, s->vertical_accuracy_m));
     m.velocity_std_mps = static_cast<float>(s->speed_accuracy_mps);
-    m.fix_type = static_cast<uint8_t>(s->fix_type == sensors::GnssFixType::kNoFix ? 0 : static_cast<int>(s->fix_type));
+    m.fix_type = static_cast<uint8_t>(
+        s->fix_type == sensors::GnssFixType::kNoFix ? 0 : static_cast<int>(s->fix_type));
     m.satellites_used = s->satellites_used;
     gnss_pub_.publish(m);
   }

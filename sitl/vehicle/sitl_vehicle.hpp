@@ -7,8 +7,8 @@
 #include <memory>
 #include <string>
 
-#include "apflight/msg/topics.hpp"
 #include "aero/aero_model.hpp"
+#include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
 #include "plant/plant.hpp"
 #include "sensors/barometer.hpp"
@@ -38,7 +38,8 @@ struct SitlVehicleConfig {
 // Faults the simulator can inject (sensor and actuator side).
 struct SensorFaults {
   bool gnss_outage = false;
-  Eigen::Vector3d gnss_position_offset_m = Eigen::Vector3d::Zero();  // added to one sample when armed
+  Eigen::Vector3d gnss_position_offset_m =
+      Eigen::Vector3d::Zero();  // added to one sample when armed
   bool gnss_spike_pending = false;
   Eigen::Vector3d gyro_offset_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_offset_mps2 = Eigen::Vector3d::Zero();
@@ -67,7 +68,9 @@ class SitlVehicle {
   const PlantOutputs& outputs() { return plant_->outputs(); }
   const Eigen::Vector3d& wind_ned_mps() const { return wind_ned_; }
   SensorFaults& faults() { return faults_; }
-  void set_motor_efficiency(const std::array<double, kNumMotors>& e) { plant_->set_motor_efficiency(e); }
+  void set_motor_efficiency(const std::array<double, kNumMotors>& e) {
+    plant_->set_motor_efficiency(e);
+  }
   const SitlVehicleStats& stats() const { return stats_; }
 
  private:

@@ -32,7 +32,8 @@ FlightRun fly(const std::string& name, const std::string& args) {
   FlightRun r;
   r.out_dir = build_dir() + "/test_runs/" + name;
   fs::remove_all(r.out_dir);
-  const std::string cmd = build_dir() + "/bin/apflight-sitl --quiet --no-plots --out " + r.out_dir + " " + args + " 2>&1";
+  const std::string cmd = build_dir() + "/bin/apflight-sitl --quiet --no-plots --out " + r.out_dir +
+                          " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
   char buf[4096];
@@ -71,9 +72,15 @@ TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
   EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.05) << r.output;
 }
 
-TEST(SitlFlight, Circle8LyuGlobal) { expect_circle_targets(fly("circle8_lyu", "--speed 8 --airframe lyu_global")); }
-TEST(SitlFlight, Circle8MaBspline) { expect_circle_targets(fly("circle8_ma", "--speed 8 --airframe ma_bspline")); }
-TEST(SitlFlight, Circle8PhiTheory) { expect_circle_targets(fly("circle8_phi", "--speed 8 --airframe phi_theory")); }
+TEST(SitlFlight, Circle8LyuGlobal) {
+  expect_circle_targets(fly("circle8_lyu", "--speed 8 --airframe lyu_global"));
+}
+TEST(SitlFlight, Circle8MaBspline) {
+  expect_circle_targets(fly("circle8_ma", "--speed 8 --airframe ma_bspline"));
+}
+TEST(SitlFlight, Circle8PhiTheory) {
+  expect_circle_targets(fly("circle8_phi", "--speed 8 --airframe phi_theory"));
+}
 
 TEST(SitlFlight, SameSeedGivesIdenticalMetricsAndUlog) {
   const FlightRun a = fly("det_a", "--scenario hover --seed 7");

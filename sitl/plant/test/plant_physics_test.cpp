@@ -135,7 +135,8 @@ TEST(PlantPhysics, ThrustForceAndMomentFromMotorPositions) {
   const double dy = p.geometry.arm_y_m, dz = p.geometry.arm_z_m,
                cm = p.geometry.torque_coefficient_m;
   const Eigen::Vector3d r[4] = {{0, dy, dz}, {0, dy, -dz}, {0, -dy, dz}, {0, -dy, -dz}};
-  const double drag_sign[4] = {1.0, -1.0, -1.0, 1.0};  // diagonal pairs spin alike (see thrust_mixing.hpp)
+  const double drag_sign[4] = {1.0, -1.0, -1.0,
+                               1.0};  // diagonal pairs spin alike (see thrust_mixing.hpp)
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
   double force = 0.0;
   for (int i = 0; i < 4; ++i) {

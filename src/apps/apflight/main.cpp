@@ -16,7 +16,9 @@
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,7 +61,8 @@ int main(int argc, char** argv) {
   wq::WorkQueueManager::instance().start_threads(opt);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::printf("apflight: %d modules running%s\n", module::kModuleCount - failed, failed ? " (some failed)" : "");
+  std::printf("apflight: %d modules running%s\n", module::kModuleCount - failed,
+              failed ? " (some failed)" : "");
   while (!g_stop) pause();
   wq::WorkQueueManager::instance().stop_threads();
   for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();

@@ -16,8 +16,9 @@ FlightPhase FlightMetrics::phase_at(double t_s) const {
   return FlightPhase::kLevel;
 }
 
-void FlightMetrics::add_tracking(double t_traj_s, const Eigen::Vector3d& p_true, const Eigen::Vector3d& p_ref,
-                                 double beta_rad, double airspeed_mps, double speed_mps) {
+void FlightMetrics::add_tracking(double t_traj_s, const Eigen::Vector3d& p_true,
+                                 const Eigen::Vector3d& p_ref, double beta_rad, double airspeed_mps,
+                                 double speed_mps) {
   const double e = (p_true - p_ref).norm();
   last_error_m_ = e;
   whole_.add(e);
@@ -31,7 +32,8 @@ void FlightMetrics::add_tracking(double t_traj_s, const Eigen::Vector3d& p_true,
 
 void FlightMetrics::add_estimator(const Eigen::Vector3d& p_est, const Eigen::Vector3d& p_true,
                                   const Eigen::Vector3d& v_est, const Eigen::Vector3d& v_true,
-                                  const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q_true) {
+                                  const Eigen::Quaterniond& q_est,
+                                  const Eigen::Quaterniond& q_true) {
   est_pos_.add((p_est - p_true).norm());
   est_vel_.add((v_est - v_true).norm());
   est_att_deg_.add(q_est.angularDistance(q_true) * 180.0 / M_PI);
@@ -46,7 +48,8 @@ namespace {
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  const std::size_t i =
+      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
   return v[i];
 }
 }  // namespace
@@ -62,14 +65,16 @@ nlohmann::json FlightMetrics::to_json() const {
   j["peak_speed_mps"] = peak_speed_mps_;
   const char* names[3] = {"forward_transition", "level", "backward_transition"};
   for (int i = 0; i < 3; ++i) {
-    j["phases"][names[i]] = {{"rmse_m", phase_[i].rms()}, {"maxae_m", phase_[i].max_abs}, {"samples", phase_[i].n}};
+    j["phases"][names[i]] = {
+        {"rmse_m", phase_[i].rms()}, {"maxae_m", phase_[i].max_abs}, {"samples", phase_[i].n}};
   }
   j["phases"]["forward_transition"]["end_s"] = fwd_end_s_;
   j["phases"]["backward_transition"]["start_s"] = bwd_start_s_;
-  j["mpc_solve_us"] = {{"median", quantile(mpc_us_, 0.5)},
-                       {"p99", quantile(mpc_us_, 0.99)},
-                       {"max", mpc_us_.empty() ? 0.0 : *std::max_element(mpc_us_.begin(), mpc_us_.end())},
-                       {"samples", mpc_us_.size()}};
+  j["mpc_solve_us"] = {
+      {"median", quantile(mpc_us_, 0.5)},
+      {"p99", quantile(mpc_us_, 0.99)},
+      {"max", mpc_us_.empty() ? 0.0 : *std::max_element(mpc_us_.begin(), mpc_us_.end())},
+      {"samples", mpc_us_.size()}};
   long failures = 0;
   json counts = json::object();
   for (const auto& [status, n] : mpc_status_) {
@@ -78,7 +83,9 @@ nlohmann::json FlightMetrics::to_json() const {
   }
   j["mpc_status_counts"] = counts;
   j["mpc_failures"] = failures;
-  j["estimator"] = {{"pos_rms_m", est_pos_.rms()}, {"vel_rms_mps", est_vel_.rms()}, {"att_rms_deg", est_att_deg_.rms()},
+  j["estimator"] = {{"pos_rms_m", est_pos_.rms()},
+                    {"vel_rms_mps", est_vel_.rms()},
+                    {"att_rms_deg", est_att_deg_.rms()},
                     {"pos_max_m", est_pos_.max_abs}};
   return j;
 }

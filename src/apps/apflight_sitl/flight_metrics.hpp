@@ -34,8 +34,9 @@ class FlightMetrics {
 
   void add_tracking(double t_traj_s, const Eigen::Vector3d& p_true, const Eigen::Vector3d& p_ref,
                     double beta_rad, double airspeed_mps, double speed_mps);
-  void add_estimator(const Eigen::Vector3d& p_est, const Eigen::Vector3d& p_true, const Eigen::Vector3d& v_est,
-                     const Eigen::Vector3d& v_true, const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q_true);
+  void add_estimator(const Eigen::Vector3d& p_est, const Eigen::Vector3d& p_true,
+                     const Eigen::Vector3d& v_est, const Eigen::Vector3d& v_true,
+                     const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q_true);
   void add_mpc_timing(double total_us) { mpc_us_.push_back(total_us); }
   void add_mpc_status(int status) { ++mpc_status_[status]; }
   void mark_crash(const std::string& reason);

@@ -11,8 +11,17 @@
 
 namespace apflight::sitl_app {
 
-enum class OperatorPhase { kWaitEstimate, kArm, kTakeoff, kSettleBeforeMission, kMission, kSettleAfterMission,
-                           kLand, kDone, kFailed };
+enum class OperatorPhase {
+  kWaitEstimate,
+  kArm,
+  kTakeoff,
+  kSettleBeforeMission,
+  kMission,
+  kSettleAfterMission,
+  kLand,
+  kDone,
+  kFailed
+};
 const char* to_string(OperatorPhase p);
 
 class FlightOperator {
@@ -21,7 +30,9 @@ class FlightOperator {
   // Called once per physics step after the firmware ran.
   void step(uint64_t now_us);
   OperatorPhase phase() const { return phase_; }
-  bool finished() const { return phase_ == OperatorPhase::kDone || phase_ == OperatorPhase::kFailed; }
+  bool finished() const {
+    return phase_ == OperatorPhase::kDone || phase_ == OperatorPhase::kFailed;
+  }
   const std::string& failure() const { return failure_; }
   uint64_t mission_start_us() const { return mission_start_us_; }
   bool in_mission() const { return mission_start_us_ != 0 && !mission_done_; }

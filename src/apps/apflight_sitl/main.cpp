@@ -5,8 +5,8 @@
 // Plans (or loads) the trajectory, then flies: arm, take off, hover, the full-envelope
 // trajectory, hover, land, disarm. Writes DIR/metrics.json, the ULog, the trajectory and the
 // figures; prints a metrics table. Exit status: 0 flown, 1 crashed or failed, 2 bad input.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -27,6 +27,7 @@
 #include "planner/planner.hpp"
 #include "planner/scenario.hpp"
 #include "time/clock.hpp"
+#include "trajectory/flight_phases.hpp"
 #include "trajectory/trajectory_json.hpp"
 #include "vehicle/sitl_vehicle.hpp"
 #include "work_queue/work_queue.hpp"
@@ -80,23 +81,6 @@ int fail_input(const std::string& what) {
   return 2;
 }
 
-// Trajectory time at which the reference speed first reaches / last leaves 90 % of its peak.
-void transition_times(const trajectory::PolyTrajectory& t, double* fwd_end, double* bwd_start) {
-  const double total = t.total_duration_s();
-  double peak = 0.0;
-  for (double s = 0.0; s <= total; s += 0.01) peak = std::max(peak, t.velocity(s).norm());
-  *fwd_end = 0.0;
-  *bwd_start = total;
-  bool first = true;
-  for (double s = 0.0; s <= total; s += 0.01) {
-    if (t.velocity(s).norm() >= 0.9 * peak) {
-      if (first) *fwd_end = s;
-      first = false;
-      *bwd_start = s;
-    }
-  }
-}
-
 uint64_t deadline_misses(wq::QueueId q) {
   auto& queue = wq::WorkQueueManager::instance().queue(q);
   uint64_t n = 0;
@@ -117,7 +101,8 @@ int main(int argc, char** argv) {
   app.add_option("--wind", o.wind, "constant wind N,E,D [m/s]");
   app.add_option("--estimator", o.estimator, "ekf | truth")->check(CLI::IsMember({"ekf", "truth"}));
   app.add_option("--controller", o.controller, "ap-mpc")->check(CLI::IsMember({"ap-mpc"}));
-  app.add_option("--sensors", o.sensors, "default | ideal")->check(CLI::IsMember({"default", "ideal"}));
+  app.add_option("--sensors", o.sensors, "default | ideal")
+      ->check(CLI::IsMember({"default", "ideal"}));
   app.add_option("--seed", o.seed, "random seed of sensors and wind");
   app.add_flag("--realtime", o.realtime, "pace the simulation with the wall clock");
   app.add_option("--out", o.out, "output directory");
@@ -134,7 +119,8 @@ int main(int argc, char** argv) {
   for (const std::string& kv : o.param_overrides) {
     const auto eq = kv.find('=');
     param::Id id{};
-    if (eq == std::string::npos || !param::find(kv.substr(0, eq), &id)) return fail_input("bad --param " + kv);
+    if (eq == std::string::npos || !param::find(kv.substr(0, eq), &id))
+      return fail_input("bad --param " + kv);
     char* end = nullptr;
     const double v = std::strtod(kv.c_str() + eq + 1, &end);
     if (*end != '\0') return fail_input("bad value in --param " + kv);
@@ -149,7 +135,8 @@ int main(int argc, char** argv) {
   planner::ScenarioOverrides ov;
   ov.speed_mps = o.speed_mps;
   if (o.radius_m > 0.0) ov.radius_m = o.radius_m;
-  const planner::ScenarioLoadResult sc = planner::load_scenario_file(planner::scenario_path(o.scenario_dir, o.scenario), ov);
+  const planner::ScenarioLoadResult sc =
+      planner::load_scenario_file(planner::scenario_path(o.scenario_dir, o.scenario), ov);
   if (!sc.ok) return fail_input(sc.error);
   std::error_code ec;
   fs::create_directories(o.out, ec);
@@ -170,12 +157,13 @@ int main(int argc, char** argv) {
   }
   {
     const std::string path = o.out + "/trajectory.json";
-    const nlohmann::json planner_params = {{"scenario", sc.scenario.name}, {"speed_mps", o.speed_mps}};
-    if (!trajectory::write_trajectory_file(path, traj, planner_params, &err)) return fail_input(err);
+    const nlohmann::json planner_params = {{"scenario", sc.scenario.name},
+                                           {"speed_mps", o.speed_mps}};
+    if (!trajectory::write_trajectory_file(path, traj, planner_params, &err))
+      return fail_input(err);
   }
   const Eigen::Vector3d start = traj.position(0.0);
-  double fwd_end = 0.0, bwd_start = 0.0;
-  transition_times(traj, &fwd_end, &bwd_start);
+  const trajectory::FlightPhaseTimes phase_times = trajectory::flight_phase_times(traj);
 
   // ---- vehicle
   sitl::SitlVehicleConfig vc = sitl::SitlVehicleConfig::from_params();
@@ -200,7 +188,7 @@ int main(int argc, char** argv) {
   // ---- fly
   sitl_app::FlightOperator op(traj, -start.z());
   sitl_app::FlightMetrics metrics;
-  metrics.set_phases(fwd_end, bwd_start);
+  metrics.set_phases(phase_times.forward_end_s, phase_times.backward_start_s);
   bus::Subscription<msg::MpcTiming> timing_sub{0};
   bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
   bus::Subscription<msg::VehicleState> state_sub{0};
@@ -234,25 +222,28 @@ int main(int argc, char** argv) {
     // tumbling), ground contact outside take-off and landing
     if (!ps.position_ned_m.allFinite() || !ps.attitude_b_to_ned.coeffs().allFinite()) {
       metrics.mark_crash("non-finite plant state");
-    } else if ((ps.attitude_b_to_ned * Eigen::Vector3d::UnitX()).z() > 0.707 || ps.body_rate_radps.norm() > 10.0) {
+    } else if ((ps.attitude_b_to_ned * Eigen::Vector3d::UnitX()).z() > 0.707 ||
+               ps.body_rate_radps.norm() > 10.0) {
       metrics.mark_crash("attitude loss");
     } else if (airborne_phase && po.ground_contact) {
       metrics.mark_crash("ground contact in flight");
     }
 
-    if (op.in_mission() && t_us >= op.mission_start_us() && (t_us - op.mission_start_us()) % 10000 == 0) {
+    if (op.in_mission() && t_us >= op.mission_start_us() &&
+        (t_us - op.mission_start_us()) % 10000 == 0) {
       const double tt = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
       if (tt <= traj.total_duration_s()) {
-        metrics.add_tracking(tt, ps.position_ned_m, traj.position(tt), po.air.beta_rad, po.air.airspeed_mps,
-                             ps.velocity_ned_mps.norm());
+        metrics.add_tracking(tt, ps.position_ned_m, traj.position(tt), po.air.beta_rad,
+                             po.air.airspeed_mps, ps.velocity_ned_mps.norm());
       }
     }
     msg::VehicleState vs{};
     if (airborne_phase && t_us % 10000 == 0 && state_sub.copy(&vs)) {
-      metrics.add_estimator(Eigen::Vector3d(vs.position_m[0], vs.position_m[1], vs.position_m[2]), ps.position_ned_m,
-                            Eigen::Vector3d(vs.velocity_mps[0], vs.velocity_mps[1], vs.velocity_mps[2]),
-                            ps.velocity_ned_mps, Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
-                            ps.attitude_b_to_ned);
+      metrics.add_estimator(
+          Eigen::Vector3d(vs.position_m[0], vs.position_m[1], vs.position_m[2]), ps.position_ned_m,
+          Eigen::Vector3d(vs.velocity_mps[0], vs.velocity_mps[1], vs.velocity_mps[2]),
+          ps.velocity_ned_mps, Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
+          ps.attitude_b_to_ned);
     }
     if (!vehicle.step()) {
       metrics.mark_crash(std::string("plant integration failed: ") + vehicle.plant().error());
@@ -260,8 +251,9 @@ int main(int argc, char** argv) {
     if (tty && t_us >= next_progress_us) {
       next_progress_us = t_us + 250000;
       std::fprintf(stderr, "\r  t %6.1f s  %-8s  speed %5.1f m/s  alt %5.1f m  err %5.2f m   ",
-                   static_cast<double>(t_us) * 1e-6, sitl_app::to_string(op.phase()), ps.velocity_ned_mps.norm(),
-                   -ps.position_ned_m.z(), op.in_mission() ? metrics.last_error_m() : 0.0);
+                   static_cast<double>(t_us) * 1e-6, sitl_app::to_string(op.phase()),
+                   ps.velocity_ned_mps.norm(), -ps.position_ned_m.z(),
+                   op.in_mission() ? metrics.last_error_m() : 0.0);
     }
     if (o.realtime) {
       const auto target = wall0 + std::chrono::microseconds(t_us);
@@ -269,7 +261,8 @@ int main(int argc, char** argv) {
     }
   }
   if (tty) std::fprintf(stderr, "\n");
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
 
   bool ok = !metrics.crashed() && op.phase() == sitl_app::OperatorPhase::kDone;
@@ -291,7 +284,8 @@ int main(int argc, char** argv) {
                           {"mpc", deadline_misses(wq::QueueId::kMpc)},
                           {"lp_default", deadline_misses(wq::QueueId::kLpDefault)},
                           {"logger", deadline_misses(wq::QueueId::kLogger)}};
-  j["dshot"] = {{"frames", vehicle.stats().dshot_frames}, {"bad_crc", vehicle.stats().dshot_bad_crc}};
+  j["dshot"] = {{"frames", vehicle.stats().dshot_frames},
+                {"bad_crc", vehicle.stats().dshot_bad_crc}};
   j["sim_s"] = static_cast<double>(t_us) * 1e-6;
   j["wall_s"] = wall_s;
   j["realtime_factor"] = wall_s > 0 ? static_cast<double>(t_us) * 1e-6 / wall_s : 0.0;
@@ -300,21 +294,24 @@ int main(int argc, char** argv) {
     std::ofstream f(o.out + "/metrics.json");
     f << j.dump(2) << "\n";
   }
-  std::printf("\napflight-sitl: %s at %.1f m/s on %s (%s estimator, seed %llu)\n", sc.scenario.name.c_str(),
-              o.speed_mps, o.airframe.c_str(), o.estimator.c_str(), static_cast<unsigned long long>(o.seed));
+  std::printf("\napflight-sitl: %s at %.1f m/s on %s (%s estimator, seed %llu)\n",
+              sc.scenario.name.c_str(), o.speed_mps, o.airframe.c_str(), o.estimator.c_str(),
+              static_cast<unsigned long long>(o.seed));
   std::printf("  %-22s %10s %10s\n", "phase", "RMSE [m]", "MaxAE [m]");
-  std::printf("  %-22s %10.3f %10.3f\n", "whole trajectory", j["rmse_m"].get<double>(), j["maxae_m"].get<double>());
+  std::printf("  %-22s %10.3f %10.3f\n", "whole trajectory", j["rmse_m"].get<double>(),
+              j["maxae_m"].get<double>());
   for (const char* p : {"forward_transition", "level", "backward_transition"}) {
     std::printf("  %-22s %10.3f %10.3f\n", p, j["phases"][p]["rmse_m"].get<double>(),
                 j["phases"][p]["maxae_m"].get<double>());
   }
-  std::printf("  max sideslip (level) %.2f deg, peak speed %.2f m/s\n", j["max_sideslip_deg"].get<double>(),
-              j["peak_speed_mps"].get<double>());
+  std::printf("  max sideslip (level) %.2f deg, peak speed %.2f m/s\n",
+              j["max_sideslip_deg"].get<double>(), j["peak_speed_mps"].get<double>());
   std::printf("  MPC solve: median %.0f us, p99 %.0f us, max %.0f us; failures %ld\n",
               j["mpc_solve_us"]["median"].get<double>(), j["mpc_solve_us"]["p99"].get<double>(),
               j["mpc_solve_us"]["max"].get<double>(), j["mpc_failures"].get<long>());
   std::printf("  estimator error RMS: pos %.3f m, vel %.3f m/s, att %.2f deg\n",
-              j["estimator"]["pos_rms_m"].get<double>(), j["estimator"]["vel_rms_mps"].get<double>(),
+              j["estimator"]["pos_rms_m"].get<double>(),
+              j["estimator"]["vel_rms_mps"].get<double>(),
               j["estimator"]["att_rms_deg"].get<double>());
   std::printf("  sim %.1f s in %.1f s wall (%.0fx real time)\n", j["sim_s"].get<double>(), wall_s,
               j["realtime_factor"].get<double>());
@@ -330,9 +327,11 @@ int main(int argc, char** argv) {
       if (e.path().extension() == ".ulg") ulog = e.path().string();
     }
     if (!ulog.empty()) {
-      const std::string cmd = std::string(APFLIGHT_BIN_DIR) + "/apflight-ulog csv " + ulog + " " + csv +
-                              " && /usr/bin/python3 " + APFLIGHT_SOURCE_DIR + "/tools/plot_flight.py " + o.out;
-      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "apflight-sitl: warning: plotting failed\n");
+      const std::string cmd = std::string(APFLIGHT_BIN_DIR) + "/apflight-ulog csv " + ulog + " " +
+                              csv + " && /usr/bin/python3 " + APFLIGHT_SOURCE_DIR +
+                              "/tools/plot_flight.py " + o.out;
+      if (std::system(cmd.c_str()) != 0)
+        std::fprintf(stderr, "apflight-sitl: warning: plotting failed\n");
     }
   }
   std::printf("  results in %s\n", o.out.c_str());

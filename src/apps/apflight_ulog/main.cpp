@@ -54,10 +54,11 @@ int main(int argc, char** argv) {
   if (*info) {
     std::printf("%-24s %8s %s\n", "topic", "samples", "fields");
     for (const auto& [id, sub] : r.subscriptions()) {
-      std::printf("%-24s %8zu %zu\n", sub.message_name.c_str(), counts[id], sub.format->fields.size());
+      std::printf("%-24s %8zu %zu\n", sub.message_name.c_str(), counts[id],
+                  sub.format->fields.size());
     }
-    std::printf("%zu parameters, %zu log messages, %u dropouts\n", r.parameters().size(), r.log_strings().size(),
-                r.dropouts());
+    std::printf("%zu parameters, %zu log messages, %u dropouts\n", r.parameters().size(),
+                r.log_strings().size(), r.dropouts());
     for (const auto& l : r.log_strings()) {
       std::printf("  [%.3f s] %s\n", static_cast<double>(l.timestamp_us) * 1e-6, l.text.c_str());
     }
@@ -84,7 +85,8 @@ int main(int argc, char** argv) {
       if (fields[i].array_size == 0) {
         std::fprintf(f, ",%s", fields[i].name.c_str());
       } else {
-        for (int k = 0; k < fields[i].array_size; ++k) std::fprintf(f, ",%s[%d]", fields[i].name.c_str(), k);
+        for (int k = 0; k < fields[i].array_size; ++k)
+          std::fprintf(f, ",%s[%d]", fields[i].name.c_str(), k);
       }
     }
     std::fprintf(f, "\n");

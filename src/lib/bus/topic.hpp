@@ -17,7 +17,8 @@
 namespace apflight::bus {
 
 template <class T>
-using BufferFor = TopicBuffer<T, msg::TopicTraits<T>::kQueueLength, msg::TopicTraits<T>::kMaxInstances>;
+using BufferFor =
+    TopicBuffer<T, msg::TopicTraits<T>::kQueueLength, msg::TopicTraits<T>::kMaxInstances>;
 
 template <class T>
 BufferFor<T>& topic_storage() {

@@ -4,9 +4,9 @@
 // One writer per instance, any number of readers, no lock: the slot's sequence word is
 // 2*gen - 1 while message `gen` is being written and 2*gen once it is complete; a reader
 // that wants generation g copies only when it reads exactly 2*g before and after the copy
-// (a seqlock whose sequence also names the lap, so a reused slot is never mistaken). Readers never see a torn message and never
-// block the writer. All memory is inside the object, which lives in static storage:
-// nothing here ever allocates.
+// (a seqlock whose sequence also names the lap, so a reused slot is never mistaken). Readers never
+// see a torn message and never block the writer. All memory is inside the object, which lives in
+// static storage: nothing here ever allocates.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -70,14 +70,19 @@ class TopicBufferBase {
 
  private:
   InstanceHeader& inst(int i) const {
-    return *reinterpret_cast<InstanceHeader*>(storage_ + static_cast<std::size_t>(i) * instance_stride_);
+    return *reinterpret_cast<InstanceHeader*>(storage_ +
+                                              static_cast<std::size_t>(i) * instance_stride_);
   }
   SlotHeader& slot(int i, uint64_t gen) const {
-    const std::size_t index = static_cast<std::size_t>((gen - 1) % static_cast<uint64_t>(queue_length_));
-    return *reinterpret_cast<SlotHeader*>(storage_ + static_cast<std::size_t>(i) * instance_stride_ +
+    const std::size_t index =
+        static_cast<std::size_t>((gen - 1) % static_cast<uint64_t>(queue_length_));
+    return *reinterpret_cast<SlotHeader*>(storage_ +
+                                          static_cast<std::size_t>(i) * instance_stride_ +
                                           kInstanceHeaderBytes + index * slot_stride_);
   }
-  static std::byte* payload(SlotHeader& s) { return reinterpret_cast<std::byte*>(&s) + kSlotHeaderBytes; }
+  static std::byte* payload(SlotHeader& s) {
+    return reinterpret_cast<std::byte*>(&s) + kSlotHeaderBytes;
+  }
 
  public:
   static constexpr std::size_t kCacheLine = 64;
@@ -104,13 +109,15 @@ class TopicBuffer final : public TopicBufferBase {
 
  public:
   TopicBuffer()
-      : TopicBufferBase(storage_, sizeof(T), kSlotStride, kInstanceStride, QueueLength, MaxInstances) {
+      : TopicBufferBase(storage_, sizeof(T), kSlotStride, kInstanceStride, QueueLength,
+                        MaxInstances) {
     // Headers are trivially zero-initialised atomics in zeroed static storage; construct them
     // explicitly so the object is also valid outside static storage (tests).
     for (int i = 0; i < MaxInstances; ++i) {
       std::byte* base = storage_ + static_cast<std::size_t>(i) * kInstanceStride;
       new (base) InstanceHeader();
-      for (int k = 0; k < QueueLength; ++k) new (base + kInstanceHeaderBytes + k * kSlotStride) SlotHeader();
+      for (int k = 0; k < QueueLength; ++k)
+        new (base + kInstanceHeaderBytes + k * kSlotStride) SlotHeader();
     }
   }
   TopicBuffer(const TopicBuffer&) = delete;

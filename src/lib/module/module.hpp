@@ -9,7 +9,7 @@ namespace apflight::module {
 
 struct StartContext {
   const char* output_dir = ".";  // where modules that write files (logger) put them
-  bool lockstep = false;          // SITL lockstep: deterministic, synchronous I/O
+  bool lockstep = false;         // SITL lockstep: deterministic, synchronous I/O
 };
 
 class Module {
@@ -36,8 +36,8 @@ Module* find(const char* name);
 
 }  // namespace apflight::module
 
-#define APFLIGHT_MODULE(module_name, Class)                      \
+#define APFLIGHT_MODULE(module_name, Class)                           \
   apflight::module::Module* apflight_module_factory_##module_name() { \
-    static Class instance;                                       \
-    return &instance;                                            \
+    static Class instance;                                            \
+    return &instance;                                                 \
   }

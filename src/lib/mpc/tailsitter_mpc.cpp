@@ -233,7 +233,8 @@ MpcStatus TailsitterMpc::feedback(const MpcState& measured, MpcOutput* out) {
   Eigen::Vector4d fc0 = x_[0].segment<4>(sidx::kThrust);
   if (params_.shift_stages == 0 && params_.control_period_s > 0.0) {
     fc0 += u_[0] * std::min(params_.control_period_s, dt_);
-    fc0 = fc0.cwiseMax(params_.limits.motor_thrust_min_n).cwiseMin(params_.limits.motor_thrust_max_n);
+    fc0 =
+        fc0.cwiseMax(params_.limits.motor_thrust_min_n).cwiseMin(params_.limits.motor_thrust_max_n);
   }
   const StateVec x0 = to_augmented(measured, fc0);
   qp_.x0 = boxminus(x0, x_[0]);

@@ -19,7 +19,8 @@ constexpr int kStorage = kParamCount > 0 ? kParamCount : 1;
 struct Store {
   Store() { reset(); }
   void reset() {
-    for (int i = 0; i < kParamCount; ++i) values[i].store(kDefs[i].default_value, std::memory_order_relaxed);
+    for (int i = 0; i < kParamCount; ++i)
+      values[i].store(kDefs[i].default_value, std::memory_order_relaxed);
   }
   std::array<std::atomic<double>, kStorage> values{};
   std::atomic<uint32_t> changes{0};
@@ -30,7 +31,9 @@ Store& store() {
   return s;
 }
 
-bool valid(Id id) { return static_cast<int>(id) < kParamCount; }  // Id is unsigned
+bool valid(Id id) {
+  return static_cast<int>(id) < kParamCount;
+}  // Id is unsigned
 
 SetResult check(const Def& d, double v) {
   if (!std::isfinite(v)) return SetResult::kNotFinite;
@@ -63,7 +66,9 @@ bool parse_value(const Def& d, const YAML::Node& n, double* out) {
 
 }  // namespace
 
-double get(Id id) { return valid(id) ? store().values[static_cast<int>(id)].load(std::memory_order_relaxed) : 0.0; }
+double get(Id id) {
+  return valid(id) ? store().values[static_cast<int>(id)].load(std::memory_order_relaxed) : 0.0;
+}
 
 const char* to_string(SetResult r) {
   switch (r) {
@@ -95,9 +100,13 @@ bool find(std::string_view name, Id* id) {
   return false;
 }
 
-const Def* definition(Id id) { return valid(id) ? &kDefs[static_cast<int>(id)] : nullptr; }
+const Def* definition(Id id) {
+  return valid(id) ? &kDefs[static_cast<int>(id)] : nullptr;
+}
 
-uint32_t change_count() { return store().changes.load(std::memory_order_acquire); }
+uint32_t change_count() {
+  return store().changes.load(std::memory_order_acquire);
+}
 
 void reset_all_to_defaults() {
   store().reset();
@@ -130,18 +139,23 @@ bool load_string(std::string_view yaml_text, const std::string& origin, std::str
     if (!find(name, &id)) return fail(line, name + ": unknown parameter");
     const Def& d = kDefs[static_cast<int>(id)];
     double v = 0.0;
-    if (!parse_value(d, kv.second, &v)) return fail(line, name + ": wrong type (expected " +
-                                                        (d.type == Type::kBool ? "bool" : d.type == Type::kInt32 ? "int32" : "float") + ")");
+    if (!parse_value(d, kv.second, &v))
+      return fail(line, name + ": wrong type (expected " +
+                            (d.type == Type::kBool    ? "bool"
+                             : d.type == Type::kInt32 ? "int32"
+                                                      : "float") +
+                            ")");
     const SetResult r = check(d, v);
     if (r != SetResult::kOk) {
       std::ostringstream os;
-      os << name << ": " << to_string(r) << " (" << kv.second.Scalar() << ", allowed " << d.min << " .. " << d.max
-         << ")";
+      os << name << ": " << to_string(r) << " (" << kv.second.Scalar() << ", allowed " << d.min
+         << " .. " << d.max << ")";
       return fail(line, os.str());
     }
     pending.emplace_back(id, v);
   }
-  for (const auto& [id, v] : pending) store().values[static_cast<int>(id)].store(v, std::memory_order_relaxed);
+  for (const auto& [id, v] : pending)
+    store().values[static_cast<int>(id)].store(v, std::memory_order_relaxed);
   if (!pending.empty()) store().changes.fetch_add(1, std::memory_order_acq_rel);
   return true;
 }

@@ -13,9 +13,15 @@
 namespace apflight::param {
 
 double get(Id id);
-inline float get_float(Id id) { return static_cast<float>(get(id)); }
-inline int32_t get_int(Id id) { return static_cast<int32_t>(get(id)); }
-inline bool get_bool(Id id) { return get(id) != 0.0; }
+inline float get_float(Id id) {
+  return static_cast<float>(get(id));
+}
+inline int32_t get_int(Id id) {
+  return static_cast<int32_t>(get(id));
+}
+inline bool get_bool(Id id) {
+  return get(id) != 0.0;
+}
 
 enum class SetResult : uint8_t { kOk, kUnknown, kOutOfRange, kWrongType, kNotFinite };
 const char* to_string(SetResult r);

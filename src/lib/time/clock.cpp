@@ -28,7 +28,9 @@ void enable_lockstep(Micros start_us) {
   g_lockstep.store(true, std::memory_order_release);
 }
 
-bool lockstep_enabled() { return g_lockstep.load(std::memory_order_relaxed); }
+bool lockstep_enabled() {
+  return g_lockstep.load(std::memory_order_relaxed);
+}
 
 void set_lockstep_time(Micros t_us) {
   Micros cur = g_sim_us.load(std::memory_order_relaxed);
@@ -36,6 +38,8 @@ void set_lockstep_time(Micros t_us) {
   }
 }
 
-uint64_t wall_ns() { return monotonic_ns(); }
+uint64_t wall_ns() {
+  return monotonic_ns();
+}
 
 }  // namespace apflight::time

@@ -46,7 +46,8 @@ bool parse_field(const std::string& decl, Field* f) {
   if (br != std::string::npos) {
     if (type.back() != ']' || br + 2 > type.size() - 1) return false;
     const std::string n = type.substr(br + 1, type.size() - br - 2);
-    if (n.empty() || n.size() > 6 || n.find_first_not_of("0123456789") != std::string::npos) return false;
+    if (n.empty() || n.size() > 6 || n.find_first_not_of("0123456789") != std::string::npos)
+      return false;
     f->array_size = std::stoi(n);
     if (f->array_size <= 0) return false;
     type = type.substr(0, br);
@@ -90,14 +91,17 @@ bool Reader::parse(const uint8_t* data, std::size_t size, std::string* error) {
     const uint16_t msg_size = load<uint16_t>(data + pos);
     const uint8_t type = data[pos + 2];
     const std::size_t body = pos + 3;
-    if (size - body < msg_size) return fail(pos, "truncated message (size " + std::to_string(msg_size) + ")");
+    if (size - body < msg_size)
+      return fail(pos, "truncated message (size " + std::to_string(msg_size) + ")");
     const uint8_t* p = data + body;
     switch (type) {
       case 'B':
         if (msg_size < 40) return fail(pos, "short flag bits message");
         for (int i = 0; i < 8; ++i) {
-          // incompatible flags other than 'appended data' (bit 0 of byte 0) make the file unreadable
-          if ((i == 0 ? (p[8] & ~1u) : p[8 + i]) != 0) return fail(pos, "unknown incompatible flags");
+          // incompatible flags other than 'appended data' (bit 0 of byte 0) make the file
+          // unreadable
+          if ((i == 0 ? (p[8] & ~1u) : p[8 + i]) != 0)
+            return fail(pos, "unknown incompatible flags");
         }
         break;
       case 'F': {
@@ -112,14 +116,16 @@ bool Reader::parse(const uint8_t* data, std::size_t size, std::string* error) {
           if (semi == std::string::npos) return fail(pos, "format field without ';'");
           Field f;
           if (!parse_field(s.substr(start, semi - start), &f)) {
-            return fail(pos, "unsupported or malformed field '" + s.substr(start, semi - start) + "' in " + fmt.name);
+            return fail(pos, "unsupported or malformed field '" + s.substr(start, semi - start) +
+                                 "' in " + fmt.name);
           }
           f.offset = offset;
           offset += f.elem_size * static_cast<std::size_t>(f.array_size ? f.array_size : 1);
           fmt.fields.push_back(std::move(f));
           start = semi + 1;
         }
-        if (fmt.fields.empty() || fmt.fields[0].name != "timestamp" || fmt.fields[0].type != "uint64_t") {
+        if (fmt.fields.empty() || fmt.fields[0].name != "timestamp" ||
+            fmt.fields[0].type != "uint64_t") {
           return fail(pos, "format " + fmt.name + " does not start with uint64_t timestamp");
         }
         fmt.size = offset;
@@ -154,13 +160,13 @@ bool Reader::parse(const uint8_t* data, std::size_t size, std::string* error) {
         const uint16_t id = load<uint16_t>(p + 1);
         sub.message_name.assign(reinterpret_cast<const char*>(p + 3), msg_size - 3u);
         auto it = formats_.find(sub.message_name);
-        if (it == formats_.end()) return fail(pos, "subscription to undefined format " + sub.message_name);
+        if (it == formats_.end())
+          return fail(pos, "subscription to undefined format " + sub.message_name);
         sub.format = &it->second;
         subs_[id] = sub;
         break;
       }
-      case 'R':
-        break;
+      case 'R': break;
       case 'D': {
         if (msg_size < 2) return fail(pos, "short data message");
         const uint16_t id = load<uint16_t>(p);
@@ -174,14 +180,12 @@ bool Reader::parse(const uint8_t* data, std::size_t size, std::string* error) {
       }
       case 'L': {
         if (msg_size < 9) return fail(pos, "short logging message");
-        logs_.push_back({p[0], load<uint64_t>(p + 1), std::string(reinterpret_cast<const char*>(p + 9), msg_size - 9u)});
+        logs_.push_back({p[0], load<uint64_t>(p + 1),
+                         std::string(reinterpret_cast<const char*>(p + 9), msg_size - 9u)});
         break;
       }
-      case 'O':
-        ++dropouts_;
-        break;
-      default:
-        break;  // 'S' sync, 'M' multi info, 'Q', 'C' and future types: skip
+      case 'O': ++dropouts_; break;
+      default: break;  // 'S' sync, 'M' multi info, 'Q', 'C' and future types: skip
     }
     pos = body + msg_size;
   }

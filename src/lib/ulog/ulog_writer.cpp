@@ -70,15 +70,16 @@ bool Writer::info(std::string_view key, const void* value, std::size_t size) {
 
 bool Writer::info_string(std::string_view name, std::string_view value) {
   char key[256];
-  const int n = std::snprintf(key, sizeof(key), "char[%zu] %.*s", value.size(), static_cast<int>(name.size()),
-                              name.data());
+  const int n = std::snprintf(key, sizeof(key), "char[%zu] %.*s", value.size(),
+                              static_cast<int>(name.size()), name.data());
   if (n <= 0 || n >= static_cast<int>(sizeof(key))) return false;
   return info(std::string_view(key, static_cast<std::size_t>(n)), value.data(), value.size());
 }
 
 bool Writer::parameter_float(std::string_view name, float value) {
   char key[128];
-  const int n = std::snprintf(key, sizeof(key), "float %.*s", static_cast<int>(name.size()), name.data());
+  const int n =
+      std::snprintf(key, sizeof(key), "float %.*s", static_cast<int>(name.size()), name.data());
   if (n <= 0 || n >= static_cast<int>(sizeof(key))) return false;
   const uint8_t key_len = static_cast<uint8_t>(n);
   const void* parts[] = {&key_len, key, &value};
@@ -88,7 +89,8 @@ bool Writer::parameter_float(std::string_view name, float value) {
 
 bool Writer::parameter_int32(std::string_view name, int32_t value) {
   char key[128];
-  const int n = std::snprintf(key, sizeof(key), "int32_t %.*s", static_cast<int>(name.size()), name.data());
+  const int n =
+      std::snprintf(key, sizeof(key), "int32_t %.*s", static_cast<int>(name.size()), name.data());
   if (n <= 0 || n >= static_cast<int>(sizeof(key))) return false;
   const uint8_t key_len = static_cast<uint8_t>(n);
   const void* parts[] = {&key_len, key, &value};

@@ -21,7 +21,16 @@ class Sink {
   ~Sink() = default;
 };
 
-enum class LogLevel : uint8_t { kEmerg = '0', kAlert, kCrit, kErr, kWarning, kNotice, kInfo, kDebug };
+enum class LogLevel : uint8_t {
+  kEmerg = '0',
+  kAlert,
+  kCrit,
+  kErr,
+  kWarning,
+  kNotice,
+  kInfo,
+  kDebug
+};
 
 class Writer {
  public:
@@ -31,7 +40,8 @@ class Writer {
   bool flag_bits();  // no compat/incompat flags, no appended data
   // "name:type field;type[N] field;..." (the part after the colon is `fields`)
   bool format(std::string_view name, std::string_view fields);
-  bool info(std::string_view key_type_and_name, const void* value, std::size_t size);  // e.g. "char[8] sys_name"
+  bool info(std::string_view key_type_and_name, const void* value,
+            std::size_t size);  // e.g. "char[8] sys_name"
   bool info_string(std::string_view name, std::string_view value);
   bool parameter_float(std::string_view name, float value);
   bool parameter_int32(std::string_view name, int32_t value);

@@ -23,7 +23,9 @@ struct RunStats {
     const uint64_t b = latency_us / kLatencyBucketUs;
     ++latency_hist[b < kLatencyBuckets ? b : kLatencyBuckets];
   }
-  double mean_run_us() const { return runs ? static_cast<double>(run_ns_total) / runs / 1000.0 : 0.0; }
+  double mean_run_us() const {
+    return runs ? static_cast<double>(run_ns_total) / runs / 1000.0 : 0.0;
+  }
   double max_run_us() const { return static_cast<double>(run_ns_max) / 1000.0; }
   // Upper edge of the bucket holding quantile q of the start latency [us].
   double latency_quantile_us(double q) const {
@@ -34,7 +36,8 @@ struct RunStats {
     uint64_t acc = 0;
     for (int b = 0; b <= kLatencyBuckets; ++b) {
       acc += latency_hist[b];
-      if (static_cast<double>(acc) >= target) return static_cast<double>((b + 1) * kLatencyBucketUs);
+      if (static_cast<double>(acc) >= target)
+        return static_cast<double>((b + 1) * kLatencyBucketUs);
     }
     return static_cast<double>((kLatencyBuckets + 1) * kLatencyBucketUs);
   }

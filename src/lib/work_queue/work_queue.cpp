@@ -43,7 +43,8 @@ bool WorkItem::ScheduleOnInterval(uint64_t interval_us, uint64_t delay_us) {
   if (interval_us == 0) return false;
   interval_us_ = interval_us;
   const uint64_t now = time::now_us();
-  return WorkQueueManager::instance().queue(queue_).add_timer(this, now + (delay_us ? delay_us : interval_us));
+  return WorkQueueManager::instance().queue(queue_).add_timer(
+      this, now + (delay_us ? delay_us : interval_us));
 }
 
 void WorkItem::ScheduleClear() {
@@ -313,8 +314,10 @@ int WorkQueueManager::start_threads(const ThreadOptions& opt) {
     if (!queues_[i]->start_thread(opt.realtime, opt.cpu[i])) ++refused;
   }
   if (refused > 0) {
-    std::fprintf(stderr, "work_queue: warning: SCHED_FIFO refused for %d queues; running at normal priority\n",
-                 refused);
+    std::fprintf(
+        stderr,
+        "work_queue: warning: SCHED_FIFO refused for %d queues; running at normal priority\n",
+        refused);
   }
   threads_running_ = true;
   return refused;
@@ -326,17 +329,19 @@ void WorkQueueManager::stop_threads() {
 }
 
 int WorkQueueManager::format_status(char* buf, int size) const {
-  int n = std::snprintf(buf, static_cast<std::size_t>(size), "%-11s %-18s %8s %10s %9s %9s %9s %7s %7s\n", "queue",
-                        "item", "rate_hz", "runs", "mean_us", "max_us", "p99lat_us", "misses", "coalesc");
+  int n = std::snprintf(buf, static_cast<std::size_t>(size),
+                        "%-11s %-18s %8s %10s %9s %9s %9s %7s %7s\n", "queue", "item", "rate_hz",
+                        "runs", "mean_us", "max_us", "p99lat_us", "misses", "coalesc");
   for (const WorkQueue* q : queues_) {
     for (int i = 0; i < q->item_count() && n < size; ++i) {
       const WorkItem* it = q->item(i);
       const RunStats& s = it->stats();
       const double rate = it->interval_us() ? 1e6 / static_cast<double>(it->interval_us()) : 0.0;
       n += std::snprintf(buf + n, static_cast<std::size_t>(size - n),
-                         "%-11s %-18s %8.1f %10llu %9.2f %9.2f %9.0f %7llu %7llu\n", q->name(), it->name(), rate,
-                         static_cast<unsigned long long>(s.runs), s.mean_run_us(), s.max_run_us(),
-                         s.latency_quantile_us(0.99), static_cast<unsigned long long>(s.deadline_misses),
+                         "%-11s %-18s %8.1f %10llu %9.2f %9.2f %9.0f %7llu %7llu\n", q->name(),
+                         it->name(), rate, static_cast<unsigned long long>(s.runs), s.mean_run_us(),
+                         s.max_run_us(), s.latency_quantile_us(0.99),
+                         static_cast<unsigned long long>(s.deadline_misses),
                          static_cast<unsigned long long>(s.coalesced));
     }
   }

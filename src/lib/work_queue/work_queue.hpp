@@ -65,10 +65,10 @@ class WorkItem : public bus::PublishListener {
   const char* name_;
   QueueId queue_;
   std::atomic<bool> pending_{false};
-  WorkItem* next_ = nullptr;          // pending list link (guarded by the queue mutex)
-  uint64_t interval_us_ = 0;          // 0: not on a timer
-  uint64_t next_due_us_ = 0;          // timer deadline (guarded by the queue mutex)
-  uint64_t ready_since_us_ = 0;       // when it became ready, for the latency histogram
+  WorkItem* next_ = nullptr;     // pending list link (guarded by the queue mutex)
+  uint64_t interval_us_ = 0;     // 0: not on a timer
+  uint64_t next_due_us_ = 0;     // timer deadline (guarded by the queue mutex)
+  uint64_t ready_since_us_ = 0;  // when it became ready, for the latency histogram
   RunStats stats_;
   std::array<bus::TopicBufferBase*, kMaxCallbackTopics> cb_topics_{};
   std::array<int, kMaxCallbackTopics> cb_instances_{};
@@ -91,9 +91,9 @@ class WorkQueue {
   void detach(WorkItem* item);
 
   // --- lockstep execution (called by the manager on the simulator thread)
-  uint64_t next_due_us();            // UINT64_MAX when no timer
+  uint64_t next_due_us();  // UINT64_MAX when no timer
   void fire_due_timers(uint64_t now_us);
-  bool run_one();                    // runs the first ready item; false if none
+  bool run_one();  // runs the first ready item; false if none
 
   // --- threaded execution
   bool start_thread(bool realtime, int cpu);  // returns false if SCHED_FIFO was refused
@@ -122,7 +122,7 @@ class WorkQueue {
 };
 
 struct ThreadOptions {
-  bool realtime = false;                 // SCHED_FIFO priorities + mlockall
+  bool realtime = false;                                 // SCHED_FIFO priorities + mlockall
   std::array<int, kQueueCount> cpu{-1, -1, -1, -1, -1};  // CPU to pin each queue to, -1: any
 };
 

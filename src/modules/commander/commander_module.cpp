@@ -44,7 +44,8 @@ commander::CommanderConfig config_from_params() {
   c.land_descent_speed_mps = param::get(param::Id::COM_LAND_SPEED);
   c.max_mission_start_distance_m = param::get(param::Id::COM_MIS_DIST);
   c.mpc_failure_land_timeout_s = param::get(param::Id::COM_MPC_LAND_T);
-  c.link_loss_action = static_cast<commander::LinkLossAction>(param::get_int(param::Id::COM_LINK_ACT));
+  c.link_loss_action =
+      static_cast<commander::LinkLossAction>(param::get_int(param::Id::COM_LINK_ACT));
   c.auto_disarm_delay_s = param::get(param::Id::COM_DISARM_LAND);
   return c;
 }
@@ -65,11 +66,13 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     mpc_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_MPC_TOUT) * 1e6);
     link_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_LINK_TOUT) * 1e6);
     publish_status(time::now_us());
-    return ScheduleOnPublish(bus::topic_storage<msg::VehicleCommand>(), 0) && ScheduleOnInterval(kIntervalUs);
+    return ScheduleOnPublish(bus::topic_storage<msg::VehicleCommand>(), 0) &&
+           ScheduleOnInterval(kIntervalUs);
   }
 
   void print_status(std::FILE* out) const override {
-    std::fprintf(out, "commander: %s, %u transitions\n", commander::to_string(commander_.state()), transitions_);
+    std::fprintf(out, "commander: %s, %u transitions\n", commander::to_string(commander_.state()),
+                 transitions_);
   }
 
  private:
@@ -88,30 +91,36 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     s.time_us = now;
     state_sub_.copy(&state_);
     const bool have_state = state_.timestamp != 0 && now - state_.timestamp < 100000;
-    s.estimate_valid = have_state && state_.attitude_valid && state_.velocity_valid && state_.position_valid;
+    s.estimate_valid =
+        have_state && state_.attitude_valid && state_.velocity_valid && state_.position_valid;
     s.dead_reckoning = state_.dead_reckoning;
-    s.position_ned_m = Eigen::Vector3d(state_.position_m[0], state_.position_m[1], state_.position_m[2]);
+    s.position_ned_m =
+        Eigen::Vector3d(state_.position_m[0], state_.position_m[1], state_.position_m[2]);
     msg::MpcStatus ms{};
     msg::MpcCommand mc{};
     const bool have_status = mpc_status_sub_.copy(&ms);
     const bool have_cmd = mpc_command_sub_.copy(&mc);
-    s.mpc_ok = have_status && (ms.status == msg::MpcStatus::STATUS_OK || ms.status == msg::MpcStatus::STATUS_QP_MAX_ITER);
+    s.mpc_ok = have_status && (ms.status == msg::MpcStatus::STATUS_OK ||
+                               ms.status == msg::MpcStatus::STATUS_QP_MAX_ITER);
     s.mpc_command_fresh = have_cmd && mc.valid && now - mc.timestamp <= mpc_timeout_us_;
     if (trajectory_sub_.update(&trajectory_) || trajectory_.piece_count > 0) {
       s.trajectory_loaded = trajectory_.piece_count > 0;
       s.trajectory_start_ned_m =
-          Eigen::Vector3d(trajectory_.start_position_m[0], trajectory_.start_position_m[1], trajectory_.start_position_m[2]);
+          Eigen::Vector3d(trajectory_.start_position_m[0], trajectory_.start_position_m[1],
+                          trajectory_.start_position_m[2]);
     }
     if (commander_.state() == State::kMission) {
       double total_s = 0.0;
-      for (int i = 0; i < trajectory_.piece_count && i < 64; ++i) total_s += trajectory_.duration_s[i];
+      for (int i = 0; i < trajectory_.piece_count && i < 64; ++i)
+        total_s += trajectory_.duration_s[i];
       s.trajectory_complete = static_cast<double>(now - mission_start_us_) * 1e-6 >= total_s;
     }
     s.offboard_link_alive = !link_seen_ || now - last_heartbeat_us_ <= link_timeout_us_;
     const double speed = std::sqrt(state_.velocity_mps[0] * state_.velocity_mps[0] +
                                    state_.velocity_mps[1] * state_.velocity_mps[1] +
                                    state_.velocity_mps[2] * state_.velocity_mps[2]);
-    s.landed = have_state && (home_down_m_ - state_.position_m[2]) < kLandedHeightM && speed < kLandedSpeedMps;
+    s.landed = have_state && (home_down_m_ - state_.position_m[2]) < kLandedHeightM &&
+               speed < kLandedSpeedMps;
     return s;
   }
 
@@ -129,12 +138,12 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
         cmd.force = c.param[0] > 0.5;
         break;
       case msg::VehicleCommand::CMD_TAKEOFF: cmd.type = commander::CommandType::kTakeoff; break;
-      case msg::VehicleCommand::CMD_MISSION_START: cmd.type = commander::CommandType::kMissionStart; break;
+      case msg::VehicleCommand::CMD_MISSION_START:
+        cmd.type = commander::CommandType::kMissionStart;
+        break;
       case msg::VehicleCommand::CMD_HOLD: cmd.type = commander::CommandType::kHold; break;
       case msg::VehicleCommand::CMD_LAND: cmd.type = commander::CommandType::kLand; break;
-      default:
-        ack(c, false, 255, "unknown command");
-        return;
+      default: ack(c, false, 255, "unknown command"); return;
     }
     if (cmd.type == commander::CommandType::kTakeoff) {
       commander::CommanderConfig cfg = config_;
@@ -166,8 +175,9 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
                    ev.reason == commander::TransitionReason::kLanded)
                       ? 6
                       : 4;
-    std::snprintf(lm.text, sizeof(lm.text), "commander: %s -> %s (%s)", commander::to_string(ev.from),
-                  commander::to_string(ev.to), commander::to_string(ev.reason));
+    std::snprintf(lm.text, sizeof(lm.text), "commander: %s -> %s (%s)",
+                  commander::to_string(ev.from), commander::to_string(ev.to),
+                  commander::to_string(ev.reason));
     log_pub_.publish(lm);
   }
 
@@ -176,7 +186,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     a.timestamp = time::now_us();
     a.sequence = c.sequence;
     a.command = c.command;
-    a.result = accepted ? msg::VehicleCommandAck::RESULT_ACCEPTED : msg::VehicleCommandAck::RESULT_REFUSED;
+    a.result =
+        accepted ? msg::VehicleCommandAck::RESULT_ACCEPTED : msg::VehicleCommandAck::RESULT_REFUSED;
     a.reason = reason;
     std::snprintf(a.reason_text, sizeof(a.reason_text), "%s", text);
     ack_pub_.publish(a);
@@ -195,13 +206,15 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     v.last_reason = reason_;
     const commander::ControlRequest r = commander_.control_request();
     v.control_source = static_cast<uint8_t>(r.source);  // same numbering as CONTROL_*
-    v.vertical_mode = r.vertical == commander::HoverVertical::kVerticalSpeed ? msg::VehicleStatus::VERTICAL_SPEED
-                                                                              : msg::VehicleStatus::VERTICAL_HOLD_ALTITUDE;
+    v.vertical_mode = r.vertical == commander::HoverVertical::kVerticalSpeed
+                          ? msg::VehicleStatus::VERTICAL_SPEED
+                          : msg::VehicleStatus::VERTICAL_HOLD_ALTITUDE;
     v.vertical_speed_down_mps = static_cast<float>(r.vertical_speed_down_mps);
     v.takeoff_target_down_m = static_cast<float>(commander_.takeoff_target_down_m());
     v.armed = commander_.state() != State::kDisarmed;
     v.trajectory_loaded = trajectory_.piece_count > 0;
-    v.mission_complete = reason_ == static_cast<uint8_t>(commander::TransitionReason::kMissionComplete);
+    v.mission_complete =
+        reason_ == static_cast<uint8_t>(commander::TransitionReason::kMissionComplete);
     status_pub_.publish(v);
     last_status_us_ = now;
     changed_ = false;
@@ -235,9 +248,12 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
   bus::Publication<msg::LogMessage> log_pub_{0};
 };
 
-static_assert(static_cast<int>(commander::ControlSource::kMotorsOff) == msg::VehicleStatus::CONTROL_MOTORS_OFF);
-static_assert(static_cast<int>(commander::ControlSource::kIdle) == msg::VehicleStatus::CONTROL_IDLE);
-static_assert(static_cast<int>(commander::ControlSource::kHover) == msg::VehicleStatus::CONTROL_HOVER);
+static_assert(static_cast<int>(commander::ControlSource::kMotorsOff) ==
+              msg::VehicleStatus::CONTROL_MOTORS_OFF);
+static_assert(static_cast<int>(commander::ControlSource::kIdle) ==
+              msg::VehicleStatus::CONTROL_IDLE);
+static_assert(static_cast<int>(commander::ControlSource::kHover) ==
+              msg::VehicleStatus::CONTROL_HOVER);
 static_assert(static_cast<int>(commander::ControlSource::kMpc) == msg::VehicleStatus::CONTROL_MPC);
 
 }  // namespace apflight::commander_module

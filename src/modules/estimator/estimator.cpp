@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "aero_estimator/cz_estimator.hpp"
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
-#include "aero_estimator/cz_estimator.hpp"
 #include "ekf/ekf.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -66,8 +66,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
   void print_status(std::FILE* out) const override {
     const ekf::EkfStatus& s = ekf_.status();
     std::fprintf(out, "estimator: %s, init %d, gnss %u/%u accepted/rejected, dead reckoning %d\n",
-                 use_truth_ ? "ground truth" : "ekf", s.initialized, s.gnss_pos.accepted, s.gnss_pos.rejected,
-                 s.dead_reckoning);
+                 use_truth_ ? "ground truth" : "ekf", s.initialized, s.gnss_pos.accepted,
+                 s.gnss_pos.rejected, s.dead_reckoning);
   }
 
  private:
@@ -79,8 +79,10 @@ class Estimator final : public module::Module, public wq::WorkItem {
       if (!use_truth_) {
         ekf::ImuSample s;
         s.time_us = imu.timestamp_sample;
-        s.gyro_radps = Eigen::Vector3f(imu.gyro_radps[0], imu.gyro_radps[1], imu.gyro_radps[2]).cast<double>();
-        s.accel_mps2 = Eigen::Vector3f(imu.accel_mps2[0], imu.accel_mps2[1], imu.accel_mps2[2]).cast<double>();
+        s.gyro_radps =
+            Eigen::Vector3f(imu.gyro_radps[0], imu.gyro_radps[1], imu.gyro_radps[2]).cast<double>();
+        s.accel_mps2 =
+            Eigen::Vector3f(imu.accel_mps2[0], imu.accel_mps2[1], imu.accel_mps2[2]).cast<double>();
         // Aiding samples that arrived since the last IMU sample go in first (time-ordered buffers).
         push_aiding();
         ekf_.update(s);
@@ -90,7 +92,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
     msg::VehicleStatus vs{};
     if (status_sub_.copy(&vs)) {
       // On the ground before take-off and after landing: lets the EKF hold position tightly.
-      ekf_.setOnGround(vs.nav_state == msg::VehicleStatus::NAV_DISARMED || vs.nav_state == msg::VehicleStatus::NAV_ARMED);
+      ekf_.setOnGround(vs.nav_state == msg::VehicleStatus::NAV_DISARMED ||
+                       vs.nav_state == msg::VehicleStatus::NAV_ARMED);
     }
     if (use_truth_) {
       publish_truth(imu);
@@ -103,8 +106,9 @@ class Estimator final : public module::Module, public wq::WorkItem {
   // c_z = a_p,Bz / V^2 on the estimate's specific force, at the IMU rate (paper Sec. IV-C).
   // Ground speed stands in for airspeed: the framework's wind-free assumption.
   void publish_aero(const msg::VehicleState& v) {
-    const double speed = std::sqrt(v.velocity_mps[0] * v.velocity_mps[0] + v.velocity_mps[1] * v.velocity_mps[1] +
-                                   v.velocity_mps[2] * v.velocity_mps[2]);
+    const double speed =
+        std::sqrt(v.velocity_mps[0] * v.velocity_mps[0] + v.velocity_mps[1] * v.velocity_mps[1] +
+                  v.velocity_mps[2] * v.velocity_mps[2]);
     const aero_estimator::CzEstimate e = cz_.update(v.specific_force_mps2[2], speed);
     msg::AeroEstimate a{};
     a.timestamp = v.timestamp;
@@ -123,18 +127,21 @@ class Estimator final : public module::Module, public wq::WorkItem {
       ekf::GnssSample s;
       s.time_us = g.timestamp_sample;
       s.pos_ned_m = Eigen::Vector3d(g.position_m[0], g.position_m[1], g.position_m[2]);
-      s.vel_ned_mps = Eigen::Vector3f(g.velocity_mps[0], g.velocity_mps[1], g.velocity_mps[2]).cast<double>();
+      s.vel_ned_mps =
+          Eigen::Vector3f(g.velocity_mps[0], g.velocity_mps[1], g.velocity_mps[2]).cast<double>();
       s.pos_std_m.setConstant(g.position_std_m);
       s.vel_std_mps.setConstant(g.velocity_std_mps);
       ekf_.pushGnss(s);
     }
     msg::SensorBaro b{};
-    while (baro_sub_.update(&b)) ekf_.pushBaro({b.timestamp_sample, static_cast<double>(b.altitude_m)});
+    while (baro_sub_.update(&b))
+      ekf_.pushBaro({b.timestamp_sample, static_cast<double>(b.altitude_m)});
     msg::SensorMag m{};
     while (mag_sub_.update(&m)) {
       ekf::MagSample s;
       s.time_us = m.timestamp_sample;
-      s.field_body = Eigen::Vector3f(m.field_gauss[0], m.field_gauss[1], m.field_gauss[2]).cast<double>();
+      s.field_body =
+          Eigen::Vector3f(m.field_gauss[0], m.field_gauss[1], m.field_gauss[2]).cast<double>();
       ekf_.pushMag(s);
     }
   }
@@ -194,7 +201,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
     std::memcpy(v.position_m, gt.position_m, sizeof(v.position_m));
     std::memcpy(v.velocity_mps, gt.velocity_mps, sizeof(v.velocity_mps));
     std::memcpy(v.q, gt.q, sizeof(v.q));
-    std::memcpy(v.angular_velocity_radps, gt.angular_velocity_radps, sizeof(v.angular_velocity_radps));
+    std::memcpy(v.angular_velocity_radps, gt.angular_velocity_radps,
+                sizeof(v.angular_velocity_radps));
     std::memcpy(v.specific_force_mps2, gt.specific_force_mps2, sizeof(v.specific_force_mps2));
     v.attitude_valid = v.velocity_valid = v.position_valid = true;
     state_pub_.publish(v);

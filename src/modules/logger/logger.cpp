@@ -18,15 +18,15 @@ namespace {
 using msg::TopicId;
 // What a flight log holds. Rates are chosen for analysis of the 50 Hz MPC and 400 Hz loops.
 constexpr ProfileEntry kProfile[] = {
-    {TopicId::vehicle_state, 0, false},        {TopicId::sim_ground_truth, 0, false},
-    {TopicId::mpc_command, 0, false},          {TopicId::mpc_status, 0, false},
-    {TopicId::mpc_timing, 0, true},            {TopicId::trajectory_reference, 0, false},
-    {TopicId::rate_setpoint, 0, false},        {TopicId::actuator_motors, 0, false},
-    {TopicId::aero_estimate, 10000, false},    {TopicId::estimator_status, 10000, false},
-    {TopicId::vehicle_status, 0, false},       {TopicId::vehicle_command, 0, false},
-    {TopicId::vehicle_command_ack, 0, false},  {TopicId::sensor_imu, 0, false},
-    {TopicId::sensor_gnss, 0, false},          {TopicId::sensor_baro, 0, false},
-    {TopicId::sensor_mag, 0, false},           {TopicId::dshot_frames, 10000, false},
+    {TopicId::vehicle_state, 0, false},       {TopicId::sim_ground_truth, 0, false},
+    {TopicId::mpc_command, 0, false},         {TopicId::mpc_status, 0, false},
+    {TopicId::mpc_timing, 0, true},           {TopicId::trajectory_reference, 0, false},
+    {TopicId::rate_setpoint, 0, false},       {TopicId::actuator_motors, 0, false},
+    {TopicId::aero_estimate, 10000, false},   {TopicId::estimator_status, 10000, false},
+    {TopicId::vehicle_status, 0, false},      {TopicId::vehicle_command, 0, false},
+    {TopicId::vehicle_command_ack, 0, false}, {TopicId::sensor_imu, 0, false},
+    {TopicId::sensor_gnss, 0, false},         {TopicId::sensor_baro, 0, false},
+    {TopicId::sensor_mag, 0, false},          {TopicId::dshot_frames, 10000, false},
     {TopicId::trajectory, 0, false},
 };
 }  // namespace
@@ -50,7 +50,8 @@ bool Logger::start(const module::StartContext& ctx) {
     file_sink_ = std::make_unique<FileSink>(file_);
     writer_ = std::make_unique<ulog::Writer>(file_sink_.get());
   } else {
-    ring_ = std::make_unique<RingSink>(file_, static_cast<std::size_t>(param::get_int(param::Id::LOG_BUFFER_KB)) * 1024u);
+    ring_ = std::make_unique<RingSink>(
+        file_, static_cast<std::size_t>(param::get_int(param::Id::LOG_BUFFER_KB)) * 1024u);
     writer_ = std::make_unique<ulog::Writer>(ring_.get());
   }
   logged_count_ = 0;
@@ -86,7 +87,8 @@ void Logger::write_definitions() {
     }
   }
   for (int i = 0; i < logged_count_; ++i) {
-    w.add_logged(logged_[i].msg_id, 0, msg::kTopicMeta[static_cast<int>(logged_[i].entry.topic)].name);
+    w.add_logged(logged_[i].msg_id, 0,
+                 msg::kTopicMeta[static_cast<int>(logged_[i].entry.topic)].name);
   }
 }
 
@@ -97,7 +99,8 @@ void Logger::poll_topic(int index) {
   const uint64_t newest = buf.generation(0);
   if (newest == l.last_gen) return;
   const uint64_t now = time::now_us();
-  if (l.entry.interval_us > 0 && l.last_log_us != 0 && now - l.last_log_us < l.entry.interval_us) return;
+  if (l.entry.interval_us > 0 && l.last_log_us != 0 && now - l.last_log_us < l.entry.interval_us)
+    return;
   if (meta.size_bytes > scratch_.size()) return;
   // Queued topics: every message still in the ring, in order. Others: the newest.
   uint64_t first = newest;
@@ -121,12 +124,14 @@ void Logger::Run() {
   msg::LogMessage lm{};
   while (log_sub_.update(&lm)) {
     lm.text[sizeof(lm.text) - 1] = '\0';
-    writer_->logging(static_cast<ulog::LogLevel>('0' + (lm.severity > 7 ? 7 : lm.severity)), lm.timestamp, lm.text);
+    writer_->logging(static_cast<ulog::LogLevel>('0' + (lm.severity > 7 ? 7 : lm.severity)),
+                     lm.timestamp, lm.text);
   }
   const uint64_t dropped = writer_->messages_dropped();
   if (dropped != dropped_reported_ && !lockstep_) {
     // Duration unknown at this level: report one poll interval per burst of drops.
-    if (writer_->dropout(static_cast<uint16_t>(kPollIntervalUs / 1000 + 1))) dropped_reported_ = dropped;
+    if (writer_->dropout(static_cast<uint16_t>(kPollIntervalUs / 1000 + 1)))
+      dropped_reported_ = dropped;
   }
 }
 
@@ -142,7 +147,8 @@ void Logger::stop() {
 }
 
 void Logger::print_status(std::FILE* out) const {
-  std::fprintf(out, "logger: %s, %d topics, %llu bytes, %llu messages dropped\n", path_, logged_count_,
+  std::fprintf(out, "logger: %s, %d topics, %llu bytes, %llu messages dropped\n", path_,
+               logged_count_,
                static_cast<unsigned long long>(writer_ ? writer_->bytes_written() : 0),
                static_cast<unsigned long long>(dropped_messages()));
 }

@@ -10,7 +10,9 @@ RingSink::RingSink(std::FILE* file, std::size_t capacity_bytes)
   thread_ = std::thread([this] { writer_main(); });
 }
 
-RingSink::~RingSink() { flush_and_stop(); }
+RingSink::~RingSink() {
+  flush_and_stop();
+}
 
 bool RingSink::write_parts(const void* const* parts, const std::size_t* sizes, int n) {
   std::size_t total = 0;

@@ -35,14 +35,17 @@ mpc::MpcParams params_from_board() {
   p.model.arm_z_m = vehicle::arm_z_m();
   p.model.torque_coeff_m = vehicle::torque_coefficient_m();
   p.model.cz_alpha_gain_per_m_rad = param::get(param::Id::MPC_KAPPA);
-  p.weights.position = Eigen::Vector3d(param::get(param::Id::MPC_QP_XY), param::get(param::Id::MPC_QP_XY),
-                                       param::get(param::Id::MPC_QP_Z));
+  p.weights.position =
+      Eigen::Vector3d(param::get(param::Id::MPC_QP_XY), param::get(param::Id::MPC_QP_XY),
+                      param::get(param::Id::MPC_QP_Z));
   p.weights.velocity.setConstant(param::get(param::Id::MPC_QV));
-  p.weights.lateral_axis = Eigen::Vector3d(param::get(param::Id::MPC_QYB_XY), param::get(param::Id::MPC_QYB_XY),
-                                           param::get(param::Id::MPC_QYB_Z));
+  p.weights.lateral_axis =
+      Eigen::Vector3d(param::get(param::Id::MPC_QYB_XY), param::get(param::Id::MPC_QYB_XY),
+                      param::get(param::Id::MPC_QYB_Z));
   p.weights.thrust_rate = param::get(param::Id::MPC_R);
-  p.limits.body_rate_max_radps = Eigen::Vector3d(param::get(param::Id::MPC_OMX_MAX), param::get(param::Id::MPC_OMY_MAX),
-                                                 param::get(param::Id::MPC_OMZ_MAX));
+  p.limits.body_rate_max_radps =
+      Eigen::Vector3d(param::get(param::Id::MPC_OMX_MAX), param::get(param::Id::MPC_OMY_MAX),
+                      param::get(param::Id::MPC_OMZ_MAX));
   p.limits.motor_thrust_min_n = vehicle::idle_thrust_n();
   p.limits.motor_thrust_max_n = vehicle::motor_curve().max_thrust_n;
   p.limits.thrust_rate_max_mps3 = param::get(param::Id::MPC_U_MAX);
@@ -92,12 +95,15 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     msg::VehicleState s{};
     const bool have_state = state_sub_.copy(&s) && now - s.timestamp < 50000 && s.attitude_valid &&
                             s.velocity_valid && s.position_valid;
-    const bool flying = status_.nav_state == VehicleStatus::NAV_TAKEOFF || status_.nav_state == VehicleStatus::NAV_HOLD ||
-                        status_.nav_state == VehicleStatus::NAV_MISSION || status_.nav_state == VehicleStatus::NAV_LAND;
+    const bool flying = status_.nav_state == VehicleStatus::NAV_TAKEOFF ||
+                        status_.nav_state == VehicleStatus::NAV_HOLD ||
+                        status_.nav_state == VehicleStatus::NAV_MISSION ||
+                        status_.nav_state == VehicleStatus::NAV_LAND;
     if (!flying || !have_state) {
       mpc_.reset();
       prepared_for_us_ = 0;
-      publish_status(now, have_state ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_NO_STATE, nullptr);
+      publish_status(now, have_state ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_NO_STATE,
+                     nullptr);
       publish_invalid_command(now);
       return;
     }
@@ -117,12 +123,16 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     // guess would drift open-loop, so the MPC restarts every cycle from the thrusts the
     // allocator actually commands; the hand-over then starts from the real f_c.
     msg::RateSetpoint rs{};
-    const bool mpc_in_control = setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;
+    const bool mpc_in_control =
+        setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;
     if (!mpc_.initialized() || !mpc_in_control) {
       msg::ActuatorMotors am{};
       Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * 9.80665 / 4.0);
-      if (motors_sub_.copy(&am) && am.armed) f = Eigen::Vector4d(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3]);
-      if (!mpc_.initialized()) hold_yb_ = horizontal_unit(ms.attitude * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY());
+      if (motors_sub_.copy(&am) && am.armed)
+        f = Eigen::Vector4d(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3]);
+      if (!mpc_.initialized())
+        hold_yb_ =
+            horizontal_unit(ms.attitude * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY());
       mpc_.initialize(ms, f);
       prepared_for_us_ = 0;
     }
@@ -165,7 +175,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     // Hover heading of the reference map: the direction the trajectory departs in, so the
     // reference attitude at rest agrees with how the vehicle will leave.
     const Eigen::Vector3d v1 = trajectory_.velocity(std::min(1.0, trajectory_.total_duration_s()));
-    if (Eigen::Vector2d(v1.x(), v1.y()).norm() > 1e-3) flat_cfg_.hover_heading_rad = std::atan2(v1.y(), v1.x());
+    if (Eigen::Vector2d(v1.x(), v1.y()).norm() > 1e-3)
+      flat_cfg_.hover_heading_rad = std::atan2(v1.y(), v1.x());
   }
 
   bool mission_active() const {
@@ -177,13 +188,16 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   void set_references(uint64_t t_us, const mpc::MpcState& ms) {
     const double dt = mpc_.stage_dt_s();
     if (mission_active()) {
-      const double t0 = static_cast<double>(static_cast<int64_t>(t_us - status_.mission_start_us)) * 1e-6;
+      const double t0 =
+          static_cast<double>(static_cast<int64_t>(t_us - status_.mission_start_us)) * 1e-6;
       for (int k = 0; k <= mpc_.num_stages(); ++k) {
         const double t = std::clamp(t0 + k * dt, 0.0, trajectory_.total_duration_s());
         const trajectory::TrajectorySample smp = trajectory_.sample(t);
-        const Eigen::Vector3d v = t0 + k * dt > trajectory_.total_duration_s() ? Eigen::Vector3d::Zero() : smp.velocity_mps;
-        const flatness::FlatState<double> f = flatness::forward<double>(smp.velocity_mps, smp.acceleration_mps2,
-                                                                        smp.jerk_mps3, flat_cfg_);
+        const Eigen::Vector3d v = t0 + k * dt > trajectory_.total_duration_s()
+                                      ? Eigen::Vector3d::Zero()
+                                      : smp.velocity_mps;
+        const flatness::FlatState<double> f = flatness::forward<double>(
+            smp.velocity_mps, smp.acceleration_mps2, smp.jerk_mps3, flat_cfg_);
         const Eigen::Vector3d yb = f.finite ? Eigen::Vector3d(f.R_b.col(1)) : hold_yb_;
         mpc_.set_reference(k, smp.position_m, v, yb);
         if (k == 0) {
@@ -200,9 +214,11 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     }
     Eigen::Vector3d p_hold = ms.position_m;
     if (status_.nav_state == VehicleStatus::NAV_HOLD) {
-      p_hold = Eigen::Vector3d(status_.hold_position_m[0], status_.hold_position_m[1], status_.hold_position_m[2]);
+      p_hold = Eigen::Vector3d(status_.hold_position_m[0], status_.hold_position_m[1],
+                               status_.hold_position_m[2]);
     }
-    for (int k = 0; k <= mpc_.num_stages(); ++k) mpc_.set_reference(k, p_hold, Eigen::Vector3d::Zero(), hold_yb_);
+    for (int k = 0; k <= mpc_.num_stages(); ++k)
+      mpc_.set_reference(k, p_hold, Eigen::Vector3d::Zero(), hold_yb_);
     ref_p_ = p_hold;
     ref_v_.setZero();
     ref_a_.setZero();
@@ -211,11 +227,13 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     ref_t_ = -1.0;
   }
 
-  void publish_command(uint64_t now, uint64_t sample_us, mpc::MpcStatus st, const mpc::MpcOutput& out) {
+  void publish_command(uint64_t now, uint64_t sample_us, mpc::MpcStatus st,
+                       const mpc::MpcOutput& out) {
     msg::MpcCommand c{};
     c.timestamp = now;
     c.timestamp_sample = sample_us;
-    const bool ok = mpc::usable(st) && out.body_rate_radps.allFinite() && std::isfinite(out.thrust_accel_mps2);
+    const bool ok =
+        mpc::usable(st) && out.body_rate_radps.allFinite() && std::isfinite(out.thrust_accel_mps2);
     for (int i = 0; i < 3; ++i) c.angular_velocity_radps[i] = ok ? out.body_rate_radps[i] : 0.0;
     c.thrust_acc_mps2 = ok ? out.thrust_accel_mps2 : 0.0;
     for (int i = 0; i < 4; ++i) c.motor_thrust_n[i] = ok ? out.motor_thrust_n[i] : 0.0;
@@ -264,7 +282,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     }
     r.alpha_rad = ref_alpha_;
     r.phase = ref_t_ < 0.0 ? msg::TrajectoryReference::PHASE_HOVER
-                           : static_cast<uint8_t>(trajectory::flight_phase_at(phases_, trajectory_.total_duration_s(), ref_t_));
+                           : static_cast<uint8_t>(trajectory::flight_phase_at(
+                                 phases_, trajectory_.total_duration_s(), ref_t_));
     reference_pub_.publish(r);
   }
 
@@ -278,7 +297,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;
   uint32_t consecutive_failures_ = 0;
   Eigen::Vector3d hold_yb_ = Eigen::Vector3d::UnitY();
-  Eigen::Vector3d ref_p_ = Eigen::Vector3d::Zero(), ref_v_ = Eigen::Vector3d::Zero(), ref_a_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ref_p_ = Eigen::Vector3d::Zero(), ref_v_ = Eigen::Vector3d::Zero(),
+                  ref_a_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d ref_yb_ = Eigen::Vector3d::UnitY();
   double ref_alpha_ = 0.0, ref_t_ = -1.0;
   msg::VehicleStatus status_{};

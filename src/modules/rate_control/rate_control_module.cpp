@@ -49,7 +49,8 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     mc.min_thrust_n = vehicle::idle_thrust_n();
     mixer_cfg_ = mc;
     mpc_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_MPC_TOUT) * 1e6);
-    if (!rate_.configure(rc) || !thrust_.configure(tc) || !hover_.configure(hc) || !mixer_.configure(mc)) {
+    if (!rate_.configure(rc) || !thrust_.configure(tc) || !hover_.configure(hc) ||
+        !mixer_.configure(mc)) {
       std::fprintf(stderr, "rate_control: invalid configuration\n");
       return false;
     }
@@ -58,7 +59,8 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
 
   void print_status(std::FILE* out) const override {
     std::fprintf(out, "rate_control: %llu fallback cycles, %llu invalid inputs\n",
-                 static_cast<unsigned long long>(fallback_cycles_), static_cast<unsigned long long>(invalid_inputs_));
+                 static_cast<unsigned long long>(fallback_cycles_),
+                 static_cast<unsigned long long>(invalid_inputs_));
   }
 
  private:
@@ -95,7 +97,8 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     }
 
     const Eigen::Quaterniond q(s.q[0], s.q[1], s.q[2], s.q[3]);
-    const Eigen::Vector3d rate(s.angular_velocity_radps[0], s.angular_velocity_radps[1], s.angular_velocity_radps[2]);
+    const Eigen::Vector3d rate(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
+                               s.angular_velocity_radps[2]);
     Eigen::Vector3d rate_sp = Eigen::Vector3d::Zero();
     double thrust_acc_sp = 0.0;
     if (mode == Mode::kHover) {
@@ -104,15 +107,18 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       }
       rate_control::HoverInput hi;
       hi.attitude = q;
-      hi.velocity_ned_mps = Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
+      hi.velocity_ned_mps =
+          Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
       hi.position_down_m = s.position_m[2];
-      hi.mode = status_.vertical_mode == VehicleStatus::VERTICAL_SPEED ? rate_control::VerticalMode::kVerticalSpeed
-                                                                       : rate_control::VerticalMode::kHoldAltitude;
+      hi.mode = status_.vertical_mode == VehicleStatus::VERTICAL_SPEED
+                    ? rate_control::VerticalMode::kVerticalSpeed
+                    : rate_control::VerticalMode::kHoldAltitude;
       hi.vertical_speed_down_sp_mps = status_.vertical_speed_down_mps;
       const rate_control::HoverOutput ho = hover_.update(hi);
       rate_sp = ho.rate_sp_rad_s;
       thrust_acc_sp = ho.thrust_accel_sp_mps2;
-      source = fallback ? msg::RateSetpoint::SOURCE_HOVER_FALLBACK : msg::RateSetpoint::SOURCE_TAKEOFF_LAND;
+      source = fallback ? msg::RateSetpoint::SOURCE_HOVER_FALLBACK
+                        : msg::RateSetpoint::SOURCE_TAKEOFF_LAND;
       if (fallback) ++fallback_cycles_;
     } else if (mode == Mode::kMpc) {
       rate_sp = Eigen::Vector3d(cmd_.angular_velocity_radps[0], cmd_.angular_velocity_radps[1],
@@ -159,10 +165,11 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       am.thrust_n[i] = static_cast<float>(out.thrust_n[i]);
       am.wrench_achieved[i] = static_cast<float>(out.achieved[i]);
     }
-    am.saturation_mask = static_cast<uint8_t>((out.saturation.upper[0] || out.saturation.lower[0] ? 1 : 0) |
-                                              (out.saturation.upper[1] || out.saturation.lower[1] ? 2 : 0) |
-                                              (out.saturation.upper[2] || out.saturation.lower[2] ? 4 : 0) |
-                                              (out.saturation.upper[3] || out.saturation.lower[3] ? 8 : 0));
+    am.saturation_mask =
+        static_cast<uint8_t>((out.saturation.upper[0] || out.saturation.lower[0] ? 1 : 0) |
+                             (out.saturation.upper[1] || out.saturation.lower[1] ? 2 : 0) |
+                             (out.saturation.upper[2] || out.saturation.lower[2] ? 4 : 0) |
+                             (out.saturation.upper[3] || out.saturation.lower[3] ? 8 : 0));
     am.armed = mode != Mode::kOff;
     am.fallback_active = fallback;
     motors_pub_.publish(am);

@@ -20,7 +20,8 @@ bool to_message(const trajectory::PolyTrajectory& t, uint32_t trajectory_id, uin
   for (int i = 0; i < t.num_pieces(); ++i) {
     m->duration_s[i] = t.piece(i).duration_s;
     for (int k = 0; k < kCoeffs; ++k) {
-      for (int a = 0; a < 3; ++a) m->coefficients[(i * kCoeffs + k) * 3 + a] = t.piece(i).coeffs(k, a);
+      for (int a = 0; a < 3; ++a)
+        m->coefficients[(i * kCoeffs + k) * 3 + a] = t.piece(i).coeffs(k, a);
     }
   }
   const Eigen::Vector3d p0 = t.position(0.0);

@@ -2,7 +2,7 @@
 // Every global allocation in this binary is counted; the count must not move across calls.
 #include <gtest/gtest.h>
 
-#include "allocation_counter.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 #include "aero/air_angles.hpp"
 #include "aero/airframe_loader.hpp"

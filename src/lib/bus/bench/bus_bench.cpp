@@ -18,7 +18,8 @@ void publish_copy(benchmark::State& state) {
     sub.copy(&out);
     benchmark::DoNotOptimize(out);
   }
-  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(sizeof(M)));
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) *
+                          static_cast<int64_t>(sizeof(M)));
 }
 
 void BM_BusPublishCopy(benchmark::State& state) {

@@ -28,7 +28,8 @@ M make(uint64_t seq) {
   M m{};
   m.timestamp = seq * 10;
   m.sequence = seq;
-  for (std::size_t i = 0; i < std::size(m.data); ++i) m.data[i] = static_cast<uint32_t>(seq * 2654435761u + i);
+  for (std::size_t i = 0; i < std::size(m.data); ++i)
+    m.data[i] = static_cast<uint32_t>(seq * 2654435761u + i);
   m.checksum = checksum(m);
   return m;
 }
@@ -150,5 +151,9 @@ void stress(int instance) {
   EXPECT_GT(reads, 0u);
 }
 
-TEST(Bus, NoTornReadsSmallQueued) { stress<BusTestSmall>(0); }
-TEST(Bus, NoTornReadsLarge) { stress<BusTestLarge>(0); }
+TEST(Bus, NoTornReadsSmallQueued) {
+  stress<BusTestSmall>(0);
+}
+TEST(Bus, NoTornReadsLarge) {
+  stress<BusTestLarge>(0);
+}

@@ -123,9 +123,11 @@ TEST(Ulog, FoxgloveReaderParsesOurLog) {
   const auto bytes = make_log();
   {
     std::ofstream f(path, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    f.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   }
-  const std::string cmd = std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js " + path + " 2>&1";
+  const std::string cmd =
+      std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js " + path + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string out;

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "allocation_counter.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 #include <cmath>
 #include <limits>

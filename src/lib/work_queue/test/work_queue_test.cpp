@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <string>
 #include <condition_variable>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "apflight/msg/topics.hpp"
@@ -184,7 +184,7 @@ TEST_F(LockstepTest, LateTimersCountMissedPeriodsAndRealign) {
   q.fire_due_timers(start_ + 5500);
   WorkQueueManager::instance().run_ready();
   EXPECT_EQ(trace.n, 1);
-  EXPECT_EQ(r.stats().deadline_misses, 4u);  // periods due at 2000..5000 were skipped
+  EXPECT_EQ(r.stats().deadline_misses, 4u);   // periods due at 2000..5000 were skipped
   EXPECT_EQ(q.next_due_us(), start_ + 6000);  // back on the 1 ms grid
   r.ScheduleClear();
   EXPECT_EQ(q.next_due_us(), UINT64_MAX);

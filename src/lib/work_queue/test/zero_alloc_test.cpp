@@ -22,7 +22,8 @@ namespace {
 std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
 void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
 
@@ -106,7 +107,8 @@ TEST(ZeroAllocation, BusAndWorkQueuesRunTenSimulatedSecondsWithoutAllocating) {
 
   g_allocations.store(0);
   g_counting.store(true);
-  for (uint64_t t = t0; t <= t0 + 10000000; t += 500) mgr.advance_to(t);  // 2 kHz physics-like steps
+  for (uint64_t t = t0; t <= t0 + 10000000; t += 500)
+    mgr.advance_to(t);  // 2 kHz physics-like steps
   g_counting.store(false);
 
   EXPECT_EQ(g_allocations.load(), 0);

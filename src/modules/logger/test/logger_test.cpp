@@ -105,7 +105,8 @@ TEST(Logger, LockstepLogIsCompleteAndReadable) {
   // @foxglove/ulog reads the logger's own file.
   const char* src = std::getenv("APFLIGHT_SOURCE_DIR");
   ASSERT_NE(src, nullptr);
-  const std::string cmd = std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js " + p1 + " 2>&1";
+  const std::string cmd =
+      std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js " + p1 + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string out;

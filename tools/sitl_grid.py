@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Fly a grid of SITL flights and print the accuracy table (Markdown) the README quotes.
+
+usage: sitl_grid.py [--build build/sitl_default] [--speeds 8 10 12 14] [--airframes ...]
+                    [--scenarios circle figure8@12] [--jobs 2] [--out out/grid] [-- extra apflight-sitl args]
+
+Each run is an independent apflight-sitl process writing its own metrics.json under --out.
+"""
+import argparse
+import concurrent.futures as cf
+import json
+import os
+import subprocess
+import sys
+
+
+def run(build, out, scenario, speed, airframe, extra):
+    d = os.path.join(out, f"{scenario}_{speed:g}_{airframe}")
+    cmd = [os.path.join(build, "bin", "apflight-sitl"), "--scenario", scenario, "--speed", str(speed),
+           "--airframe", airframe, "--out", d, "--no-plots", "--quiet"] + extra
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        with open(os.path.join(d, "metrics.json")) as f:
+            m = json.load(f)
+    except (OSError, ValueError):
+        m = {"crashed": True, "crash_reason": f"no metrics (exit {p.returncode})"}
+    return scenario, speed, airframe, p.returncode, m
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default="build/sitl_default")
+    ap.add_argument("--speeds", nargs="+", type=float, default=[8, 10, 12, 14])
+    ap.add_argument("--airframes", nargs="+", default=["lyu_global", "ma_bspline", "phi_theory"])
+    ap.add_argument("--scenarios", nargs="+", default=["circle", "figure8@12"],
+                    help="scenario names; name@speed flies only that speed")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    ap.add_argument("--out", default="out/grid")
+    ap.add_argument("extra", nargs="*", help="extra apflight-sitl arguments (after --)")
+    a = ap.parse_args()
+    jobs = []
+    for sc in a.scenarios:
+        name, _, fixed = sc.partition("@")
+        speeds = [float(fixed)] if fixed else a.speeds
+        for v in speeds:
+            for af in a.airframes:
+                jobs.append((name, v, af))
+    with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        results = list(ex.map(lambda j: run(a.build, a.out, j[0], j[1], j[2], a.extra), jobs))
+    print("| scenario | speed m/s | airframe | RMSE m | MaxAE m | fwd RMSE/MaxAE | level RMSE/MaxAE | back RMSE/MaxAE "
+          "| max sideslip deg | peak m/s | MPC median/p99 us | result |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    failures = 0
+    for sc, v, af, rc, m in results:
+        ph = m.get("phases", {})
+
+        def pm(k):
+            p = ph.get(k, {})
+            return f"{p.get('rmse_m', float('nan')):.2f} / {p.get('maxae_m', float('nan')):.2f}"
+
+        ok = rc == 0 and not m.get("crashed", True)
+        failures += 0 if ok else 1
+        mpc = m.get("mpc_solve_us", {})
+        result = "ok" if ok else ("CRASH: " + m.get("crash_reason", "")) if m.get("crashed") else m.get("failure", "failed")
+        print(f"| {sc} | {v:g} | {af} | {m.get('rmse_m', float('nan')):.3f} | {m.get('maxae_m', float('nan')):.3f} | "
+              f"{pm('forward_transition')} | {pm('level')} | {pm('backward_transition')} | "
+              f"{m.get('max_sideslip_deg', float('nan')):.1f} | {m.get('peak_speed_mps', float('nan')):.1f} | "
+              f"{mpc.get('median', 0):.0f} / {mpc.get('p99', 0):.0f} | {result} |")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
