@@ -150,7 +150,10 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
       if (std::isfinite(c.param[0]) && c.param[0] > 0.0) cfg.takeoff_height_m = c.param[0];
       commander_.configure(cfg);
     }
-    if (cmd.type == commander::CommandType::kArm) home_down_m_ = s.position_ned_m.z();
+    if (cmd.type == commander::CommandType::kArm) {
+      home_ = s.position_ned_m;
+      home_down_m_ = home_.z();
+    }
     const commander::CommandResult r = commander_.handle_command(cmd, s);
     ack(c, r.accepted, static_cast<uint8_t>(r.reason), r.accepted ? "accepted" : r.message);
     if (r.event) on_transition(*r.event, s);
@@ -166,7 +169,14 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
       mission_start_us_ = ev.time_us;
       mission_trajectory_id_ = trajectory_.trajectory_id;
     }
-    if (ev.to == State::kHold) hold_position_ = s.position_ned_m;
+    if (ev.to == State::kHold) {
+      // After take-off, hold the point straight above the take-off position (the hover
+      // controller's climb drifts horizontally); otherwise hold where the vehicle is.
+      hold_position_ = s.position_ned_m;
+      if (ev.reason == commander::TransitionReason::kTakeoffComplete) {
+        hold_position_ = Eigen::Vector3d(home_.x(), home_.y(), commander_.takeoff_target_down_m());
+      }
+    }
     msg::LogMessage lm{};
     lm.timestamp = ev.time_us;
     lm.severity = (ev.reason == commander::TransitionReason::kCommand ||
@@ -227,6 +237,7 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
   bool link_seen_ = false;
   uint64_t last_heartbeat_us_ = 0;
   double home_down_m_ = 0.0;
+  Eigen::Vector3d home_ = Eigen::Vector3d::Zero();
   uint64_t entered_us_ = 0;
   uint64_t mission_start_us_ = 0;
   uint32_t mission_trajectory_id_ = 0;

@@ -28,11 +28,11 @@ parameters:
     description: Stages the previous solution is shifted by between cycles (0 when the MPC period is shorter than a stage).
   MPC_KAPPA:
     type: float
-    default: -0.03
+    default: -0.1
     min: -2.0
     max: 2.0
     unit: 1/(m rad)
-    description: Gain kappa of the c_z model dc_z/dt = kappa * alpha_dot.
+    description: Gain kappa of the c_z model dc_z/dt = kappa * alpha_dot. -0.1 damps the pitch limit cycle seen with -0.03 and 0 on phi_theory (SITL sweep).
   MPC_QP_XY:
     type: float
     default: 15.0
@@ -42,11 +42,11 @@ parameters:
     description: Position weight, north and east (Table I).
   MPC_QP_Z:
     type: float
-    default: 10.0
+    default: 80.0
     min: 0.0
     max: 1000.0
     unit: 1/m^2
-    description: Position weight, down (Table I).
+    description: Position weight, down. Table I has 10; 80 holds height through the backward transition of lifting airframes (lyu_global climbed ~2 m at 14 m/s).
   MPC_QV:
     type: float
     default: 1.0
@@ -89,11 +89,11 @@ parameters:
     description: Body-rate bound about x_b (Table I).
   MPC_OMY_MAX:
     type: float
-    default: 2.5
+    default: 3.5
     min: 0.1
     max: 10.0
     unit: rad/s
-    description: Body-rate bound about y_b (Table I).
+    description: Body-rate bound about y_b. Table I has 2.5; 3.5 lets the backward transition pitch up in time at 14 m/s.
   MPC_OMZ_MAX:
     type: float
     default: 1.5

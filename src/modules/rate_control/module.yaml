@@ -2,11 +2,11 @@ module_name: rate_control
 parameters:
   RC_KP:
     type: float
-    default: 45.0
+    default: 100.0
     min: 1.0
     max: 500.0
     unit: 1/s
-    description: Body-rate proportional gain (angular acceleration per rate error), all axes.
+    description: Body-rate proportional gain (angular acceleration per rate error), all axes. 100 removes a pitch limit cycle of the MPC + rate loop seen at 45 (SITL sweep); 25 crashes.
   RC_KI:
     type: float
     default: 100.0
