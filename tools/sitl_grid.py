@@ -36,6 +36,7 @@ def main():
                     help="scenario names; name@speed flies only that speed")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--out", default="out/grid")
+    ap.add_argument("--report-only", action="store_true", help="tabulate the metrics already in --out")
     ap.add_argument("extra", nargs="*", help="extra apflight-sitl arguments (after --)")
     a = ap.parse_args()
     jobs = []
@@ -45,10 +46,22 @@ def main():
         for v in speeds:
             for af in a.airframes:
                 jobs.append((name, v, af))
-    with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        results = list(ex.map(lambda j: run(a.build, a.out, j[0], j[1], j[2], a.extra), jobs))
+    if a.report_only:
+        results = []
+        for sc, v, af in jobs:
+            try:
+                with open(os.path.join(a.out, f"{sc}_{v:g}_{af}", "metrics.json")) as f:
+                    results.append((sc, v, af, 0 if not json.load(f).get("crashed") else 1, None))
+            except (OSError, ValueError):
+                results.append((sc, v, af, 1, {"crashed": True, "crash_reason": "no metrics"}))
+            if results[-1][4] is None:
+                with open(os.path.join(a.out, f"{sc}_{v:g}_{af}", "metrics.json")) as f:
+                    results[-1] = (sc, v, af, results[-1][3], json.load(f))
+    else:
+        with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+            results = list(ex.map(lambda j: run(a.build, a.out, j[0], j[1], j[2], a.extra), jobs))
     print("| scenario | speed m/s | airframe | RMSE m | MaxAE m | fwd RMSE/MaxAE | level RMSE/MaxAE | back RMSE/MaxAE "
-          "| max sideslip deg | peak m/s | MPC median/p99 us | result |")
+          "| max sideslip deg | peak m/s | MPC median/p99 us | targets |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     failures = 0
     for sc, v, af, rc, m in results:
@@ -59,9 +72,23 @@ def main():
             return f"{p.get('rmse_m', float('nan')):.2f} / {p.get('maxae_m', float('nan')):.2f}"
 
         ok = rc == 0 and not m.get("crashed", True)
-        failures += 0 if ok else 1
         mpc = m.get("mpc_solve_us", {})
-        result = "ok" if ok else ("CRASH: " + m.get("crash_reason", "")) if m.get("crashed") else m.get("failure", "failed")
+        # the accuracy targets of the end-to-end issue
+        missed = []
+        if ok:
+            if v <= 12.0 and m.get("rmse_m", 1e9) > 0.35:
+                missed.append("RMSE")
+            if v <= 12.0 and m.get("maxae_m", 1e9) > 1.0:
+                missed.append("MaxAE")
+            if v > 12.0 and m.get("rmse_m", 1e9) > 0.5:
+                missed.append("RMSE")
+            if m.get("max_sideslip_deg", 1e9) > 5.0:
+                missed.append("sideslip")
+        failures += 0 if ok and not missed else 1
+        if not ok:
+            result = ("CRASH: " + m.get("crash_reason", "")) if m.get("crashed") else m.get("failure", "failed")
+        else:
+            result = "pass" if not missed else "miss: " + ", ".join(missed)
         print(f"| {sc} | {v:g} | {af} | {m.get('rmse_m', float('nan')):.3f} | {m.get('maxae_m', float('nan')):.3f} | "
               f"{pm('forward_transition')} | {pm('level')} | {pm('backward_transition')} | "
               f"{m.get('max_sideslip_deg', float('nan')):.1f} | {m.get('peak_speed_mps', float('nan')):.1f} | "
