@@ -53,6 +53,7 @@ bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
   PlantState s0;
   s0.position_ned_m = cfg.start_position_ned_m;
   s0.attitude_b_to_ned = upright_attitude(cfg.start_heading_rad);
+  s0.motor_thrust_n.fill(cfg.start_motor_thrust_n);
   if (!plant_->reset(s0)) {
     *error = std::string("plant reset: ") + plant_->error();
     return false;
@@ -74,7 +75,7 @@ bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
   gnss_ = std::make_unique<sensors::Gnss>(gp);
   baro_ = std::make_unique<sensors::Barometer>(bp);
   mag_ = std::make_unique<sensors::Magnetometer>(mp);
-  throttle_.fill(0.0);
+  throttle_.fill(cfg.plant.motor_curve.throttle_from_thrust(cfg.start_motor_thrust_n));
   last_valid_frame_us_.fill(0);
   return true;
 }

@@ -30,6 +30,9 @@ struct SitlVehicleConfig {
   wind::WindConfig wind;
   Eigen::Vector3d start_position_ned_m = Eigen::Vector3d::Zero();
   double start_heading_rad = 0.0;
+  // Motor thrusts at the start (0: on the ground, motors off). Tests that start airborne set the
+  // hover split m g / 4 so the vehicle does not drop while the firmware spins up.
+  double start_motor_thrust_n = 0.0;
 
   // Plant geometry, motors and physics rate from the SIM_* parameters.
   static SitlVehicleConfig from_params();

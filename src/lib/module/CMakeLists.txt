@@ -1,1 +1,1 @@
-apflight_library(NAME module SOURCES module.cpp)
+apflight_library(NAME module)

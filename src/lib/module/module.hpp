@@ -4,6 +4,7 @@
 // APFLIGHT_MODULE(name, Class); the board's Kconfig decides which are linked, and the
 // generated table lists them. Instances live in static storage.
 #include <cstdio>
+#include <cstring>
 
 namespace apflight::module {
 
@@ -32,7 +33,13 @@ struct Registration {
 extern const Registration kModules[];
 extern const int kModuleCount;
 
-Module* find(const char* name);
+// The module of that name on this board, or nullptr.
+inline Module* find(const char* name) {
+  for (int i = 0; i < kModuleCount; ++i) {
+    if (std::strcmp(kModules[i].name, name) == 0) return kModules[i].factory();
+  }
+  return nullptr;
+}
 
 }  // namespace apflight::module
 

@@ -2,11 +2,11 @@ module_name: rate_control
 parameters:
   RC_KP:
     type: float
-    default: 100.0
+    default: 80.0
     min: 1.0
     max: 500.0
     unit: 1/s
-    description: Body-rate proportional gain (angular acceleration per rate error), all axes. 100 removes a pitch limit cycle of the MPC + rate loop seen at 45 (SITL sweep); 25 crashes.
+    description: Body-rate proportional gain (angular acceleration per rate error), all axes. 80-100 remove a pitch limit cycle of the MPC + rate loop seen at 45 (SITL sweep; 25 crashes); 80 keeps the 0.5 rad/s step overshoot at 14 % (21 % at 100).
   RC_KI:
     type: float
     default: 100.0
