@@ -108,10 +108,13 @@ def main():
     save(fig, run, "top_view.png")
 
     if ref is not None:
-        t = ref["t_s"]
+        # the mission only (trajectory time >= 0): outside it the MPC holds a point
+        keep = [i for i, ts in enumerate(ref["time_s"]) if ts >= 0.0]
+        t = [ref["t_s"][i] for i in keep]
         err = []
         for k in range(3):
-            err.append([a - b for a, b in zip(interp(gt["t_s"], gt[f"position_m[{k}]"], t), ref[f"position_m[{k}]"])])
+            pr = [ref[f"position_m[{k}]"][i] for i in keep]
+            err.append([a - b for a, b in zip(interp(gt["t_s"], gt[f"position_m[{k}]"], t), pr)])
         norm = [math.sqrt(ex * ex + ey * ey + ez * ez) for ex, ey, ez in zip(*err)]
         fig, ax = plt.subplots(figsize=(9, 4))
         shade_phases(ax, ref)

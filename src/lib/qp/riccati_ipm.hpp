@@ -50,17 +50,116 @@
 //
 // Flight-path safe: no heap, no exceptions, no I/O in solve(). The object is large (it holds
 // all stage factorisations and three iterates): construct it once, not on a small stack.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "qp/ocp_qp.hpp"
 
 namespace apflight::qp {
+
+namespace detail {
+// Small fixed-size products written as column axpys / dot products: the compiler vectorises
+// them fully, while Eigen's general GEMV/GEMM paths (packing, blocking, runtime dispatch) cost
+// more than the arithmetic at these sizes.
+
+// y += a x for R-vectors. Eigen picks its packet size from the vector length: for a length
+// such as 17 that is not a multiple of 4 it falls back to 2-wide packets, so the multiple-of-4
+// head is written separately (4-wide) from the short tail.
+template <int R, class Dst, class Src>
+inline void axpy(Dst&& y, const Src& x, double a) {
+  constexpr int kHead = (R / 4) * 4;
+  if constexpr (kHead > 0) y.template head<kHead>() += a * x.template head<kHead>();
+  if constexpr (R > kHead) y.template tail<R - kHead>() += a * x.template tail<R - kHead>();
+}
+
+// y = x for R-vectors, split like axpy: a 4-wide load that follows 2-wide stores of the same
+// bytes cannot be store-forwarded and stalls, so temporaries are copied the way they are used.
+template <int R, class Dst, class Src>
+inline void assign(Dst&& y, const Src& x) {
+  constexpr int kHead = (R / 4) * 4;
+  if constexpr (kHead > 0) y.template head<kHead>() = x.template head<kHead>();
+  if constexpr (R > kHead) y.template tail<R - kHead>() = x.template tail<R - kHead>();
+}
+
+// x . y for R-vectors (same split as axpy)
+template <int R, class X, class Y>
+inline double dot(const X& x, const Y& y) {
+  constexpr int kHead = (R / 4) * 4;
+  double d = 0.0;
+  if constexpr (kHead > 0) d = x.template head<kHead>().dot(y.template head<kHead>());
+  if constexpr (R > kHead) d += x.template tail<R - kHead>().dot(y.template tail<R - kHead>());
+  return d;
+}
+
+// y += M v
+template <int R, int C, class V, class Y>
+inline void add_mv(const Eigen::Matrix<double, R, C>& m, const V& v, Y&& y) {
+  Eigen::Matrix<double, R, 1> acc;
+  assign<R>(acc, y);
+  for (int j = 0; j < C; ++j) axpy<R>(acc, m.col(j), v(j));
+  assign<R>(y, acc);
+}
+
+// y += M' v
+template <int R, int C, class V, class Y>
+inline void add_mtv(const Eigen::Matrix<double, R, C>& m, const V& v, Y&& y) {
+  for (int j = 0; j < C; ++j) y(j) += dot<R>(m.col(j), v);
+}
+
+// y -= M v
+template <int R, int C, class V, class Y>
+inline void sub_mv(const Eigen::Matrix<double, R, C>& m, const V& v, Y&& y) {
+  Eigen::Matrix<double, R, 1> acc;
+  assign<R>(acc, y);
+  for (int j = 0; j < C; ++j) axpy<R>(acc, m.col(j), -v(j));
+  assign<R>(y, acc);
+}
+
+// In-place Cholesky a = L L' of a small SPD matrix (lower triangle read and written).
+// False if a pivot is not positive (or NaN).
+template <int N>
+inline bool cholesky_in_place(Eigen::Matrix<double, N, N>& a) {
+  for (int j = 0; j < N; ++j) {
+    double d = a(j, j);
+    for (int l = 0; l < j; ++l) d -= a(j, l) * a(j, l);
+    if (!(d > 0.0)) return false;
+    d = std::sqrt(d);
+    a(j, j) = d;
+    for (int i = j + 1; i < N; ++i) {
+      double v = a(i, j);
+      for (int l = 0; l < j; ++l) v -= a(i, l) * a(j, l);
+      a(i, j) = v / d;
+    }
+  }
+  return true;
+}
+
+// v <- L^-1 v (L lower triangular, as written by cholesky_in_place)
+template <int N>
+inline void solve_lower(const Eigen::Matrix<double, N, N>& L, Eigen::Matrix<double, N, 1>& v) {
+  for (int i = 0; i < N; ++i) {
+    double x = v(i);
+    for (int l = 0; l < i; ++l) x -= L(i, l) * v(l);
+    v(i) = x / L(i, i);
+  }
+}
+
+// v <- L^-T v
+template <int N>
+inline void solve_lower_transposed(const Eigen::Matrix<double, N, N>& L,
+                                   Eigen::Matrix<double, N, 1>& v) {
+  for (int i = N - 1; i >= 0; --i) {
+    double x = v(i);
+    for (int l = i + 1; l < N; ++l) x -= L(l, i) * v(l);
+    v(i) = x / L(i, i);
+  }
+}
+}  // namespace detail
 
 struct IpmSettings {
   int max_iterations = 30;
@@ -131,6 +230,9 @@ class RiccatiIpm {
   void initialize(const Problem& qp, const Solution& sol, bool warm, Iterate& it) const;
   Residuals compute_residuals(const Problem& qp, const Iterate& it);
   bool factorize(const Problem& qp, const Iterate& it);
+  void analyse_sparsity(const Problem& qp);  // also copies S_k' into St_
+  // out = X * A_k, skipping the exact zeros of A_k.
+  void mul_a(int k, const MatXX& X, const MatXX& A, MatXX& out) const;
   void solve_newton(const Problem& qp, const Iterate& it, bool refine_step);
   void riccati_solve(int N, const Problem& qp, const std::array<VecX, NMAX + 1>& gq,
                      const std::array<VecU, NMAX>& gr, const std::array<VecX, NMAX>& rb,
@@ -165,17 +267,26 @@ class RiccatiIpm {
   double cost_gradient_inf_ = 0;              // |cost gradient|_inf at the current iterate
   double max_complementarity_ = 0;
   double stationarity_scale_ = 1;  // max(1, |cost gradient|_inf)
+  double refine_skip_below_ = 0;   // refine() skips its correction below this residual
+  static constexpr double kRefineSkipFactor = 1e-3;  // ... = this * the tightest tolerance
 
   // Newton system: diagonal weights, complementarity targets, effective gradients.
   std::array<double, kMaxIneq> w_{}, w1_{}, w2_{}, rc1_{}, rc2_{}, g1_{}, g2_{};
+  std::array<double, kMaxIneq> inv_t_{}, inv_s_{}, inv_w12_{};  // 1/t, 1/s, 1/(w1 + w2)
   std::array<VecX, NMAX + 1> dq_diag_{}, gq_{};
   std::array<VecU, NMAX> du_diag_{}, gr_{};
 
   // Riccati factors.
   std::array<MatXX, NMAX + 1> P_{};
   std::array<VecX, NMAX + 1> p_{};
-  std::array<Eigen::LLT<MatUU>, NMAX> llt_{};
-  std::array<MatUX, NMAX> Y_{};
+  std::array<MatUU, NMAX> L_{};   // Cholesky factor of Ru (lower triangle)
+  std::array<MatXU, NMAX> Yt_{};  // Y' = Su' Lu^-T
+  std::array<MatXU, NMAX> St_{};  // S_k' (copied once per solve)
+  // Sparsity of A_k (fixed during a solve): column j has a_count_[k][j] nonzeros, in the rows
+  // a_rows_[k][j * NX + 0 ..]. Products with A skip its exact zeros (dense A just costs more).
+  std::array<std::array<std::uint8_t, NX * NX>, NMAX> a_rows_{};
+  std::array<std::array<std::uint8_t, NX>, NMAX> a_count_{};
+  static_assert(NX <= 255, "row indices of A are stored as uint8");
   std::array<VecU, NMAX> l_{};
 
   // Iterative refinement: residual of the Newton system and its correction.
@@ -339,23 +450,23 @@ typename RiccatiIpm<NX, NU, NMAX>::Residuals RiccatiIpm<NX, NU, NMAX>::compute_r
   for (int k = 0; k <= N; ++k) {
     if (k < N) {
       rr_[k] = qp.r[k];
-      rr_[k].noalias() += qp.R[k] * it.u[k];
-      rr_[k].noalias() += qp.S[k] * it.x[k];
+      detail::add_mv<NU, NU>(qp.R[k], it.u[k], rr_[k]);
+      detail::add_mv<NU, NX>(qp.S[k], it.x[k], rr_[k]);
       grad_inf = std::max(grad_inf, rr_[k].template lpNorm<Eigen::Infinity>());
-      rr_[k].noalias() += qp.B[k].transpose() * it.pi[k];
+      detail::add_mtv<NX, NU>(qp.B[k], it.pi[k], rr_[k]);
       rb_[k] = qp.b[k] - it.x[k + 1];
-      rb_[k].noalias() += qp.A[k] * it.x[k];
-      rb_[k].noalias() += qp.B[k] * it.u[k];
+      detail::add_mv<NX, NX>(qp.A[k], it.x[k], rb_[k]);
+      detail::add_mv<NX, NU>(qp.B[k], it.u[k], rb_[k]);
       res.equality =
           std::max(res.equality, rb_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>());
     }
     if (k >= 1) {
       rq_[k] = qp.q[k];
-      rq_[k].noalias() += qp.Q[k] * it.x[k];
-      if (k < N) rq_[k].noalias() += qp.S[k].transpose() * it.u[k];
+      detail::add_mv<NX, NX>(qp.Q[k], it.x[k], rq_[k]);
+      if (k < N) detail::add_mtv<NU, NX>(qp.S[k], it.u[k], rq_[k]);
       grad_inf = std::max(grad_inf, rq_[k].template lpNorm<Eigen::Infinity>());
       rq_[k] -= it.pi[k - 1];
-      if (k < N) rq_[k].noalias() += qp.A[k].transpose() * it.pi[k];
+      if (k < N) detail::add_mtv<NX, NX>(qp.A[k], it.pi[k], rq_[k]);
     }
     for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
       const int var = var_[j];
@@ -411,13 +522,17 @@ bool RiccatiIpm<NX, NU, NMAX>::factorize(const Problem& qp, const Iterate& it) {
     for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
       double w;
       if (soft_[j]) {
-        const double w1 = it.lam[j] / it.t[j];
-        const double w2 = Z_[j] + it.nu[j] / it.s[j];
+        inv_t_[j] = 1.0 / it.t[j];
+        inv_s_[j] = 1.0 / it.s[j];
+        const double w1 = it.lam[j] * inv_t_[j];
+        const double w2 = Z_[j] + it.nu[j] * inv_s_[j];
         w1_[j] = w1;
         w2_[j] = w2;
-        w = w1 * w2 / (w1 + w2);
+        inv_w12_[j] = 1.0 / (w1 + w2);
+        w = w1 * w2 * inv_w12_[j];
       } else {
-        w = it.lam[j] / it.t[j];
+        inv_t_[j] = 1.0 / it.t[j];
+        w = it.lam[j] * inv_t_[j];
       }
       w_[j] = w;
       if (var_[j] < NU) {
@@ -429,37 +544,93 @@ bool RiccatiIpm<NX, NU, NMAX>::factorize(const Problem& qp, const Iterate& it) {
   }
   P_[N] = qp.Q[N];
   P_[N].diagonal() += dq_diag_[N];
-  MatXX PA;
+  MatXX PA, PAt, APA;
   MatXU PB;
   MatUU Ru;
-  MatUX Su;
   for (int k = N - 1; k >= 0; --k) {
     const MatXX& P = P_[k + 1];
-    PB.noalias() = P * qp.B[k];
+    const MatXU& B = qp.B[k];
+    for (int j = 0; j < NU; ++j) {
+      VecX c = VecX::Zero();
+      for (int l = 0; l < NX; ++l) detail::axpy<NX>(c, P.col(l), B(l, j));
+      detail::assign<NX>(PB.col(j), c);
+    }
     Ru = qp.R[k];
     Ru.diagonal() += du_diag_[k];
-    Ru.noalias() += qp.B[k].transpose() * PB;
-    llt_[k].compute(Ru);
-    if (llt_[k].info() != Eigen::Success) {
+    for (int j = 0; j < NU; ++j) {
+      for (int i = j; i < NU; ++i) Ru(i, j) += detail::dot<NX>(B.col(i), PB.col(j));
+    }
+    MatUU& L = L_[k];
+    L = Ru;
+    if (!detail::cholesky_in_place<NU>(L)) {
       // Rounding can make Ru slightly indefinite once the bound weights are huge (mu -> 0):
       // one retry with a tiny relative regularisation before giving up.
-      Ru.diagonal().array() += 1e-9 * std::max(1.0, Ru.diagonal().cwiseAbs().maxCoeff());
-      llt_[k].compute(Ru);
-      if (llt_[k].info() != Eigen::Success) return false;
+      L = Ru;
+      L.diagonal().array() += 1e-9 * std::max(1.0, Ru.diagonal().cwiseAbs().maxCoeff());
+      if (!detail::cholesky_in_place<NU>(L)) return false;
     }
-    Su = qp.S[k];
-    Su.noalias() += PB.transpose() * qp.A[k];
-    Y_[k] = llt_[k].matrixL().solve(Su);
     if (k >= 1) {
-      PA.noalias() = P * qp.A[k];
-      P_[k] = qp.Q[k];
-      P_[k].diagonal() += dq_diag_[k];
-      P_[k].noalias() += qp.A[k].transpose() * PA;
-      P_[k].noalias() -= Y_[k].transpose() * Y_[k];
+      mul_a(k, P, qp.A[k], PA);
+      PAt = PA.transpose();
+    }
+    // Su' = S' + A' P B (= (PA)' B where PA is needed anyway: axpys instead of dot products),
+    // then Y' = Su' L^-T column by column.
+    MatXU& Yt = Yt_[k];
+    for (int j = 0; j < NU; ++j) {
+      VecX c;
+      detail::assign<NX>(c, St_[k].col(j));
+      if (k >= 1) {
+        for (int l = 0; l < NX; ++l) detail::axpy<NX>(c, PAt.col(l), B(l, j));
+      } else {
+        detail::add_mtv<NX, NX>(qp.A[k], PB.col(j), c);
+      }
+      for (int l = 0; l < j; ++l) detail::axpy<NX>(c, Yt.col(l), -L(j, l));
+      const double inv = 1.0 / L(j, j);
+      VecX y = VecX::Zero();
+      detail::axpy<NX>(y, c, inv);
+      detail::assign<NX>(Yt.col(j), y);
+    }
+    if (k >= 1) {
+      // P_k = Q~ + A'PA - Y'Y with A'PA = (PA)' A (P is symmetric).
+      mul_a(k, PAt, qp.A[k], APA);
+      MatXX& Pk = P_[k];
+      for (int j = 0; j < NX; ++j) {
+        VecX c;
+        detail::assign<NX>(c, APA.col(j));
+        detail::axpy<NX>(c, qp.Q[k].col(j), 1.0);
+        for (int l = 0; l < NU; ++l) detail::axpy<NX>(c, Yt.col(l), -Yt(j, l));
+        detail::assign<NX>(Pk.col(j), c);
+        Pk(j, j) += dq_diag_[k](j);  // after the store: c stays in registers
+      }
     }
   }
-  // A non-finite value anywhere propagates into the stage-0 factors.
-  return Y_[0].allFinite() && llt_[0].matrixLLT().allFinite();
+  // A non-finite value anywhere propagates into the stage-0 factors (or P_1).
+  return Yt_[0].allFinite() && L_[0].allFinite() && (N < 2 || P_[1].allFinite());
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::analyse_sparsity(const Problem& qp) {
+  for (int k = 0; k < qp.N; ++k) {
+    for (int j = 0; j < NX; ++j) {
+      int c = 0;
+      for (int i = 0; i < NX; ++i) {
+        if (qp.A[k](i, j) != 0.0) a_rows_[k][j * NX + c++] = static_cast<std::uint8_t>(i);
+      }
+      a_count_[k][j] = static_cast<std::uint8_t>(c);
+    }
+    St_[k] = qp.S[k].transpose();
+  }
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::mul_a(int k, const MatXX& X, const MatXX& A, MatXX& out) const {
+  for (int j = 0; j < NX; ++j) {
+    VecX c = VecX::Zero();
+    const std::uint8_t* rows = &a_rows_[k][j * NX];
+    const int n = a_count_[k][j];
+    for (int l = 0; l < n; ++l) detail::axpy<NX>(c, X.col(rows[l]), A(rows[l], j));
+    detail::assign<NX>(out.col(j), c);
+  }
 }
 
 template <int NX, int NU, int NMAX>
@@ -472,15 +643,18 @@ void RiccatiIpm<NX, NU, NMAX>::riccati_solve(
   VecX h;
   VecU gu;
   for (int k = N - 1; k >= 0; --k) {
-    h = p_[k + 1];
-    h.noalias() += P_[k + 1] * rb[k];
+    detail::assign<NX>(h, p_[k + 1]);
+    detail::add_mv<NX, NX>(P_[k + 1], rb[k], h);
     gu = gr[k];
-    gu.noalias() += qp.B[k].transpose() * h;
-    l_[k] = llt_[k].matrixL().solve(gu);
+    detail::add_mtv<NX, NU>(qp.B[k], h, gu);
+    detail::solve_lower<NU>(L_[k], gu);
+    l_[k] = gu;
     if (k >= 1) {
-      p_[k] = gq[k];
-      p_[k].noalias() += qp.A[k].transpose() * h;
-      p_[k].noalias() -= Y_[k].transpose() * l_[k];
+      VecX pk;
+      detail::assign<NX>(pk, gq[k]);
+      detail::add_mtv<NX, NX>(qp.A[k], h, pk);
+      detail::sub_mv<NX, NU>(Yt_[k], l_[k], pk);
+      detail::assign<NX>(p_[k], pk);
     }
   }
   // Forward: du = -Lu^-T (Y dx + l), dx+ = A dx + B du + rb, dpi = P+ dx+ + p+.
@@ -488,13 +662,18 @@ void RiccatiIpm<NX, NU, NMAX>::riccati_solve(
   VecU tmp;
   for (int k = 0; k < N; ++k) {
     tmp = l_[k];
-    tmp.noalias() += Y_[k] * dx[k];
-    du[k] = -llt_[k].matrixU().solve(tmp);
-    dx[k + 1] = rb[k];
-    dx[k + 1].noalias() += qp.A[k] * dx[k];
-    dx[k + 1].noalias() += qp.B[k] * du[k];
-    dpi[k] = p_[k + 1];
-    dpi[k].noalias() += P_[k + 1] * dx[k + 1];
+    detail::add_mtv<NX, NU>(Yt_[k], dx[k], tmp);
+    detail::solve_lower_transposed<NU>(L_[k], tmp);
+    du[k] = -tmp;
+    VecX xn;
+    detail::assign<NX>(xn, rb[k]);
+    detail::add_mv<NX, NX>(qp.A[k], dx[k], xn);
+    detail::add_mv<NX, NU>(qp.B[k], du[k], xn);
+    detail::assign<NX>(dx[k + 1], xn);
+    VecX d;
+    detail::assign<NX>(d, p_[k + 1]);
+    detail::add_mv<NX, NX>(P_[k + 1], xn, d);
+    detail::assign<NX>(dpi[k], d);
   }
 }
 
@@ -506,22 +685,34 @@ void RiccatiIpm<NX, NU, NMAX>::refine(const Problem& qp) {
   for (int k = 0; k <= N; ++k) {
     if (k < N) {
       eu_[k] = gr_[k] + du_diag_[k].cwiseProduct(du_[k]);
-      eu_[k].noalias() += qp.R[k] * du_[k];
-      if (k >= 1) eu_[k].noalias() += qp.S[k] * dx_[k];
-      eu_[k].noalias() += qp.B[k].transpose() * dpi_[k];
+      detail::add_mv<NU, NU>(qp.R[k], du_[k], eu_[k]);
+      if (k >= 1) detail::add_mv<NU, NX>(qp.S[k], dx_[k], eu_[k]);
+      detail::add_mtv<NX, NU>(qp.B[k], dpi_[k], eu_[k]);
       eb_[k] = rb_[k] - dx_[k + 1];
-      eb_[k].noalias() += qp.B[k] * du_[k];
-      if (k >= 1) eb_[k].noalias() += qp.A[k] * dx_[k];
+      detail::add_mv<NX, NU>(qp.B[k], du_[k], eb_[k]);
+      if (k >= 1) detail::add_mv<NX, NX>(qp.A[k], dx_[k], eb_[k]);
     }
     if (k >= 1) {
       ex_[k] = gq_[k] + dq_diag_[k].cwiseProduct(dx_[k]) - dpi_[k - 1];
-      ex_[k].noalias() += qp.Q[k] * dx_[k];
+      detail::add_mv<NX, NX>(qp.Q[k], dx_[k], ex_[k]);
       if (k < N) {
-        ex_[k].noalias() += qp.S[k].transpose() * du_[k];
-        ex_[k].noalias() += qp.A[k].transpose() * dpi_[k];
+        detail::add_mtv<NU, NX>(qp.S[k], du_[k], ex_[k]);
+        detail::add_mtv<NX, NX>(qp.A[k], dpi_[k], ex_[k]);
       }
     }
   }
+  // The correction is skipped when the residual is far below the termination tolerances: it
+  // could not change a step's effect on the KKT residuals measurably. (A NaN residual means a
+  // NaN direction, which the finiteness checks after the step report either way.)
+  double e_inf = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) {
+      e_inf = std::max(e_inf, eu_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>());
+      e_inf = std::max(e_inf, eb_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>());
+    }
+    if (k >= 1) e_inf = std::max(e_inf, ex_[k].cwiseAbs().template maxCoeff<Eigen::PropagateNaN>());
+  }
+  if (e_inf <= refine_skip_below_) return;
   riccati_solve(N, qp, ex_, eu_, eb_, cx_, cu_, cpi_);
   for (int k = 0; k < N; ++k) {
     du_[k] -= cu_[k];
@@ -539,13 +730,13 @@ void RiccatiIpm<NX, NU, NMAX>::solve_newton(const Problem& qp, const Iterate& it
     if (k >= 1) gq_[k] = rq_[k];
     if (k < N) gr_[k] = rr_[k];
     for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
-      const double g1 = (rc1_[j] + it.lam[j] * rp_[j]) / it.t[j];
+      const double g1 = (rc1_[j] + it.lam[j] * rp_[j]) * inv_t_[j];
       g1_[j] = g1;
       double g;
       if (soft_[j]) {
-        const double g2 = rs_[j] + rc2_[j] / it.s[j];
+        const double g2 = rs_[j] + rc2_[j] * inv_s_[j];
         g2_[j] = g2;
-        g = (g1 * w2_[j] - w1_[j] * g2) / (w1_[j] + w2_[j]);
+        g = (g1 * w2_[j] - w1_[j] * g2) * inv_w12_[j];
       } else {
         g = g1;
       }
@@ -565,14 +756,14 @@ void RiccatiIpm<NX, NU, NMAX>::solve_newton(const Problem& qp, const Iterate& it
       const double dv = sign_[j] * (var < NU ? du_[k](var) : dx_[k](var - NU));
       double dsj = 0.0;
       if (soft_[j]) {
-        dsj = -(g2_[j] + g1_[j] + w1_[j] * dv) / (w1_[j] + w2_[j]);
-        dnu_[j] = -(rc2_[j] + it.nu[j] * dsj) / it.s[j];
+        dsj = -(g2_[j] + g1_[j] + w1_[j] * dv) * inv_w12_[j];
+        dnu_[j] = -(rc2_[j] + it.nu[j] * dsj) * inv_s_[j];
       } else {
         dnu_[j] = 0.0;
       }
       ds_[j] = dsj;
       dt_[j] = dv + dsj + rp_[j];
-      dlam_[j] = -(rc1_[j] + it.lam[j] * dt_[j]) / it.t[j];
+      dlam_[j] = -(rc1_[j] + it.lam[j] * dt_[j]) * inv_t_[j];
     }
   }
 }
@@ -581,12 +772,12 @@ template <int NX, int NU, int NMAX>
 double RiccatiIpm<NX, NU, NMAX>::max_step(const Iterate& it) const {
   double a = 1.0;
   for (int j = 0; j < m_; ++j) {
-    if (dt_[j] < 0.0) a = std::min(a, -it.t[j] / dt_[j]);
-    if (dlam_[j] < 0.0) a = std::min(a, -it.lam[j] / dlam_[j]);
-    if (soft_[j]) {
-      if (ds_[j] < 0.0) a = std::min(a, -it.s[j] / ds_[j]);
-      if (dnu_[j] < 0.0) a = std::min(a, -it.nu[j] / dnu_[j]);
-    }
+    // v + a d >= 0 limits a only where d < 0; the division is done only when it can lower a
+    // (v < -a d). ds = dnu = 0 for hard bounds (set by solve_newton): no test of soft_ needed.
+    if (dt_[j] < 0.0 && it.t[j] < -a * dt_[j]) a = std::min(a, -it.t[j] / dt_[j]);
+    if (dlam_[j] < 0.0 && it.lam[j] < -a * dlam_[j]) a = std::min(a, -it.lam[j] / dlam_[j]);
+    if (ds_[j] < 0.0 && it.s[j] < -a * ds_[j]) a = std::min(a, -it.s[j] / ds_[j]);
+    if (dnu_[j] < 0.0 && it.nu[j] < -a * dnu_[j]) a = std::min(a, -it.nu[j] / dnu_[j]);
   }
   return a;
 }
@@ -691,6 +882,10 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
   if (!validate(qp)) return finish(QpStatus::kInvalidInput);
 
   build_inequalities(qp);
+  analyse_sparsity(qp);
+  refine_skip_below_ =
+      kRefineSkipFactor * std::min(std::min(settings.tol_stationarity, settings.tol_equality),
+                                   std::min(settings.tol_inequality, settings.tol_complementarity));
   int cur = 0;
   int best = 0;
   initialize(qp, sol, settings.warm_start, iterates_[cur]);

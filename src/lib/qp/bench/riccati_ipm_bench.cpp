@@ -1,6 +1,7 @@
 // BM_QpSolve: the Riccati IPM on the synthetic NMPC-sized QP (NX = 18, NU = 4, N = 20).
-// BM_QpSolveFile: every recorded problem in src/lib/qp/bench/data/*.qp, solved one per
-// benchmark iteration in turn (cold start).
+// BM_QpSolveFile: every recorded problem in src/lib/qp/bench/data/*.qp (the NMPC's QPs: NX = 17,
+// NU = 4, NMAX = 40, copied from src/lib/mpc/bench/data), solved one per benchmark iteration in
+// turn (cold start). us_per_iteration = time per IPM iteration.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -24,6 +25,10 @@ using apflight::qp::bench::kMpcNx;
 using MpcQp = apflight::qp::bench::MpcQp;
 using MpcSol = apflight::qp::OcpQpSolution<kMpcNx, kMpcNu, kMpcN>;
 using MpcIpm = RiccatiIpm<kMpcNx, kMpcNu, kMpcN>;
+// Dimensions of the recorded NMPC problems (src/lib/mpc: 17 error states, 4 inputs, 40 stages).
+using FileQp = apflight::qp::OcpQp<17, 4, 40>;
+using FileSol = apflight::qp::OcpQpSolution<17, 4, 40>;
+using FileIpm = RiccatiIpm<17, 4, 40>;
 
 void BM_QpSolve(benchmark::State& state) {
   auto qp = std::make_unique<MpcQp>();
@@ -47,7 +52,7 @@ std::string data_dir() {
 }
 
 void BM_QpSolveFile(benchmark::State& state) {
-  std::vector<std::unique_ptr<MpcQp>> problems;
+  std::vector<std::unique_ptr<FileQp>> problems;
   std::error_code ec;
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(data_dir(), ec)) {
@@ -56,9 +61,9 @@ void BM_QpSolveFile(benchmark::State& state) {
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
     std::ifstream in(f);
-    auto qp = std::make_unique<MpcQp>();
+    auto qp = std::make_unique<FileQp>();
     std::string error;
-    if (!apflight::qp::read_ocp_qp(in, *qp, static_cast<MpcSol*>(nullptr), &error)) {
+    if (!apflight::qp::read_ocp_qp(in, *qp, static_cast<FileSol*>(nullptr), &error)) {
       state.SkipWithError(("cannot read " + f.string() + ": " + error).c_str());
       return;
     }
@@ -68,8 +73,8 @@ void BM_QpSolveFile(benchmark::State& state) {
     state.SkipWithError(("no *.qp files in " + data_dir()).c_str());
     return;
   }
-  auto sol = std::make_unique<MpcSol>();
-  auto ipm = std::make_unique<MpcIpm>();
+  auto sol = std::make_unique<FileSol>();
+  auto ipm = std::make_unique<FileIpm>();
   size_t i = 0;
   int failures = 0;
   apflight::qp::IpmInfo info;
@@ -85,6 +90,9 @@ void BM_QpSolveFile(benchmark::State& state) {
   state.counters["failures"] = failures;
   state.counters["mean_iterations"] =
       benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  // Seconds per IPM iteration (kIsRate inverted: total time / total iterations), shown in us.
+  state.counters["us_per_iteration"] = benchmark::Counter(
+      iterations * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_QpSolveFile)
     ->Unit(benchmark::kMicrosecond)
