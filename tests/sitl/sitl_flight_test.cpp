@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/run_command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -32,14 +34,9 @@ FlightRun fly(const std::string& name, const std::string& args) {
   FlightRun r;
   r.out_dir = build_dir() + "/test_runs/" + name;
   fs::remove_all(r.out_dir);
-  const std::string cmd = build_dir() + "/bin/apflight-sitl --quiet --no-plots --out " + r.out_dir +
-                          " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof(buf), p)) r.output += buf;
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.exit_code = apflight::test_support::run_command(
+      build_dir() + "/bin/apflight-sitl --quiet --no-plots --out " + r.out_dir + " " + args,
+      &r.output);
   std::ifstream f(r.out_dir + "/metrics.json");
   if (f) r.metrics = nlohmann::json::parse(f, nullptr, false);
   return r;

@@ -299,7 +299,7 @@ void TailsitterMpc::fill_output(MpcStatus status, MpcOutput* out) const {
     }
     return;
   }
-  // Nothing to fall back on: hover-hold placeholder (zero rates, thrust balancing gravity).
+  // Nothing to fall back on: hover-hold fallback (zero rates, thrust balancing gravity).
   const double g = std::isfinite(params_.model.gravity_mps2) ? params_.model.gravity_mps2 : 0.0;
   const double m = finite_positive(params_.model.mass_kg) ? params_.model.mass_kg : 0.0;
   out->body_rate_radps.setZero();

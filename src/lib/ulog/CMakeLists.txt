@@ -1,2 +1,2 @@
 apflight_library(NAME ulog SOURCES ulog_writer.cpp ulog_reader.cpp)
-apflight_test(NAME ulog SOURCES test/ulog_test.cpp DEPENDS apflight::ulog apflight::bus nlohmann_json::nlohmann_json)
+apflight_test(NAME ulog SOURCES test/ulog_test.cpp DEPENDS apflight::ulog apflight::bus nlohmann_json::nlohmann_json apflight_test_support)

@@ -273,7 +273,7 @@ TEST(TailsitterMpc, NanStateGivesFailureStatusAndFiniteOutput) {
   auto mpc = std::make_unique<TailsitterMpc>(MpcParams{});
   set_hover_references(mpc.get());
   MpcOutput out;
-  // before any valid state: hover-hold placeholder, finite
+  // before any valid state: hover-hold fallback, finite
   MpcState bad = nominal_hover_state();
   bad.velocity_mps.y() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(mpc->feedback(bad, &out), MpcStatus::kInvalidState);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "apflight/msg/topics.hpp"
+#include "tests/support/run_command.hpp"
 #include "ulog/ulog_reader.hpp"
 #include "ulog/ulog_writer.hpp"
 
@@ -128,12 +129,8 @@ TEST(Ulog, FoxgloveReaderParsesOurLog) {
   }
   const std::string cmd =
       std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js " + path + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
   std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof(buf), p)) out += buf;
-  ASSERT_EQ(pclose(p), 0) << out;
+  ASSERT_EQ(test_support::run_command(cmd, &out), 0) << out;
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["parameters"]["MPC_TEST_GAIN"].get<double>(), 2.5);
   EXPECT_EQ(j["info"]["sys_name"].get<std::string>(), "apflight");

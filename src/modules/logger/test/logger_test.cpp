@@ -12,6 +12,7 @@
 
 #include "bus/topic.hpp"
 #include "logger/logger.hpp"
+#include "tests/support/run_command.hpp"
 #include "time/clock.hpp"
 #include "ulog/ulog_reader.hpp"
 #include "work_queue/work_queue.hpp"
@@ -105,14 +106,11 @@ TEST(Logger, LockstepLogIsCompleteAndReadable) {
   // @foxglove/ulog reads the logger's own file.
   const char* src = std::getenv("APFLIGHT_SOURCE_DIR");
   ASSERT_NE(src, nullptr);
-  const std::string cmd =
-      std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js " + p1 + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
   std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof(buf), p)) out += buf;
-  ASSERT_EQ(pclose(p), 0) << out;
+  ASSERT_EQ(test_support::run_command(
+                std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js " + p1, &out),
+            0)
+      << out;
   const auto j = nlohmann::json::parse(out);
   const auto& sub = j["subscriptions"][std::to_string(vs_id)];
   EXPECT_EQ(sub["name"], "vehicle_state");
