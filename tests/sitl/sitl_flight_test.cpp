@@ -79,6 +79,36 @@ TEST(SitlFlight, Circle8PhiTheory) {
   expect_circle_targets(fly("circle8_phi", "--speed 8 --airframe phi_theory"));
 }
 
+// Estimator targets in the loop (12 m/s circle, default noise): position / velocity /
+// attitude error, a 5 s GNSS outage in level flight (estimate stays valid, flagged as dead
+// reckoning, <= 2 m error at the GNSS return, recovered within 2 s) and a 50 m GNSS spike
+// (rejected, estimate moved <= 0.1 m).
+TEST(SitlFlight, EstimatorMeetsItsTargetsThroughGnssOutageAndSpike) {
+  const FlightRun clean = fly("est_clean", "--speed 12 --airframe lyu_global");
+  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+  EXPECT_LE(clean.metrics["estimator"]["pos_rms_m"].get<double>(), 0.05);
+  EXPECT_LE(clean.metrics["estimator"]["vel_rms_mps"].get<double>(), 0.05);
+  EXPECT_LE(clean.metrics["estimator"]["att_rms_deg"].get<double>(), 1.0);
+
+  const FlightRun r =
+      fly("est_faults",
+          "--speed 12 --airframe lyu_global --fault gnss_outage@5:5 --fault gnss_spike@12:50");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(r.metrics["crashed"].get<bool>());
+  ASSERT_EQ(r.metrics["faults"].size(), 2u);
+  const auto& outage = r.metrics["faults"][0];
+  EXPECT_TRUE(outage["injected"].get<bool>());
+  EXPECT_TRUE(outage["valid_throughout"].get<bool>());
+  EXPECT_TRUE(outage["dead_reckoning_flagged"].get<bool>());
+  EXPECT_LE(outage["error_at_end_m"].get<double>(), 2.0);
+  EXPECT_GE(outage["recovered_after_s"].get<double>(), 0.0);
+  EXPECT_LE(outage["recovered_after_s"].get<double>(), 2.0);
+  const auto& spike = r.metrics["faults"][1];
+  EXPECT_TRUE(spike["injected"].get<bool>());
+  EXPECT_LE(spike["max_error_m"].get<double>() - spike["baseline_error_m"].get<double>(), 0.1);
+  EXPECT_TRUE(r.metrics["faults_as_expected"].get<bool>());
+}
+
 TEST(SitlFlight, SameSeedGivesIdenticalMetricsAndUlog) {
   const FlightRun a = fly("det_a", "--scenario hover --seed 7");
   const FlightRun b = fly("det_b", "--scenario hover --seed 7");
@@ -108,4 +138,6 @@ TEST(SitlFlight, BadInputIsRejectedWithExitCode2) {
   EXPECT_EQ(fly("bad2", "--scenario no_such_scenario").exit_code, 2);
   EXPECT_EQ(fly("bad3", "--param MPC_STAGES=1000").exit_code, 2);
   EXPECT_EQ(fly("bad4", "--wind 1,2").exit_code, 2);
+  EXPECT_EQ(fly("bad5", "--fault gnss_outage@-1:5").exit_code, 2);
+  EXPECT_EQ(fly("bad6", "--fault magnet_storm@3:1").exit_code, 2);
 }

@@ -21,6 +21,7 @@
 #include "apflight/msg/topics.hpp"
 #include "apflight_sitl/flight_metrics.hpp"
 #include "apflight_sitl/flight_operator.hpp"
+#include "apflight_sitl/sensor_faults.hpp"
 #include "bus/topic.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -60,6 +61,7 @@ struct Options {
   std::string trajectory_file;
   std::string params_file = std::string(APFLIGHT_SOURCE_DIR) + "/boards/sitl/default.params.yaml";
   std::vector<std::string> param_overrides;
+  std::vector<std::string> faults;
   bool plots = true;
   bool quiet = false;
 };
@@ -109,6 +111,9 @@ int main(int argc, char** argv) {
   app.add_option("--trajectory", o.trajectory_file, "fly this trajectory JSON instead of planning");
   app.add_option("--params", o.params_file, "board parameter file");
   app.add_option("--param", o.param_overrides, "NAME=VALUE parameter override (repeatable)");
+  app.add_option("--fault", o.faults,
+                 "KIND@T:ARG, T s after mission start: gnss_outage@6:5, gnss_spike@8:50")
+      ->take_all();
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
@@ -128,6 +133,13 @@ int main(int argc, char** argv) {
     if (r != param::SetResult::kOk) return fail_input("--param " + kv + ": " + param::to_string(r));
   }
   param::set(param::Id::EST_SOURCE, o.estimator == "truth" ? 1.0 : 0.0);
+  std::vector<sitl_app::SensorFault> faults;
+  for (const std::string& spec : o.faults) {
+    sitl_app::SensorFault f;
+    if (!sitl_app::parse_fault(spec, &f, &err)) return fail_input(err);
+    faults.push_back(f);
+  }
+  sitl_app::FaultInjector injector(faults);
   Eigen::Vector3d wind_ned;
   if (!parse_vec3(o.wind, &wind_ned)) return fail_input("--wind expects N,E,D in m/s");
 
@@ -245,6 +257,13 @@ int main(int argc, char** argv) {
           ps.velocity_ned_mps, Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
           ps.attitude_b_to_ned);
     }
+    if (op.in_mission() && t_us >= op.mission_start_us() && !faults.empty()) {
+      msg::VehicleState fs{};
+      if (state_sub.copy(&fs)) {
+        injector.step(static_cast<double>(t_us - op.mission_start_us()) * 1e-6, &vehicle, fs,
+                      ps.position_ned_m);
+      }
+    }
     if (!vehicle.step()) {
       metrics.mark_crash(std::string("plant integration failed: ") + vehicle.plant().error());
     }
@@ -290,6 +309,10 @@ int main(int argc, char** argv) {
   j["wall_s"] = wall_s;
   j["realtime_factor"] = wall_s > 0 ? static_cast<double>(t_us) * 1e-6 / wall_s : 0.0;
   j["plan_ms"] = plan_ms;
+  if (!faults.empty()) {
+    j["faults"] = injector.to_json();
+    j["faults_as_expected"] = injector.all_as_expected();
+  }
   {
     std::ofstream f(o.out + "/metrics.json");
     f << j.dump(2) << "\n";

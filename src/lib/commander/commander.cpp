@@ -84,6 +84,7 @@ bool Commander::configure(const CommanderConfig& c) {
                            c.max_mission_start_distance_m,
                            c.mpc_failure_land_timeout_s,
                            c.dead_reckoning_land_timeout_s,
+                           c.mission_dead_reckoning_s,
                            c.auto_disarm_delay_s,
                            c.armed_idle_disarm_s};
   for (double v : values)
@@ -198,7 +199,10 @@ std::optional<TransitionEvent> Commander::update(const VehicleStatus& s) {
       break;
 
     case State::kMission:
-      if (s.dead_reckoning) return transition(State::kHold, TransitionReason::kDeadReckoning, now);
+      if (dead_reckoning_since_us_ &&
+          elapsed_s(*dead_reckoning_since_us_, now) >= config_.mission_dead_reckoning_s) {
+        return transition(State::kHold, TransitionReason::kDeadReckoning, now);
+      }
       if (!s.mpc_ok) return transition(State::kHold, TransitionReason::kMpcFailure, now);
       if (!s.mpc_command_fresh) return transition(State::kHold, TransitionReason::kMpcStale, now);
       if (!s.offboard_link_alive) {

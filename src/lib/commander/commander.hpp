@@ -8,7 +8,9 @@
 //
 // Failsafes, checked every update() in this order (at most one transition per call):
 //   estimator invalid (or non-finite position) while airborne   -> land
-//   mission: dead reckoning -> hold; MPC status failing -> hold; MPC command stale -> hold;
+//   mission: dead reckoning for mission_dead_reckoning_s -> hold (the EKF's dead reckoning is
+//            accurate for seconds: a short GNSS outage does not end the mission);
+//            MPC status failing -> hold; MPC command stale -> hold;
 //            offboard link lost -> link_loss_action (continue, hold or land)
 //   hold entered because of the MPC: MPC not healthy (ok and fresh) for
 //            mpc_failure_land_timeout_s -> land
@@ -98,6 +100,7 @@ struct CommanderConfig {
   double max_mission_start_distance_m = 1.0;  // trajectory start to vehicle
   double mpc_failure_land_timeout_s = 5.0;
   double dead_reckoning_land_timeout_s = 10.0;
+  double mission_dead_reckoning_s = 8.0;  // dead reckoning this long in a mission -> hold
   LinkLossAction link_loss_action = LinkLossAction::kHold;
   double auto_disarm_delay_s = 1.0;   // landed continuously in land
   double armed_idle_disarm_s = 10.0;  // armed without take-off; 0 disables

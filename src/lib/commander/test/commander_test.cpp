@@ -283,16 +283,35 @@ TEST(Commander, EstimatorInvalidLandsFromEveryAirborneState) {
   EXPECT_FALSE(g.update(s).has_value());
 }
 
-TEST(Commander, DeadReckoningHoldsThenLands) {
+TEST(Commander, DeadReckoningContinuesThenHoldsThenLands) {
   Commander c;
   VehicleStatus s = drive_to(c, State::kMission);
   s.dead_reckoning = true;
   s.time_us = 3 * kSecond;
+  EXPECT_FALSE(c.update(s).has_value());  // a short outage does not end the mission
+  s.time_us = 10 * kSecond;
+  EXPECT_FALSE(c.update(s).has_value());
+  s.time_us = 11 * kSecond;  // 8 s of dead reckoning in the mission
   expect_event(c.update(s), State::kMission, State::kHold, TransitionReason::kDeadReckoning);
   s.time_us = 12 * kSecond;
   EXPECT_FALSE(c.update(s).has_value());
   s.time_us = 13 * kSecond;  // 10 s of dead reckoning
   expect_event(c.update(s), State::kHold, State::kLand, TransitionReason::kDeadReckoningTimeout);
+}
+
+TEST(Commander, GnssReturnBeforeTheTimeoutKeepsTheMission) {
+  Commander c;
+  VehicleStatus s = drive_to(c, State::kMission);
+  s.dead_reckoning = true;
+  s.time_us = 5 * kSecond;
+  EXPECT_FALSE(c.update(s).has_value());
+  s.dead_reckoning = false;
+  s.time_us = 6 * kSecond;
+  EXPECT_FALSE(c.update(s).has_value());
+  s.dead_reckoning = true;
+  s.time_us = 12 * kSecond;  // a new outage starts its own count
+  EXPECT_FALSE(c.update(s).has_value());
+  EXPECT_EQ(c.state(), State::kMission);
 }
 
 TEST(Commander, OffboardLinkLossFollowsTheParameter) {
