@@ -63,6 +63,6 @@ if [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ]; then
   mkdir -p "$ulog_dir"
   cp "$top/tools/ulog_reader/package.json" "$ulog_dir/"
   [ -f "$top/tools/ulog_reader/package-lock.json" ] && cp "$top/tools/ulog_reader/package-lock.json" "$ulog_dir/"
-  ( cd "$ulog_dir" && npm install --no-audit --no-fund --loglevel=error >/dev/null ) ||
+  ( cd "$ulog_dir" && npm install --no-audit --no-fund --loglevel=error --cache "$ulog_dir/.npm-cache" >/dev/null ) ||
     echo "setup: warning: npm install of @foxglove/ulog failed; the ULog compatibility test will fail" >&2
 fi
