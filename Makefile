@@ -10,10 +10,9 @@ BOARD ?= sitl/default
 BUILD_DIR ?= build/$(subst /,_,$(BOARD))
 JOBS ?= $(shell nproc)
 CTEST_JOBS ?= $(JOBS)
-ifeq ($(CI),true)
+# Warnings are errors (the project builds warning-free with Debian 12's GCC); the same flag for
+# `make test` in CI and `make sitl` afterwards, so neither rebuilds the other's tree.
 WERROR ?= ON
-endif
-WERROR ?= OFF
 SITL_ARGS ?=
 
 .PHONY: all setup configure build test sitl bench format clean
