@@ -37,4 +37,3 @@ if(APFLIGHT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-apflight_finalize_benchmarks()

@@ -77,9 +77,6 @@ function(apflight_benchmark)
   target_link_libraries(apflight_bench PRIVATE ${A_DEPENDS})
 endfunction()
 
-function(apflight_finalize_benchmarks)
-endfunction()
-
 # The generated module table: one factory per selected module, linked into apflight_modules.
 function(apflight_finalize_modules)
   get_property(mods GLOBAL PROPERTY APFLIGHT_MODULES)

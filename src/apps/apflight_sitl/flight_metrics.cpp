@@ -5,15 +5,9 @@
 
 namespace apflight::sitl_app {
 
-void FlightMetrics::set_phases(double forward_end_s, double backward_start_s) {
-  fwd_end_s_ = forward_end_s;
-  bwd_start_s_ = backward_start_s;
-}
-
-FlightPhase FlightMetrics::phase_at(double t_s) const {
-  if (t_s < fwd_end_s_) return FlightPhase::kForwardTransition;
-  if (t_s > bwd_start_s_) return FlightPhase::kBackwardTransition;
-  return FlightPhase::kLevel;
+void FlightMetrics::set_phases(const trajectory::FlightPhaseTimes& phases, double total_s) {
+  phases_ = phases;
+  total_s_ = total_s;
 }
 
 void FlightMetrics::add_tracking(double t_traj_s, const Eigen::Vector3d& p_true,
@@ -22,9 +16,14 @@ void FlightMetrics::add_tracking(double t_traj_s, const Eigen::Vector3d& p_true,
   const double e = (p_true - p_ref).norm();
   last_error_m_ = e;
   whole_.add(e);
-  const FlightPhase ph = phase_at(t_traj_s);
-  phase_[static_cast<int>(ph)].add(e);
-  if (ph == FlightPhase::kLevel && airspeed_mps > 3.0) {
+  using trajectory::FlightPhase;
+  const FlightPhase ph = trajectory::flight_phase_at(phases_, total_s_, t_traj_s);
+  // hover (a trajectory that never moves) counts as level flight
+  const int idx = ph == FlightPhase::kForwardTransition    ? 0
+                  : ph == FlightPhase::kBackwardTransition ? 2
+                                                           : 1;
+  phase_[idx].add(e);
+  if (idx == 1 && airspeed_mps > 3.0) {
     max_sideslip_level_deg_ = std::max(max_sideslip_level_deg_, std::fabs(beta_rad) * 180.0 / M_PI);
   }
   peak_speed_mps_ = std::max(peak_speed_mps_, speed_mps);
@@ -68,8 +67,8 @@ nlohmann::json FlightMetrics::to_json() const {
     j["phases"][names[i]] = {
         {"rmse_m", phase_[i].rms()}, {"maxae_m", phase_[i].max_abs}, {"samples", phase_[i].n}};
   }
-  j["phases"]["forward_transition"]["end_s"] = fwd_end_s_;
-  j["phases"]["backward_transition"]["start_s"] = bwd_start_s_;
+  j["phases"]["forward_transition"]["end_s"] = phases_.forward_end_s;
+  j["phases"]["backward_transition"]["start_s"] = phases_.backward_start_s;
   j["mpc_solve_us"] = {
       {"median", quantile(mpc_us_, 0.5)},
       {"p99", quantile(mpc_us_, 0.99)},

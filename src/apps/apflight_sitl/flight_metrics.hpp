@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-namespace apflight::sitl_app {
+#include "trajectory/flight_phases.hpp"
 
-enum class FlightPhase { kForwardTransition = 0, kLevel = 1, kBackwardTransition = 2 };
+namespace apflight::sitl_app {
 
 struct ErrorAccumulator {
   double sum_sq = 0.0;
@@ -26,11 +26,9 @@ struct ErrorAccumulator {
 
 class FlightMetrics {
  public:
-  // Phase boundaries along the trajectory (seconds from its start): forward transition until
-  // the reference first reaches 90 % of its peak speed, backward transition after it last
-  // leaves it, level flight between (the planner's definition).
-  void set_phases(double forward_end_s, double backward_start_s);
-  FlightPhase phase_at(double t_s) const;
+  // Phases of the flown trajectory (trajectory/flight_phases.hpp, one definition for the
+  // planner metrics, the MPC's reference phase and these metrics).
+  void set_phases(const trajectory::FlightPhaseTimes& phases, double total_s);
 
   void add_tracking(double t_traj_s, const Eigen::Vector3d& p_true, const Eigen::Vector3d& p_ref,
                     double beta_rad, double airspeed_mps, double speed_mps);
@@ -48,7 +46,8 @@ class FlightMetrics {
   nlohmann::json to_json() const;
 
  private:
-  double fwd_end_s_ = 0.0, bwd_start_s_ = 0.0;
+  trajectory::FlightPhaseTimes phases_;
+  double total_s_ = 0.0;
   ErrorAccumulator whole_;
   std::array<ErrorAccumulator, 3> phase_{};
   double max_sideslip_level_deg_ = 0.0;

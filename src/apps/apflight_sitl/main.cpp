@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
   // ---- fly
   sitl_app::FlightOperator op(traj, -start.z());
   sitl_app::FlightMetrics metrics;
-  metrics.set_phases(phase_times.forward_end_s, phase_times.backward_start_s);
+  metrics.set_phases(phase_times, traj.total_duration_s());
   bus::Subscription<msg::MpcTiming> timing_sub{0};
   bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
   bus::Subscription<msg::VehicleState> state_sub{0};

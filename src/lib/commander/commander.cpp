@@ -251,7 +251,10 @@ ControlRequest Commander::control_request() const {
       r.vertical = HoverVertical::kVerticalSpeed;
       r.vertical_speed_down_mps = -config_.takeoff_climb_speed_mps;
       break;
-    case State::kHold: r.source = ControlSource::kHover; break;
+    case State::kHold:
+      // The MPC holds position; after an MPC failure the hover controller does (no MPC needed).
+      r.source = hold_for_mpc_ ? ControlSource::kHover : ControlSource::kMpc;
+      break;
     case State::kMission: r.source = ControlSource::kMpc; break;
     case State::kLand:
       r.source = ControlSource::kHover;

@@ -15,8 +15,10 @@
 //   hold entered because of the MPC: MPC not healthy (ok and fresh) for
 //            mpc_failure_land_timeout_s -> land
 //   hold: dead reckoning for dead_reckoning_land_timeout_s -> land
-// In hold, take-off and land the attitude-level hover controller flies (it needs no MPC); the
-// MPC is expected to keep running in hold so that its recovery can be seen.
+// Take-off and land fly the attitude-level hover controller (it needs no MPC); hold flies the
+// MPC's position hold, or the hover controller when hold was entered for an MPC failure (the
+// MPC keeps running so that its recovery can be seen). The low-level loop falls back to the
+// hover controller on its own whenever an MPC command is stale.
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>

@@ -80,15 +80,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     switch (status_.control_source) {
       case VehicleStatus::CONTROL_MOTORS_OFF: mode = Mode::kOff; break;
       case VehicleStatus::CONTROL_IDLE: mode = Mode::kIdle; break;
-      case VehicleStatus::CONTROL_HOVER:
-        // Hold flies the MPC's position hold when it is healthy; take-off and landing fly the
-        // hover controller's vertical-speed mode.
-        if (status_.nav_state == VehicleStatus::NAV_HOLD && mpc_fresh) {
-          mode = Mode::kMpc;
-        } else {
-          mode = Mode::kHover;
-        }
-        break;
+      case VehicleStatus::CONTROL_HOVER: mode = Mode::kHover; break;
       case VehicleStatus::CONTROL_MPC:
         mode = mpc_fresh ? Mode::kMpc : Mode::kHover;
         fallback = !mpc_fresh;

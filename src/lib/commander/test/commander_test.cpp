@@ -81,7 +81,7 @@ TEST(Commander, NominalFlightSequence) {
   EXPECT_FALSE(c.update(s).has_value());
   s.position_ned_m.z() = -1.95;  // within tolerance
   expect_event(c.update(s), State::kTakeoff, State::kHold, TransitionReason::kTakeoffComplete);
-  EXPECT_EQ(c.control_request().vertical, HoverVertical::kHoldAltitude);
+  EXPECT_EQ(c.control_request().source, ControlSource::kMpc);  // the MPC holds position
 
   r = c.handle_command({CommandType::kMissionStart}, s);
   expect_event(r.event, State::kHold, State::kMission, TransitionReason::kCommand);
