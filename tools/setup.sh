@@ -18,11 +18,6 @@ packages=(
   clang-format
 )
 
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-
 apt_updated=0
 apt_update_once() {
   if [ "$apt_updated" = 0 ]; then
@@ -31,10 +26,13 @@ apt_update_once() {
   fi
 }
 
-# Node.js/npm: the machine image may ship its own; only fall back to Debian's.
-command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
-
-if [ ${#missing[@]} -gt 0 ]; then
+# install_packages PKG...: installs the Debian packages among PKG that are missing.
+install_packages() {
+  local missing=() p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
   echo "setup: installing ${missing[*]}"
   if [ "$(id -u)" != 0 ]; then
     echo "setup: need root to install packages (run: sudo $0)" >&2
@@ -42,7 +40,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   fi
   apt_update_once
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+}
+
+install_packages "${packages[@]}"
+# Node.js/npm: the machine image may ship its own; only fall back to Debian's.
+command -v npm >/dev/null 2>&1 || install_packages nodejs npm
 
 # Project-local SUNDIALS sysroot.
 sundials_root="$top/build/deps/sundials"
@@ -66,3 +68,11 @@ if [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ]; then
   ( cd "$ulog_dir" && npm install --no-audit --no-fund --loglevel=error --cache "$ulog_dir/.npm-cache" >/dev/null ) ||
     echo "setup: warning: npm install of @foxglove/ulog failed; the ULog compatibility test will fail" >&2
 fi
+
+# Feature areas add their own set-up (DDS interop peers, cross toolchain, fuzzing, ...): each
+# tools/setup.d/*.sh is sourced here and may use install_packages and apt_update_once.
+for fragment in "$top"/tools/setup.d/*.sh; do
+  [ -e "$fragment" ] || continue
+  # shellcheck source=/dev/null
+  source "$fragment"
+done
