@@ -66,6 +66,8 @@ endfunction()
 if(APFLIGHT_BUILD_BENCHMARKS)
   add_executable(apflight_bench ${CMAKE_SOURCE_DIR}/tests/bench_main.cpp)
   target_link_libraries(apflight_bench PRIVATE apflight_build_flags benchmark::benchmark)
+  # Benchmarks read scenarios and recorded data from the source tree.
+  target_compile_definitions(apflight_bench PRIVATE APFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 
 function(apflight_benchmark)

@@ -127,6 +127,9 @@ MpcStatus TailsitterMpc::initialize(const MpcState& state, const Eigen::Vector4d
     x_[k + 1] = model_.step(x_[k], u_[k], dt_, params_.rk4_substeps);
   }
   if (!trajectory_finite(x_, u_, n_)) return MpcStatus::kNonFinite;
+  // The previous multipliers belong to a discarded solution: from a fresh rollout a cold start
+  // converges faster (8 vs 9-10 iterations in SITL take-off, where this runs every cycle).
+  solver_.clear_dual_warm_start();
   initialized_ = true;
   prepared_ = false;
   needs_shift_ = false;
@@ -137,6 +140,7 @@ MpcStatus TailsitterMpc::initialize(const MpcState& state, const Eigen::Vector4d
 void TailsitterMpc::shift() {
   const int s = params_.shift_stages;
   if (s == 0) return;
+  solver_.shift_dual_warm_start(s);
   const InputVec u_last = u_[n_ - 1];
   for (int k = 0; k + s <= n_; ++k) x_[k] = x_[k + s];
   for (int k = 0; k + s < n_; ++k) u_[k] = u_[k + s];

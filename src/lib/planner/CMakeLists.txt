@@ -3,7 +3,3 @@ apflight_library(NAME planner SOURCES corridor.cpp planner.cpp scenario.cpp
 apflight_test(NAME planner SOURCES test/corridor_test.cpp test/planner_test.cpp test/scenario_test.cpp
   DEPENDS apflight::planner TIMEOUT 300)
 apflight_benchmark(SOURCES bench/planner_bench.cpp DEPENDS apflight::planner)
-if(TARGET apflight_bench)
-  set_source_files_properties(bench/planner_bench.cpp TARGET_DIRECTORY apflight_bench
-    PROPERTIES COMPILE_DEFINITIONS "APFLIGHT_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
-endif()

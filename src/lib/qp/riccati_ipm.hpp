@@ -167,12 +167,19 @@ struct IpmSettings {
          tol_complementarity = 1e-8;
   double time_budget_us = 0.0;  // 0 = none; checked between iterations with a monotonic clock
   bool warm_start = false;      // use sol (x, u, slacks) as the initial primal guess
+  // Dual warm start (0 = off): start the bound multipliers from those of the previous solve of
+  // this solver object when the new problem has the same bound layout (a sequence of similar
+  // QPs, as in real-time iteration), with every complementarity product lifted to at least this
+  // value. A cold start has products ~1; the warm one starts a few decades closer to the
+  // solution, so fewer iterations are needed when the active set changes little.
+  double warm_start_dual_mu = 0.0;
 };
 
 struct IpmInfo {
   int iterations = 0;
   double res_stationarity = 0, res_equality = 0, res_inequality = 0, res_complementarity = 0;
   double solve_time_us = 0;
+  bool dual_warm_started = false;  // started from the previous solve's multipliers
 };
 
 template <int NX, int NU, int NMAX>
@@ -192,6 +199,13 @@ class RiccatiIpm {
 
   // Largest single complementarity product t*lam or s*nu of the last iterate evaluated.
   double max_complementarity() const { return max_complementarity_; }
+
+  // Moves the saved dual warm start `stages` stages towards the start, as a real-time iteration
+  // shifts its primal solution: stage k takes the multipliers of stage k + stages where both
+  // stages have the same bounds, and keeps its own otherwise (the tail repeats itself).
+  void shift_dual_warm_start(int stages);
+  // Forgets the saved multipliers (the next solve starts cold).
+  void clear_dual_warm_start() { ws_m_ = -1; }
 
   // Number of finite bounds (inequalities) of the last solve.
   int num_inequalities() const { return m_; }
@@ -227,7 +241,8 @@ class RiccatiIpm {
 
   static bool validate(const Problem& qp);
   void build_inequalities(const Problem& qp);
-  void initialize(const Problem& qp, const Solution& sol, bool warm, Iterate& it) const;
+  // mu_ws > 0: dual warm start from the saved multipliers (if their layout matches).
+  void initialize(const Problem& qp, const Solution& sol, bool warm, double mu_ws, Iterate& it);
   Residuals compute_residuals(const Problem& qp, const Iterate& it);
   bool factorize(const Problem& qp, const Iterate& it);
   void analyse_sparsity(const Problem& qp);  // also copies S_k' into St_
@@ -302,6 +317,15 @@ class RiccatiIpm {
   std::array<double, kMaxIneq> dt_aff_{}, dlam_aff_{}, ds_aff_{}, dnu_aff_{};
 
   int current_ = 0;  // index into iterates_ of the last iterate (for bound_multipliers)
+
+  // Dual warm start: multipliers of the last usable solve and the bound layout they belong to.
+  void save_dual_warm_start(const Iterate& it);
+  bool dual_warm_start_matches() const;
+  int ws_m_ = -1;  // -1: nothing saved
+  std::array<int, NMAX + 2> ws_begin_{};
+  std::array<int, kMaxIneq> ws_var_{};
+  std::array<double, kMaxIneq> ws_sign_{}, ws_lam_{}, ws_nu_{};
+  bool ws_used_ = false;  // the last solve started from the saved multipliers
 };
 
 // ------------------------------------------------------------------------------------------
@@ -390,7 +414,8 @@ void RiccatiIpm<NX, NU, NMAX>::build_inequalities(const Problem& qp) {
 
 template <int NX, int NU, int NMAX>
 void RiccatiIpm<NX, NU, NMAX>::initialize(const Problem& qp, const Solution& sol, bool warm,
-                                          Iterate& it) const {
+                                          double mu_ws, Iterate& it) {
+  ws_used_ = false;
   const int N = qp.N;
   bool use_warm = warm;
   if (use_warm) {
@@ -436,6 +461,75 @@ void RiccatiIpm<NX, NU, NMAX>::initialize(const Problem& qp, const Solution& sol
       }
       it.lam[j] = 1.0;
     }
+  }
+  if (!(mu_ws > 0.0) || !dual_warm_start_matches()) return;
+  // Lift each pair to t*lam >= mu_ws: slacks to at least sqrt(mu_ws) (a point deep in the
+  // interior is not needed, the multipliers carry the active set), multipliers to mu_ws / t.
+  const double t_min = std::sqrt(mu_ws);
+  for (int k = 0; k <= N; ++k) {
+    for (int j = begin_[k]; j < begin_[k + 1]; ++j) {
+      const double r = sign_[j] * (value(it, k, var_[j]) - bound_[j]);
+      if (soft_[j]) {
+        const double s0 = std::max(it.s[j] - kInitSlack, 0.0);
+        it.s[j] = std::max(s0, t_min);
+        it.nu[j] = std::max(ws_nu_[j], mu_ws / it.s[j]);
+        it.t[j] = std::max(r + it.s[j], t_min);
+      } else {
+        it.t[j] = std::max(r, t_min);
+      }
+      it.lam[j] = std::max(ws_lam_[j], mu_ws / it.t[j]);
+    }
+  }
+  ws_used_ = true;
+}
+
+template <int NX, int NU, int NMAX>
+bool RiccatiIpm<NX, NU, NMAX>::dual_warm_start_matches() const {
+  if (ws_m_ != m_ || ws_begin_[n_ + 1] != begin_[n_ + 1]) return false;
+  for (int k = 0; k <= n_ + 1; ++k) {
+    if (ws_begin_[k] != begin_[k]) return false;
+  }
+  for (int j = 0; j < m_; ++j) {
+    if (ws_var_[j] != var_[j] || ws_sign_[j] != sign_[j]) return false;
+  }
+  return true;
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::shift_dual_warm_start(int stages) {
+  if (ws_m_ < 0 || stages <= 0) return;
+  const int N = n_;
+  const auto same_layout = [this](int a, int b) {
+    const int na = ws_begin_[a + 1] - ws_begin_[a];
+    if (na != ws_begin_[b + 1] - ws_begin_[b]) return false;
+    for (int i = 0; i < na; ++i) {
+      if (ws_var_[ws_begin_[a] + i] != ws_var_[ws_begin_[b] + i] ||
+          ws_sign_[ws_begin_[a] + i] != ws_sign_[ws_begin_[b] + i]) {
+        return false;
+      }
+    }
+    return true;
+  };
+  // Ascending k: stage k + stages is read before it is overwritten.
+  for (int k = 0; k + stages <= N; ++k) {
+    const int from = k + stages;
+    if (!same_layout(k, from)) continue;
+    for (int i = 0; i < ws_begin_[k + 1] - ws_begin_[k]; ++i) {
+      ws_lam_[ws_begin_[k] + i] = ws_lam_[ws_begin_[from] + i];
+      ws_nu_[ws_begin_[k] + i] = ws_nu_[ws_begin_[from] + i];
+    }
+  }
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::save_dual_warm_start(const Iterate& it) {
+  ws_m_ = m_;
+  ws_begin_ = begin_;
+  for (int j = 0; j < m_; ++j) {
+    ws_var_[j] = var_[j];
+    ws_sign_[j] = sign_[j];
+    ws_lam_[j] = it.lam[j];
+    ws_nu_[j] = soft_[j] ? it.nu[j] : 0.0;
   }
 }
 
@@ -875,8 +969,15 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
   IpmInfo local_info;
   IpmInfo& inf = info != nullptr ? *info : local_info;
   inf = IpmInfo{};
+  ws_used_ = false;
   const auto finish = [&](QpStatus status) {
     inf.solve_time_us = elapsed_us();
+    inf.dual_warm_started = ws_used_;
+    // Multipliers of a failed solve are no guess for the next one.
+    if (status != QpStatus::kSuccess && status != QpStatus::kMaxIterations &&
+        status != QpStatus::kTimeBudget) {
+      ws_m_ = -1;
+    }
     return status;
   };
   if (!validate(qp)) return finish(QpStatus::kInvalidInput);
@@ -888,7 +989,7 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
                                    std::min(settings.tol_inequality, settings.tol_complementarity));
   int cur = 0;
   int best = 0;
-  initialize(qp, sol, settings.warm_start, iterates_[cur]);
+  initialize(qp, sol, settings.warm_start, settings.warm_start_dual_mu, iterates_[cur]);
   Residuals res = compute_residuals(qp, iterates_[cur]);
   Residuals best_res = res;
   current_ = cur;
@@ -913,6 +1014,7 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
   while (true) {
     if (converged(res)) {
       write_solution(qp, iterates_[cur], sol);
+      save_dual_warm_start(iterates_[cur]);
       record(res);
       return finish(QpStatus::kSuccess);
     }
@@ -926,12 +1028,14 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
         return finish(QpStatus::kInfeasible);
       }
       write_solution(qp, iterates_[best], sol);
+      save_dual_warm_start(iterates_[best]);
       record(best_res);
       return finish(QpStatus::kMaxIterations);
     }
     if (settings.time_budget_us > 0.0 && inf.iterations > 0 &&
         elapsed_us() >= settings.time_budget_us) {
       write_solution(qp, iterates_[best], sol);
+      save_dual_warm_start(iterates_[best]);
       record(best_res);
       return finish(QpStatus::kTimeBudget);
     }

@@ -107,6 +107,12 @@ parameters:
     min: 3
     max: 200
     description: Iteration cap of the interior-point QP solver.
+  MPC_QP_WS_MU:
+    type: float
+    default: 0.01
+    min: 0.0
+    max: 1.0
+    description: Dual warm start of the QP from the previous cycle's multipliers, each complementarity product lifted to at least this (0 = cold start every cycle).
   MPC_PHI33:
     type: float
     default: -0.0941

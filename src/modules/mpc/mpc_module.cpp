@@ -13,6 +13,7 @@
 #include "flatness/flatness.hpp"
 #include "module/module.hpp"
 #include "mpc/tailsitter_mpc.hpp"
+#include "mpc/trajectory_reference.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
 #include "trajectory/flight_phases.hpp"
@@ -53,6 +54,7 @@ mpc::MpcParams params_from_board() {
   p.num_stages = param::get_int(param::Id::MPC_STAGES);
   p.shift_stages = param::get_int(param::Id::MPC_SHIFT);
   p.qp.max_iterations = param::get_int(param::Id::MPC_QP_ITER);
+  p.qp.warm_start_dual_mu = param::get(param::Id::MPC_QP_WS_MU);
   p.control_period_s = 1.0 / param::get(param::Id::MPC_RATE_HZ);
   return p;
 }
@@ -191,21 +193,16 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       const double t0 =
           static_cast<double>(static_cast<int64_t>(t_us - status_.mission_start_us)) * 1e-6;
       for (int k = 0; k <= mpc_.num_stages(); ++k) {
-        const double t = std::clamp(t0 + k * dt, 0.0, trajectory_.total_duration_s());
-        const trajectory::TrajectorySample smp = trajectory_.sample(t);
-        const Eigen::Vector3d v = t0 + k * dt > trajectory_.total_duration_s()
-                                      ? Eigen::Vector3d::Zero()
-                                      : smp.velocity_mps;
-        const flatness::FlatState<double> f = flatness::forward<double>(
-            smp.velocity_mps, smp.acceleration_mps2, smp.jerk_mps3, flat_cfg_);
-        const Eigen::Vector3d yb = f.finite ? Eigen::Vector3d(f.R_b.col(1)) : hold_yb_;
-        mpc_.set_reference(k, smp.position_m, v, yb);
+        const mpc::StageReference r =
+            mpc::sample_stage_reference(trajectory_, t0 + k * dt, flat_cfg_);
+        const Eigen::Vector3d yb = r.yb_valid ? r.yb : hold_yb_;
+        mpc_.set_reference(k, r.position_m, r.velocity_mps, yb);
         if (k == 0) {
-          ref_p_ = smp.position_m;
-          ref_v_ = v;
-          ref_a_ = smp.acceleration_mps2;
+          ref_p_ = r.position_m;
+          ref_v_ = r.velocity_mps;
+          ref_a_ = r.acceleration_mps2;
           ref_yb_ = yb;
-          ref_alpha_ = f.alpha_rad;
+          ref_alpha_ = r.alpha_rad;
           ref_t_ = t0;
         }
       }

@@ -1,10 +1,15 @@
-// MPC timing on a realistic problem: an aggressive forward transition (hover -> 12 m/s in 2 s)
-// flown in closed loop against a plant whose c_z follows the angle of attack (flat plate), the
-// MPC receiving c_z as its estimate.
-//   BM_MpcStep        full SQP-RTI step (prepare + feedback) at a mid-transition snapshot (9 m/s)
+// MPC timing on realistic problems, flown in closed loop against the MPC's prediction model as
+// the plant with a c_z that follows the angle of attack (flat plate), the MPC receiving c_z as
+// its estimate.
+//   BM_MpcStep        every step of the planned 12 m/s circle flight of sitl/scenarios (hover,
+//                     forward transition, level circles, backward transition, hover), configured
+//                     as the flight module runs it (50 Hz, no shift, dual warm start); each
+//                     benchmark iteration is one step: median, p99 and worst step (/1 with
+//                     the dual warm start, /0 with cold QP starts)
+//   BM_MpcStepGust    full SQP-RTI step (prepare + feedback) at a mid-transition snapshot (9 m/s)
 //                     hit by a gust-like disturbance of the measured state (pitch rate +1.2 rad/s,
 //                     yaw rate 0.6 rad/s, 2 m/s sideways), so that rate and thrust-rate bounds
-//                     are active over several stages
+//                     are active over several stages: a stress case
 //   BM_MpcPrepare     shift + linearisation + QP assembly only
 //   BM_MpcFeedback    x0 embedding + QP solve + update only
 //   BM_MpcStepTransition  every step of the whole manoeuvre in turn; median and worst step
@@ -19,6 +24,9 @@
 
 #include "mpc/tailsitter_mpc.hpp"
 #include "mpc/test/transition_scenario.hpp"
+#include "mpc/trajectory_reference.hpp"
+#include "planner/planner.hpp"
+#include "planner/scenario.hpp"
 
 namespace {
 
@@ -115,7 +123,112 @@ void report(benchmark::State& state, const Snapshot& s, const MpcOutput& out) {
   if (!usable(out.status)) state.SkipWithError(to_string(out.status));
 }
 
+// CPU time of this thread: on the shared benchmark machine wall time also counts preemption.
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+struct StepTimes {
+  std::vector<double> cpu_us;
+  int failures = 0;
+  double qp_iterations = 0.0;
+  double sq_error_m2 = 0.0;
+  int steps = 0;
+  void report(benchmark::State& state) {
+    std::sort(cpu_us.begin(), cpu_us.end());
+    if (!cpu_us.empty()) {
+      state.counters["cpu_median_us"] = cpu_us[cpu_us.size() / 2];
+      state.counters["cpu_p99_us"] = cpu_us[cpu_us.size() * 99 / 100];
+      state.counters["cpu_max_us"] = cpu_us.back();
+    }
+    state.counters["qp_iterations"] = qp_iterations / std::max(1, steps);
+    state.counters["failures"] = failures;
+    state.counters["pos_rmse_m"] = std::sqrt(sq_error_m2 / std::max(1, steps));
+  }
+};
+
+// The planned 12 m/s circle of sitl/scenarios/circle.yaml, flown from hover at its start.
 void BM_MpcStep(benchmark::State& state) {
+  using namespace apflight;
+  planner::ScenarioOverrides ov;
+  ov.speed_mps = 12.0;
+  const auto sc = planner::load_scenario_file(
+      std::string(APFLIGHT_SOURCE_DIR) + "/sitl/scenarios/circle.yaml", ov);
+  if (!sc.ok) {
+    state.SkipWithError(sc.error.c_str());
+    return;
+  }
+  const planner::ProblemBuildResult pb = planner::make_problem(sc.scenario);
+  const planner::PlanResult plan = planner::plan(pb.problem, sc.scenario.planner, false);
+  if (!pb.ok || !plan.ok) {
+    state.SkipWithError("planning failed");
+    return;
+  }
+  const trajectory::PolyTrajectory& traj = plan.trajectory;
+  const flatness::FlatnessConfig flat_cfg{};
+  const TailsitterModel plant(plant_params());
+  MpcParams params = bench_params();
+  params.shift_stages = 0;  // as the flight module (MPC_SHIFT): 50 Hz, 50 ms stages
+  params.control_period_s = 0.02;
+  if (state.range(0) == 0) params.qp.warm_start_dual_mu = 0.0;  // /0: cold QP starts
+  auto mpc = std::make_unique<TailsitterMpc>(params);
+  const double period_s = params.control_period_s;
+  const int steps = static_cast<int>(std::round((traj.total_duration_s() + 2.0) / period_s));
+  StateVec x;
+  int i = steps;
+  StepTimes times;
+  times.cpu_us.reserve(1 << 20);
+  MpcOutput out;
+  const auto set_refs = [&](double t) {
+    for (int k = 0; k <= mpc->num_stages(); ++k) {
+      const StageReference r = sample_stage_reference(traj, t + k * mpc->stage_dt_s(), flat_cfg);
+      mpc->set_reference(k, r.position_m, r.velocity_mps,
+                         r.yb_valid ? r.yb : Eigen::Vector3d::UnitY());
+    }
+  };
+  for (auto _ : state) {
+    if (i == steps) {
+      x = scenario::hover_state(plant.params(), 0.0, kFlatPlateCz);
+      x.segment<3>(sidx::kPos) = traj.position(0.0);
+      mpc->initialize(scenario::measure(x), x.segment<4>(sidx::kThrust));
+      set_refs(0.0);
+      mpc->prepare();
+      i = 0;
+    }
+    const double t = i * period_s;
+    const MpcState meas = scenario::measure(x);
+    const double c0 = thread_cpu_us();
+    const auto t0 = std::chrono::steady_clock::now();
+    const MpcStatus st = mpc->feedback(meas, &out);
+    set_refs(t + period_s);  // preparation for the next cycle, as the module does
+    mpc->prepare();
+    const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = thread_cpu_us();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    if (times.cpu_us.size() < times.cpu_us.capacity()) times.cpu_us.push_back(c1 - c0);
+    times.failures += usable(st) ? 0 : 1;
+    times.qp_iterations += out.qp_iterations;
+    times.sq_error_m2 +=
+        (x.segment<3>(sidx::kPos) - traj.position(std::min(t, traj.total_duration_s())))
+            .squaredNorm();
+    ++times.steps;
+    x = plant_step(plant, x, out.thrust_rate_nps, period_s);
+    ++i;
+  }
+  times.report(state);
+  state.counters["steps_per_flight"] = steps;
+}
+// Argument: 1 dual warm start (the default), 0 cold QP starts.
+BENCHMARK(BM_MpcStep)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(2000)
+    ->Arg(1)
+    ->Arg(0);
+
+void BM_MpcStepGust(benchmark::State& state) {
   const Snapshot snap = mid_transition(9.0);
   auto mpc = std::make_unique<TailsitterMpc>(*snap.mpc);
   MpcOutput out;
@@ -133,7 +246,10 @@ void BM_MpcStep(benchmark::State& state) {
   state.counters["qp_solve_us"] = qp_us / static_cast<double>(state.iterations());
   report(state, snap, out);
 }
-BENCHMARK(BM_MpcStep)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_MpcStepGust)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 void BM_MpcPrepare(benchmark::State& state) {
   const Snapshot snap = mid_transition(9.0);
@@ -166,13 +282,6 @@ BENCHMARK(BM_MpcFeedback)
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
-
-// CPU time of this thread: on the shared benchmark machine wall time also counts preemption.
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
 
 // The whole manoeuvre (hover, transition, 12 m/s cruise; 8 s), restarted at the end; each
 // benchmark iteration is one real closed-loop step, timed on its own. Argument: N (1 s horizon).

@@ -439,5 +439,81 @@ TEST(RiccatiIpm, WarmStartFromSolutionConverges) {
   f.expect_matches_reference(1e-6, false);
 }
 
+// A sequence of neighbouring problems, as real-time iteration produces them: the initial state
+// moves a little each time. The dual warm start must give the same solutions as cold starts
+// (the cold solver is checked against the dense reference above) in fewer iterations.
+TEST(RiccatiIpm, DualWarmStartAlongASequenceMatchesReferenceInFewerIterations) {
+  static Fixture<18, 4, 20> f;
+  bench::make_mpc_like_problem(*f.qp);
+  const auto x0 = f.qp->x0;
+  IpmSettings warm;
+  warm.warm_start_dual_mu = 1e-2;
+  int cold_total = 0, warm_total = 0;
+  for (int step = 0; step < 6; ++step) {
+    f.qp->x0 = x0 * (1.0 + 0.02 * step);
+    static RiccatiIpm<18, 4, 20> cold_ipm;
+    static OcpQpSolution<18, 4, 20> cold_sol;
+    IpmInfo cold_info;
+    ASSERT_EQ(cold_ipm.solve(*f.qp, cold_sol, {}, &cold_info), QpStatus::kSuccess);
+    ASSERT_EQ(f.solve(warm), QpStatus::kSuccess) << "step " << step;
+    EXPECT_EQ(f.info.dual_warm_started, step > 0) << "step " << step;
+    cold_total += cold_info.iterations;
+    warm_total += f.info.iterations;
+    // Same optimum: equal objectives (relative) and the warm point meets the KKT conditions.
+    const double cold_objective = f.objective(cold_sol);
+    EXPECT_NEAR(f.objective(*f.sol), cold_objective,
+                1e-8 * std::max(1.0, std::abs(cold_objective)));
+    f.expect_kkt(1e-6);
+  }
+  EXPECT_LT(warm_total, cold_total);
+}
+
+// The saved multipliers are only used for a problem with the same bound layout, and not after
+// a failed solve; shifting them keeps the solve correct.
+TEST(RiccatiIpm, DualWarmStartOnlyWithMatchingLayoutAndAfterSuccess) {
+  static Fixture<2, 1, 6> f;
+  auto& p = *f.qp;
+  p.clear(6);
+  for (int k = 0; k < 6; ++k) {
+    p.A[k] << 1, 1, 0, 1;
+    p.B[k] << 0.5, 1;
+    p.R[k].setIdentity();
+    p.lbu[k].setConstant(-1);
+    p.ubu[k].setConstant(1);
+  }
+  for (int k = 0; k <= 6; ++k) p.Q[k].setIdentity();
+  p.x0 << 3.0, -1.0;
+  IpmSettings warm;
+  warm.warm_start_dual_mu = 1e-2;
+  ASSERT_EQ(f.solve(warm), QpStatus::kSuccess);
+  EXPECT_FALSE(f.info.dual_warm_started);  // nothing saved yet
+  ASSERT_EQ(f.solve(warm), QpStatus::kSuccess);
+  EXPECT_TRUE(f.info.dual_warm_started);
+  f.reference();
+  f.expect_matches_reference(1e-6);
+  // A new bound changes the layout: cold start, still the reference solution.
+  p.lbx[3](1) = -0.5;
+  ASSERT_EQ(f.solve(warm), QpStatus::kSuccess);
+  EXPECT_FALSE(f.info.dual_warm_started);
+  f.reference();
+  f.expect_matches_reference(1e-6);
+  // Shifted multipliers (stages 1..5 share the layout only where the new bound is absent).
+  f.ipm->shift_dual_warm_start(1);
+  ASSERT_EQ(f.solve(warm), QpStatus::kSuccess);
+  EXPECT_TRUE(f.info.dual_warm_started);
+  f.expect_matches_reference(1e-6);
+  // After an infeasible problem nothing is reused.
+  p.lbx[1](0) = 5.0;
+  EXPECT_EQ(f.solve(warm), QpStatus::kInfeasible);
+  p.lbx[1](0) = -kInf;
+  ASSERT_EQ(f.solve(warm), QpStatus::kSuccess);
+  EXPECT_FALSE(f.info.dual_warm_started);
+  f.expect_matches_reference(1e-6);
+  // Cleared explicitly: cold.
+  f.ipm->clear_dual_warm_start();
+  ASSERT_EQ(f.solve(warm), QpStatus::kSuccess);
+  EXPECT_FALSE(f.info.dual_warm_started);
+}
+
 }  // namespace
 }  // namespace apflight::qp
