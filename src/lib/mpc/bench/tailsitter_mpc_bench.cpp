@@ -16,10 +16,15 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "mpc/tailsitter_mpc.hpp"
@@ -27,6 +32,7 @@
 #include "mpc/trajectory_reference.hpp"
 #include "planner/planner.hpp"
 #include "planner/scenario.hpp"
+#include "trajectory/flight_phases.hpp"
 
 namespace {
 
@@ -188,8 +194,20 @@ void BM_MpcStep(benchmark::State& state) {
                          r.yb_valid ? r.yb : Eigen::Vector3d::UnitY());
     }
   };
+  // APFLIGHT_RECORD_QP_DIR=DIR: write the QP of four steps of the first flight (forward
+  // transition, level flight twice, backward transition) for BM_QpSolveFile and other solvers.
+  const char* record_dir = std::getenv("APFLIGHT_RECORD_QP_DIR");
+  const trajectory::FlightPhaseTimes phases = trajectory::flight_phase_times(traj);
+  const std::array<std::pair<double, const char*>, 4> record_at{{
+      {0.5 * phases.forward_end_s + 1.0, "circle12_forward_transition"},
+      {phases.forward_end_s + 3.0, "circle12_level_entry"},
+      {0.5 * (phases.forward_end_s + phases.backward_start_s), "circle12_level_turn"},
+      {phases.backward_start_s + 1.0, "circle12_backward_transition"},
+  }};
+  bool first_flight = true;
   for (auto _ : state) {
     if (i == steps) {
+      first_flight = times.steps == 0;
       x = scenario::hover_state(plant.params(), 0.0, kFlatPlateCz);
       x.segment<3>(sidx::kPos) = traj.position(0.0);
       mpc->initialize(scenario::measure(x), x.segment<4>(sidx::kThrust));
@@ -202,6 +220,14 @@ void BM_MpcStep(benchmark::State& state) {
     const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     const MpcStatus st = mpc->feedback(meas, &out);
+    if (record_dir != nullptr && first_flight) {
+      for (const auto& [t_record, name] : record_at) {
+        if (t <= t_record && t_record < t + period_s) {
+          std::ofstream os(std::string(record_dir) + "/" + name + ".qp");
+          mpc->write_last_qp(os);
+        }
+      }
+    }
     set_refs(t + period_s);  // preparation for the next cycle, as the module does
     mpc->prepare();
     const auto t1 = std::chrono::steady_clock::now();

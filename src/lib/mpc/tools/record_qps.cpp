@@ -1,7 +1,8 @@
 // Records realistic MPC QPs (qp/ocp_qp_io.hpp format) for the QP solver's tests and benchmarks:
 // the aggressive transition of the MPC benchmark (hover -> 12 m/s in 2 s, flat-plate c_z(alpha)
-// plant), one QP at hover, mid-transition with a gust-like disturbance (active bounds) and in
-// 12 m/s cruise.  Usage: mpc_record_qps <output directory>
+// plant), one QP at hover and one mid-transition with a gust-like disturbance (active bounds).
+// The QPs along the 12 m/s circle come from BM_MpcStep (APFLIGHT_RECORD_QP_DIR=DIR).
+// Usage: mpc_record_qps <output directory>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -74,7 +75,6 @@ int main(int argc, char** argv) {
       return 1;
     }
     if (i == 4 && !write(*mpc, dir + "/mpc_hover_start.qp")) return 1;
-    if (i == 139 && !write(*mpc, dir + "/mpc_cruise_12mps.qp")) return 1;
     for (int j = 0; j < 10; ++j) {
       x(sidx::kCz) = plant_cz(x);
       x = plant.step(x, out.thrust_rate_nps, dt / 10, 1);
