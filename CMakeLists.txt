@@ -22,6 +22,7 @@ include(apflight_dependencies)
 include(apflight_board)
 include(apflight_msg)
 include(apflight_helpers)
+include(apflight_sanitize)
 
 if(APFLIGHT_BUILD_TESTS)
   enable_testing()

@@ -4,6 +4,8 @@
 #   make test            set-up, build, run every test (ctest)
 #   make bench           the Google Benchmark suite (JSON in build/sitl_default/bench.json)
 #   make format          clang-format the tree
+#   make test-sanitize   the test suite under ASan + UBSan (clang tree build/sanitize)
+#   make fuzz            every libFuzzer target for FUZZ_SECONDS each (same tree)
 #   make <board>         e.g. make companion_aarch64 (boards/<dir>/<name>.conf)
 
 BOARD ?= sitl/default
@@ -15,7 +17,7 @@ CTEST_JOBS ?= $(JOBS)
 WERROR ?= ON
 SITL_ARGS ?=
 
-.PHONY: all setup configure build test sitl bench format clean
+.PHONY: all setup configure build test sitl bench format clean configure-sanitize test-sanitize fuzz
 
 all: build
 
@@ -42,3 +44,22 @@ format:
 
 clean:
 	@rm -rf $(BUILD_DIR)
+
+# ASan + UBSan + libFuzzer (clang): one tree for the sanitized test suite and the fuzz targets.
+# No benchmarks there; SANITIZE_CTEST_ARGS can exclude tests (see README, Reliability).
+SANITIZE_DIR ?= build/sanitize
+FUZZ_SECONDS ?= 30
+SANITIZE_CTEST_ARGS ?=
+configure-sanitize: setup
+	@CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) \
+	  -DAPFLIGHT_WERROR=$(WERROR) -DAPFLIGHT_SANITIZE=ON -DAPFLIGHT_BUILD_BENCHMARKS=OFF $(CMAKE_ARGS) >/dev/null
+
+test-sanitize: configure-sanitize
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j $(CTEST_JOBS) --timeout 900 $(SANITIZE_CTEST_ARGS)
+
+fuzz: configure-sanitize
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS) --target fuzz_targets
+	@bash tools/run_fuzz.sh $(SANITIZE_DIR) $(FUZZ_SECONDS) $(JOBS)

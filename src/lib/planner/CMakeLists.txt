@@ -7,3 +7,4 @@ if(TARGET apflight_bench)
   set_source_files_properties(bench/planner_bench.cpp TARGET_DIRECTORY apflight_bench
     PROPERTIES COMPILE_DEFINITIONS "APFLIGHT_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
 endif()
+apflight_fuzz(NAME scenario_yaml SOURCES fuzz/scenario_yaml_fuzz.cpp DEPENDS apflight::planner)

@@ -13,19 +13,28 @@ const char* to_string(TrajectoryError e) {
     case TrajectoryError::kNonPositiveDuration: return "piece duration is not positive";
     case TrajectoryError::kDurationTooLong: return "piece duration exceeds the 3600 s limit";
     case TrajectoryError::kNonFiniteCoefficient: return "piece coefficient is not finite";
+    case TrajectoryError::kValueTooLarge:
+      return "piece position or a derivative exceeds 1e6 within its duration";
   }
   return "unknown trajectory error";
 }
 
-namespace {
 TrajectoryError check_piece(double duration_s, const PieceCoeffs& coeffs) {
   if (!std::isfinite(duration_s)) return TrajectoryError::kNonFiniteDuration;
   if (duration_s <= 0.0) return TrajectoryError::kNonPositiveDuration;
   if (duration_s > kMaxPieceDuration_s) return TrajectoryError::kDurationTooLong;
   if (!coeffs.allFinite()) return TrajectoryError::kNonFiniteCoefficient;
+  for (int order = 0; order <= 4; ++order) {
+    Eigen::Array3d bound = Eigen::Array3d::Zero();
+    for (int k = kNumCoeffs - 1; k >= order; --k) {  // Horner on |c_k| k!/(k-order)!
+      double factor = 1.0;
+      for (int m = 0; m < order; ++m) factor *= static_cast<double>(k - m);
+      bound = bound * duration_s + factor * coeffs.row(k).transpose().array().abs();
+    }
+    if (!(bound.maxCoeff() < kMaxPieceValue)) return TrajectoryError::kValueTooLarge;
+  }
   return TrajectoryError::kNone;
 }
-}  // namespace
 
 Eigen::Vector3d evaluate_piece(const PieceCoeffs& coeffs, double s, int order) {
   Eigen::Vector3d out = Eigen::Vector3d::Zero();

@@ -14,6 +14,10 @@ inline constexpr int kMaxPieces = 64;
 inline constexpr int kNumCoeffs = 8;  // 7th order
 // Upper bound on a single piece's duration; longer pieces are treated as corrupt input.
 inline constexpr double kMaxPieceDuration_s = 3600.0;
+// Bound on the position and its first four derivatives anywhere in a piece (SI units). Finite
+// coefficients alone do not keep samples finite (1e300 s^7 overflows); the bound also keeps
+// squares and products in the MPC and planner far from overflow.
+inline constexpr double kMaxPieceValue = 1e6;
 
 using PieceCoeffs = Eigen::Matrix<double, kNumCoeffs, 3>;
 
@@ -45,8 +49,15 @@ enum class TrajectoryError {
   kNonPositiveDuration,
   kDurationTooLong,
   kNonFiniteCoefficient,
+  kValueTooLarge,
 };
 const char* to_string(TrajectoryError e);
+
+// Why a piece is invalid (kNone if it is valid): duration not finite or not in
+// (0, kMaxPieceDuration_s], a coefficient not finite, or the position or a derivative up to
+// snap reaching kMaxPieceValue within the piece (checked with the bound sum_k |c_k| k!/(k-d)!
+// T^(k-d), so every sample stays finite).
+TrajectoryError check_piece(double duration_s, const PieceCoeffs& coeffs);
 
 class PolyTrajectory {
  public:

@@ -141,7 +141,8 @@ TrajectoryReadResult trajectory_from_json(const json& j) {
         }
       }
     }
-    if (!r.file.trajectory.push_back(duration_s, c)) return fail(where + "rejected");
+    if (!r.file.trajectory.push_back(duration_s, c))
+      return fail(where + to_string(check_piece(duration_s, c)));
   }
   if (j.contains("total_duration_s")) {
     double total = 0.0;

@@ -40,11 +40,7 @@ trajectory::TrajectoryError from_message(const msg::Trajectory& m, trajectory::P
     }
     if (!t->push_back(m.duration_s[i], c)) {
       t->clear();
-      const double d = m.duration_s[i];
-      if (!std::isfinite(d)) return trajectory::TrajectoryError::kNonFiniteDuration;
-      if (d <= 0.0) return trajectory::TrajectoryError::kNonPositiveDuration;
-      if (!c.allFinite()) return trajectory::TrajectoryError::kNonFiniteCoefficient;
-      return trajectory::TrajectoryError::kDurationTooLong;
+      return trajectory::check_piece(m.duration_s[i], c);
     }
   }
   const trajectory::TrajectoryError e = t->validate();

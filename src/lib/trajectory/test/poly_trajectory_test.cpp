@@ -98,3 +98,24 @@ TEST(PolyTrajectory, RejectsBadPieces) {
   t.clear();
   EXPECT_TRUE(t.empty());
 }
+
+// Found by fuzzing (trajectory_json): finite coefficients whose samples overflow to infinity
+// (1e300 s^7 over an hour) were accepted and would have fed inf references to the MPC.
+TEST(PolyTrajectory, RejectsPiecesWhoseValuesOverflow) {
+  PieceCoeffs c = PieceCoeffs::Zero();
+  c(7, 0) = 1e300;
+  EXPECT_EQ(apflight::trajectory::check_piece(3600.0, c), TrajectoryError::kValueTooLarge);
+  PolyTrajectory t;
+  EXPECT_FALSE(t.push_back(3600.0, c));
+  // the bound covers every derivative up to snap: a tiny position with a huge snap term
+  c.setZero();
+  c(4, 2) = 1e5;  // snap 24 * 1e5 = 2.4e6 > 1e6 at once
+  EXPECT_EQ(apflight::trajectory::check_piece(0.1, c), TrajectoryError::kValueTooLarge);
+  // and stops where it should: 1e5 m/s for 9 s reaches 9e5 m (accepted), 11 s 1.1e6 m (not)
+  c.setZero();
+  c(1, 1) = 1e5;
+  EXPECT_EQ(apflight::trajectory::check_piece(9.0, c), TrajectoryError::kNone);
+  EXPECT_EQ(apflight::trajectory::check_piece(11.0, c), TrajectoryError::kValueTooLarge);
+  // a planned-looking piece passes and samples finite
+  EXPECT_EQ(apflight::trajectory::check_piece(1.5, random_coeffs(4)), TrajectoryError::kNone);
+}

@@ -107,6 +107,9 @@ TEST(TrajectoryJson, RejectsEachBadInput) {
   j = good_json();
   j["pieces"][2]["coefficients"][3][1] = nullptr;
   expect_rejected(j, "[3][1]");
+  j = good_json();  // fuzzing found: finite but overflowing within the piece
+  j["pieces"][0]["coefficients"][7][0] = 1e300;
+  expect_rejected(j, "piece 0: piece position or a derivative exceeds 1e6");
   j = good_json();
   j["pieces"][0]["coefficients"].erase(7);
   expect_rejected(j, "8 rows");

@@ -1,0 +1,1 @@
+MPC_STAGES: 2.5
