@@ -124,7 +124,11 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
     m.timestamp_sample = s->timestamp_us;
     m.device_id = 1;
     m.dt_us = static_cast<uint32_t>(std::llround(1e6 / imu_->params().rate_hz));
-    const Eigen::Vector3d gyro = s->gyro_b_radps + faults_.gyro_offset_radps;
+    Eigen::Vector3d gyro = s->gyro_b_radps + faults_.gyro_offset_radps;
+    if (faults_.gyro_spike_pending) {
+      gyro += faults_.gyro_spike_radps;
+      faults_.gyro_spike_pending = false;
+    }
     const Eigen::Vector3d accel = s->accel_b_mps2 + faults_.accel_offset_mps2;
     for (int i = 0; i < 3; ++i) {
       m.gyro_radps[i] = static_cast<float>(gyro[i]);
@@ -200,7 +204,8 @@ void SitlVehicle::apply_actuators(uint64_t t_us) {
 
 bool SitlVehicle::step() {
   const PlantOutputs& o = plant_->outputs();
-  wind_ned_ = wind_->step(dt_s_, -plant_->state().position_ned_m.z(), o.air.airspeed_mps);
+  wind_ned_ = wind_->step(dt_s_, -plant_->state().position_ned_m.z(), o.air.airspeed_mps) +
+              faults_.wind_offset_ned_mps;
   plant_->set_wind_ned(wind_ned_);
   ++stats_.steps;
   return plant_->step(dt_s_);

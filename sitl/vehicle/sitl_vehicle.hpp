@@ -46,6 +46,9 @@ struct SensorFaults {
   bool gnss_spike_pending = false;
   Eigen::Vector3d gyro_offset_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_offset_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_spike_radps = Eigen::Vector3d::Zero();  // added to one sample when armed
+  bool gyro_spike_pending = false;
+  Eigen::Vector3d wind_offset_ned_mps = Eigen::Vector3d::Zero();  // added to the modelled wind
 };
 
 struct SitlVehicleStats {

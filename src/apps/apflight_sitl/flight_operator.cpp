@@ -8,10 +8,14 @@ namespace apflight::sitl_app {
 namespace {
 constexpr uint64_t kSettleBeforeUs = 3000000;
 constexpr uint64_t kSettleAfterUs = 3000000;
+// After a failsafe ended the mission, the pilot watches longer before landing, so the
+// commander's own escalation (hold -> land after COM_MPC_LAND_T = 5 s) shows in fault tests.
+constexpr uint64_t kSettleAfterFailsafeUs = 8000000;
 constexpr uint64_t kAckTimeoutUs = 500000;
 constexpr uint64_t kTakeoffTimeoutUs = 60000000;
 constexpr uint64_t kLandTimeoutUs = 90000000;
 constexpr int kMaxRetries = 10;
+constexpr uint64_t kHeartbeatPeriodUs = 500000;
 using VS = msg::VehicleStatus;
 }  // namespace
 
@@ -44,6 +48,34 @@ void FlightOperator::send(uint16_t command, double param0) {
   pending_cmd_ = command;
   sent_us_ = c.timestamp;
   command_pub_.publish(c);
+}
+
+// Commands outside the arm/take-off/mission/land script: not waited for.
+void FlightOperator::send_untracked(msg::VehicleCommand c) {
+  c.timestamp = time::now_us();
+  c.sequence = ++sequence_;
+  command_pub_.publish(c);
+}
+
+void FlightOperator::inject_failure(uint8_t unit, uint8_t type, double cycles) {
+  msg::VehicleCommand c{};
+  c.command = msg::VehicleCommand::CMD_INJECT_FAILURE;
+  c.source = msg::VehicleCommand::SOURCE_CLI;
+  c.param[0] = unit;
+  c.param[1] = type;
+  c.param[2] = cycles;
+  send_untracked(c);
+}
+
+void FlightOperator::heartbeat(uint64_t now_us) {
+  if (!link_up_ || phase_ == OperatorPhase::kWaitEstimate || finished() ||
+      now_us - last_heartbeat_us_ < kHeartbeatPeriodUs)
+    return;
+  msg::VehicleCommand c{};
+  c.command = msg::VehicleCommand::CMD_LINK_HEARTBEAT;
+  c.source = msg::VehicleCommand::SOURCE_OFFBOARD;
+  send_untracked(c);
+  last_heartbeat_us_ = now_us;
 }
 
 void FlightOperator::enter(OperatorPhase p, uint64_t now_us) {
@@ -79,6 +111,7 @@ bool FlightOperator::wait_ack(uint64_t now_us) {
 
 void FlightOperator::step(uint64_t now_us) {
   status_sub_.copy(&status_);
+  heartbeat(now_us);
   switch (phase_) {
     case OperatorPhase::kWaitEstimate: {
       msg::VehicleState s{};
@@ -137,7 +170,9 @@ void FlightOperator::step(uint64_t now_us) {
     case OperatorPhase::kSettleAfterMission:
       if (pending_seq_ != 0) {
         if (wait_ack(now_us)) enter(OperatorPhase::kLand, now_us);
-      } else if (now_us - phase_since_us_ >= kSettleAfterUs || status_.nav_state == VS::NAV_LAND) {
+      } else if (now_us - phase_since_us_ >=
+                     (status_.mission_complete ? kSettleAfterUs : kSettleAfterFailsafeUs) ||
+                 status_.nav_state == VS::NAV_LAND) {
         if (status_.nav_state == VS::NAV_LAND) {
           enter(OperatorPhase::kLand, now_us);
         } else {
@@ -147,6 +182,7 @@ void FlightOperator::step(uint64_t now_us) {
       break;
     case OperatorPhase::kLand:
       if (status_.nav_state == VS::NAV_DISARMED) {
+        landed_and_disarmed_ = true;
         phase_ = failure_.empty() ? OperatorPhase::kDone : OperatorPhase::kFailed;
       } else if (now_us - phase_since_us_ > kLandTimeoutUs) {
         failure_ = "landing did not complete";

@@ -37,9 +37,17 @@ class FlightOperator {
   uint64_t mission_start_us() const { return mission_start_us_; }
   bool in_mission() const { return mission_start_us_ != 0 && !mission_done_; }
   uint8_t nav_state() const { return status_.nav_state; }
+  // The vehicle was flown and is back on the ground, disarmed (whatever failsafes intervened).
+  bool landed_and_disarmed() const { return landed_and_disarmed_; }
+  // Fault injection: the ground station's link (heartbeats, source offboard, at 2 Hz from
+  // arming on) goes down or comes back; a firmware failure is requested (CMD_INJECT_FAILURE).
+  void set_link_up(bool up) { link_up_ = up; }
+  void inject_failure(uint8_t unit, uint8_t type, double cycles);
 
  private:
   void send(uint16_t command, double param0 = 0.0);
+  void send_untracked(msg::VehicleCommand c);
+  void heartbeat(uint64_t now_us);
   void enter(OperatorPhase p, uint64_t now_us);
   bool wait_ack(uint64_t now_us);
 
@@ -54,6 +62,9 @@ class FlightOperator {
   int retries_ = 0;
   uint64_t mission_start_us_ = 0;
   bool mission_done_ = false;
+  bool landed_and_disarmed_ = false;
+  bool link_up_ = true;
+  uint64_t last_heartbeat_us_ = 0;
   std::string failure_;
   msg::VehicleStatus status_{};
   bus::Subscription<msg::VehicleStatus> status_sub_{0};

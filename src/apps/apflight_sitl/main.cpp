@@ -19,9 +19,10 @@
 #include <vector>
 
 #include "apflight/msg/topics.hpp"
+#include "apflight_sitl/faults.hpp"
 #include "apflight_sitl/flight_metrics.hpp"
 #include "apflight_sitl/flight_operator.hpp"
-#include "apflight_sitl/sensor_faults.hpp"
+#include "apflight_sitl/invariants.hpp"
 #include "bus/topic.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -31,6 +32,7 @@
 #include "trajectory/flight_phases.hpp"
 #include "trajectory/trajectory_json.hpp"
 #include "vehicle/sitl_vehicle.hpp"
+#include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
 
 #ifndef APFLIGHT_SOURCE_DIR
@@ -112,7 +114,10 @@ int main(int argc, char** argv) {
   app.add_option("--params", o.params_file, "board parameter file");
   app.add_option("--param", o.param_overrides, "NAME=VALUE parameter override (repeatable)");
   app.add_option("--fault", o.faults,
-                 "KIND@T:ARG, T s after mission start: gnss_outage@6:5, gnss_spike@8:50")
+                 "KIND@T:ARG, T s after mission start (repeatable): gnss_outage@T:S, "
+                 "gnss_spike@T:M, gyro_bias@T:DEG_S, accel_bias@T:M_S2, gyro_spike@T:RAD_S, "
+                 "motor_eff@T:E, gust@T:M_S, mpc_fail@T:CYCLES, mpc_overrun@T:CYCLES, "
+                 "link_loss@T:S")
       ->take_all();
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
@@ -133,10 +138,12 @@ int main(int argc, char** argv) {
     if (r != param::SetResult::kOk) return fail_input("--param " + kv + ": " + param::to_string(r));
   }
   param::set(param::Id::EST_SOURCE, o.estimator == "truth" ? 1.0 : 0.0);
-  std::vector<sitl_app::SensorFault> faults;
+  std::vector<sitl_app::Fault> faults;
   for (const std::string& spec : o.faults) {
-    sitl_app::SensorFault f;
+    sitl_app::Fault f;
     if (!sitl_app::parse_fault(spec, &f, &err)) return fail_input(err);
+    // Firmware-side faults use the failure-injection command, which needs SYS_FAILURE_EN.
+    if (sitl_app::needs_failure_injection(f.kind)) param::set(param::Id::SYS_FAILURE_EN, 1.0);
     faults.push_back(f);
   }
   sitl_app::FaultInjector injector(faults);
@@ -189,6 +196,7 @@ int main(int argc, char** argv) {
 
   // ---- firmware
   time::enable_lockstep(0);
+  sitl_app::InvariantMonitor invariants(vehicle::motor_curve().max_thrust_n);
   module::StartContext ctx;
   ctx.output_dir = o.out.c_str();
   ctx.lockstep = true;
@@ -205,6 +213,8 @@ int main(int argc, char** argv) {
   bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
   bus::Subscription<msg::VehicleState> state_sub{0};
   bus::Subscription<msg::SimGroundTruth> truth_sub{0};
+  bus::Subscription<msg::VehicleStatus> status_sub{0};
+  bus::Subscription<msg::MpcCommand> mpc_command_sub{0};
   auto& mgr = wq::WorkQueueManager::instance();
   const uint64_t dt_us = vehicle.step_us();
   const uint64_t max_us = static_cast<uint64_t>((traj.total_duration_s() + 150.0) * 1e6);
@@ -216,13 +226,16 @@ int main(int argc, char** argv) {
     vehicle.publish_sensors(t_us);
     mgr.advance_to(t_us);
     vehicle.apply_actuators(t_us);
+    invariants.step(t_us);
     op.step(t_us);
 
     msg::MpcTiming mt{};
     while (timing_sub.update(&mt)) metrics.add_mpc_timing(mt.total_us);
     msg::MpcStatus ms{};
+    int mpc_failed_now = 0;
     while (mpc_status_sub.update(&ms)) {
       if (op.in_mission()) metrics.add_mpc_status(ms.status);
+      if (ms.status == msg::MpcStatus::STATUS_FAILED) ++mpc_failed_now;
     }
 
     const sitl::PlantState& ps = vehicle.plant().state();
@@ -257,12 +270,18 @@ int main(int argc, char** argv) {
           ps.velocity_ned_mps, Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
           ps.attitude_b_to_ned);
     }
-    if (op.in_mission() && t_us >= op.mission_start_us() && !faults.empty()) {
-      msg::VehicleState fs{};
-      if (state_sub.copy(&fs)) {
-        injector.step(static_cast<double>(t_us - op.mission_start_us()) * 1e-6, &vehicle, fs,
-                      ps.position_ned_m);
-      }
+    if (!injector.empty() && op.mission_start_us() != 0 && t_us >= op.mission_start_us()) {
+      sitl_app::FaultObservation fo;
+      fo.mission_s = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
+      fo.have_estimate = state_sub.copy(&fo.estimate);
+      status_sub.copy(&fo.status);
+      fo.true_position_m = ps.position_ned_m;
+      fo.true_velocity_mps = ps.velocity_ned_mps;
+      fo.new_mpc_failed_statuses = mpc_failed_now;
+      msg::MpcCommand mc{};
+      if (mpc_command_sub.copy(&mc))
+        fo.mpc_command_age_s = static_cast<double>(t_us - mc.timestamp) * 1e-6;
+      injector.step(fo, &vehicle, &op);
     }
     if (!vehicle.step()) {
       metrics.mark_crash(std::string("plant integration failed: ") + vehicle.plant().error());
@@ -284,8 +303,15 @@ int main(int argc, char** argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
 
-  bool ok = !metrics.crashed() && op.phase() == sitl_app::OperatorPhase::kDone;
   if (!metrics.crashed() && !op.finished()) metrics.mark_crash("flight did not finish in time");
+  invariants.set_queue_deadline_misses(deadline_misses(wq::QueueId::kRateCtrl),
+                                       deadline_misses(wq::QueueId::kEstimator));
+  // With faults, failsafes that end the mission early are the expected outcome: the flight is
+  // good if it ended on the ground, disarmed, and every fault was handled as expected.
+  const bool flight_safe = !metrics.crashed() && op.landed_and_disarmed();
+  bool ok = invariants.ok() &&
+            (injector.empty() ? !metrics.crashed() && op.phase() == sitl_app::OperatorPhase::kDone
+                              : flight_safe && injector.all_as_expected(flight_safe));
 
   // ---- report
   nlohmann::json j = metrics.to_json();
@@ -309,9 +335,11 @@ int main(int argc, char** argv) {
   j["wall_s"] = wall_s;
   j["realtime_factor"] = wall_s > 0 ? static_cast<double>(t_us) * 1e-6 / wall_s : 0.0;
   j["plan_ms"] = plan_ms;
-  if (!faults.empty()) {
-    j["faults"] = injector.to_json();
-    j["faults_as_expected"] = injector.all_as_expected();
+  j["invariants"] = invariants.to_json();
+  if (!injector.empty()) {
+    j["faults"] = injector.to_json(flight_safe);
+    j["faults_as_expected"] = injector.all_as_expected(flight_safe);
+    j["landed_and_disarmed"] = op.landed_and_disarmed();
   }
   {
     std::ofstream f(o.out + "/metrics.json");
@@ -340,6 +368,20 @@ int main(int argc, char** argv) {
               j["realtime_factor"].get<double>());
   if (metrics.crashed()) std::printf("  CRASHED: %s\n", metrics.crash_reason().c_str());
   if (!op.failure().empty()) std::printf("  operator: %s\n", op.failure().c_str());
+  if (!invariants.ok()) {
+    std::printf("  INVARIANT VIOLATED:\n");
+    for (const auto& v : j["invariants"]["first_violations"])
+      std::printf("    %s\n", v.get<std::string>().c_str());
+  }
+  if (!injector.empty()) {
+    for (const auto& f : j["faults"]) {
+      std::printf("  fault %s@%g:%g: expected %s, observed %s -> %s\n",
+                  f["kind"].get<std::string>().c_str(), f["at_s"].get<double>(),
+                  f["arg"].get<double>(), f["expected"].get<std::string>().c_str(),
+                  f["observed"].get<std::string>().c_str(),
+                  f["as_expected"].get<bool>() ? "as expected" : "NOT AS EXPECTED");
+    }
+  }
 
   if (o.plots) {
     // ULog -> CSV (our reader) -> matplotlib figures.

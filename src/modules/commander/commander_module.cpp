@@ -130,6 +130,12 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
       last_heartbeat_us_ = time::now_us();
     }
     if (c.command == msg::VehicleCommand::CMD_LINK_HEARTBEAT) return;
+    if (c.command == msg::VehicleCommand::CMD_INJECT_FAILURE) {
+      // Acted on by the module that owns the unit (e.g. mpc); only acknowledged here.
+      const bool enabled = param::get_bool(param::Id::SYS_FAILURE_EN);
+      ack(c, enabled, enabled ? 0 : 254, enabled ? "accepted" : "failure injection disabled");
+      return;
+    }
     commander::Command cmd;
     switch (c.command) {
       case msg::VehicleCommand::CMD_ARM: cmd.type = commander::CommandType::kArm; break;

@@ -62,3 +62,7 @@ parameters:
     max: 1.0
     unit: s
     description: An MPC command older than this is stale (3 MPC periods at 50 Hz).
+  SYS_FAILURE_EN:
+    type: bool
+    default: false
+    description: Accept failure injection commands (vehicle_command CMD_INJECT_FAILURE, for SITL fault tests); never enable on a vehicle that flies people or property.

@@ -6,6 +6,12 @@
 // Outside a mission it tracks a hold reference (the commander's hold point, or the current
 // position during take-off and landing, when the hover controller flies) so that its
 // solution is warm when it takes over.
+//
+// Failure injection (SITL fault tests, PX4's SYS_FAILURE_EN pattern): with SYS_FAILURE_EN set,
+// vehicle_command CMD_INJECT_FAILURE (unit MPC) makes the next N solves report failure
+// (FAILURE_TYPE_FAIL) or overrun their deadline, publishing nothing (FAILURE_TYPE_SLOW). The
+// injection sits at the module's boundary: the solver library is untouched.
+#include <algorithm>
 #include <cmath>
 
 #include "apflight/msg/topics.hpp"
@@ -83,13 +89,16 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   }
 
   void print_status(std::FILE* out) const override {
-    std::fprintf(out, "mpc: %llu solves, %llu failures\n", static_cast<unsigned long long>(solves_),
-                 static_cast<unsigned long long>(failures_));
+    std::fprintf(out, "mpc: %llu solves, %llu failures, %llu injected overruns\n",
+                 static_cast<unsigned long long>(solves_),
+                 static_cast<unsigned long long>(failures_),
+                 static_cast<unsigned long long>(overruns_));
   }
 
  private:
   void Run() override {
     const uint64_t now = time::now_us();
+    take_failure_injection();
     status_sub_.copy(&status_);
     update_trajectory();
     msg::VehicleState s{};
@@ -142,12 +151,21 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     }
     const uint64_t t1 = time::wall_ns();
     mpc::MpcOutput out;
-    const mpc::MpcStatus st = mpc_.feedback(ms, &out);
+    mpc::MpcStatus st = mpc_.feedback(ms, &out);
     const uint64_t t2 = time::wall_ns();
     ++solves_;
-    publish_command(now, s.timestamp_sample, st, out);
-    publish_status(now, st, &out);
-    publish_reference(now, ms);
+    if (injected_fail_cycles_ > 0) {
+      --injected_fail_cycles_;
+      st = mpc::MpcStatus::kQpFailed;  // the solution is discarded, as after a real QP failure
+    }
+    if (injected_slow_cycles_ > 0) {
+      --injected_slow_cycles_;
+      ++overruns_;  // the result would arrive after the next cycle's deadline: none this cycle
+    } else {
+      publish_command(now, s.timestamp_sample, st, out);
+      publish_status(now, st, &out);
+      publish_reference(now, ms);
+    }
     // Preparation phase for the next cycle, right after the feedback (real-time iteration).
     set_references(now + period_us_, ms);
     mpc_.prepare();
@@ -159,6 +177,19 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     tm.feedback_us = static_cast<float>(static_cast<double>(t2 - t1) * 1e-3);
     tm.total_us = static_cast<float>(static_cast<double>(t3 - t0) * 1e-3);
     timing_pub_.publish(tm);
+  }
+
+  void take_failure_injection() {
+    msg::VehicleCommand c{};
+    while (command_sub_.update(&c)) {
+      if (c.command != msg::VehicleCommand::CMD_INJECT_FAILURE ||
+          !param::get_bool(param::Id::SYS_FAILURE_EN) ||
+          c.param[0] != msg::VehicleCommand::FAILURE_UNIT_MPC || !std::isfinite(c.param[2]))
+        continue;
+      const auto cycles = static_cast<uint32_t>(std::clamp(c.param[2], 0.0, 1e6));
+      if (c.param[1] == msg::VehicleCommand::FAILURE_TYPE_FAIL) injected_fail_cycles_ = cycles;
+      if (c.param[1] == msg::VehicleCommand::FAILURE_TYPE_SLOW) injected_slow_cycles_ = cycles;
+    }
   }
 
   void update_trajectory() {
@@ -296,6 +327,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   uint64_t prepared_for_us_ = 0;
   uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;
   uint32_t consecutive_failures_ = 0;
+  uint32_t injected_fail_cycles_ = 0, injected_slow_cycles_ = 0;
+  uint64_t overruns_ = 0;
   Eigen::Vector3d hold_yb_ = Eigen::Vector3d::UnitY();
   Eigen::Vector3d ref_p_ = Eigen::Vector3d::Zero(), ref_v_ = Eigen::Vector3d::Zero(),
                   ref_a_ = Eigen::Vector3d::Zero();
@@ -308,6 +341,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::ActuatorMotors> motors_sub_{0};
   bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};
+  bus::Subscription<msg::VehicleCommand> command_sub_{0};
   bus::Publication<msg::MpcCommand> command_pub_{0};
   bus::Publication<msg::MpcStatus> status_pub_{0};
   bus::Publication<msg::MpcTiming> timing_pub_{0};
