@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "aero/airframe_loader.hpp"
 #include "apflight/msg/topics.hpp"
 #include "apflight_sitl/flight_metrics.hpp"
 #include "apflight_sitl/flight_operator.hpp"
@@ -66,6 +68,9 @@ struct Options {
   bool quiet = false;
 };
 
+// --controller names in the order of the CTL_CONTROLLER values.
+const std::vector<std::string> kControllers = {"ap-mpc", "phi-mpc", "hf-mpc", "cascaded-pid"};
+
 bool parse_vec3(const std::string& s, Eigen::Vector3d* v) {
   std::stringstream ss(s);
   std::string a, b, c;
@@ -102,7 +107,8 @@ int main(int argc, char** argv) {
   app.add_option("--airframe", o.airframe, "phi_theory | ma_bspline | lyu_global");
   app.add_option("--wind", o.wind, "constant wind N,E,D [m/s]");
   app.add_option("--estimator", o.estimator, "ekf | truth")->check(CLI::IsMember({"ekf", "truth"}));
-  app.add_option("--controller", o.controller, "ap-mpc")->check(CLI::IsMember({"ap-mpc"}));
+  app.add_option("--controller", o.controller, "ap-mpc | phi-mpc | hf-mpc | cascaded-pid")
+      ->check(CLI::IsMember(kControllers));
   app.add_option("--sensors", o.sensors, "default | ideal")
       ->check(CLI::IsMember({"default", "ideal"}));
   app.add_option("--seed", o.seed, "random seed of sensors and wind");
@@ -133,6 +139,9 @@ int main(int argc, char** argv) {
     if (r != param::SetResult::kOk) return fail_input("--param " + kv + ": " + param::to_string(r));
   }
   param::set(param::Id::EST_SOURCE, o.estimator == "truth" ? 1.0 : 0.0);
+  param::set(param::Id::CTL_CONTROLLER,
+             static_cast<double>(std::find(kControllers.begin(), kControllers.end(), o.controller) -
+                                 kControllers.begin()));
   std::vector<sitl_app::SensorFault> faults;
   for (const std::string& spec : o.faults) {
     sitl_app::SensorFault f;
@@ -192,6 +201,10 @@ int main(int argc, char** argv) {
   module::StartContext ctx;
   ctx.output_dir = o.out.c_str();
   ctx.lockstep = true;
+  // The prior-based baselines may know the true airframe: the plant's own model file.
+  const std::string airframe_model_file =
+      (aero::default_airframe_dir() / aero::airframe_file_name(o.airframe)).string();
+  ctx.airframe_model_file = airframe_model_file.c_str();
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();
     if (!m->start(ctx)) return fail_input(std::string("module ") + m->name() + " failed to start");

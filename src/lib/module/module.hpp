@@ -11,6 +11,9 @@ namespace apflight::module {
 struct StartContext {
   const char* output_dir = ".";  // where modules that write files (logger) put them
   bool lockstep = false;         // SITL lockstep: deterministic, synchronous I/O
+  // Aerodynamic model file of the airframe (aero library format), for the prior-based baseline
+  // controllers that may know it; nullptr or "" when none is given.
+  const char* airframe_model_file = nullptr;
 };
 
 class Module {

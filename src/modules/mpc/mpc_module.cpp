@@ -70,6 +70,10 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   const char* name() const override { return "mpc"; }
 
   bool start(const module::StartContext&) override {
+    // CTL_CONTROLLER: 0 ap-mpc, 1 phi-mpc (this module); other values: a baseline flies instead.
+    const int32_t controller = param::get_int(param::Id::CTL_CONTROLLER);
+    if (controller != 0 && controller != 1) return true;
+    cz_from_phi_model_ = controller == 1;
     // Parameters may have changed since static construction (board file, overrides).
     new (&mpc_) mpc::TailsitterMpc(params_from_board());
     if (!mpc_.params_valid()) {
@@ -116,6 +120,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
                                          s.angular_velocity_radps[2]);
     msg::AeroEstimate ae{};
     ms.cz_per_m = aero_sub_.copy(&ae) && ae.valid ? ae.c_z : 0.0;
+    if (cz_from_phi_model_) ms.cz_per_m = phi_model_cz(ms);
 
     const uint64_t t0 = time::wall_ns();
     // f_c is not measured: while the MPC flies, it comes from its own previous solution (the
@@ -159,6 +164,14 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     tm.feedback_us = static_cast<float>(static_cast<double>(t2 - t1) * 1e-3);
     tm.total_us = static_cast<float>(static_cast<double>(t3 - t0) * 1e-3);
     timing_pub_.publish(tm);
+  }
+
+  // phi-mpc: c_z of the planner's phi-theory model at the measured angle of attack,
+  // f_a,z / m = (phi31 cos(alpha) + phi33 sin(alpha)) V^2 (wind-free: airspeed = velocity).
+  double phi_model_cz(const mpc::MpcState& ms) const {
+    const Eigen::Vector3d v_b = ms.attitude.conjugate() * ms.velocity_mps;
+    const double alpha = v_b.squaredNorm() > 1e-6 ? std::atan2(v_b.z(), v_b.x()) : M_PI / 2;
+    return flat_cfg_.phi.phi31 * std::cos(alpha) + flat_cfg_.phi.phi33 * std::sin(alpha);
   }
 
   void update_trajectory() {
@@ -292,6 +305,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   trajectory::PolyTrajectory trajectory_;
   trajectory::FlightPhaseTimes phases_;
   uint32_t trajectory_id_ = 0;
+  bool cz_from_phi_model_ = false;
   uint64_t period_us_ = 20000;
   uint64_t prepared_for_us_ = 0;
   uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;

@@ -1,0 +1,3 @@
+# Flatness-based cascaded PID baseline (prior-based: alpha from the true airframe model).
+apflight_library(NAME cascaded_pid SOURCES cascaded_pid.cpp
+                 DEPENDS Eigen3::Eigen apflight::model_flatness)
