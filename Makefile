@@ -3,6 +3,7 @@
 #   make sitl            set-up, build build/sitl_default, fly the default SITL flight
 #   make test            set-up, build, run every test (ctest)
 #   make bench           the Google Benchmark suite (JSON in build/sitl_default/bench.json)
+#   make experiments     the paper's experiments (benchmark, wind, transition) into docs/results
 #   make format          clang-format the tree
 #   make <board>         e.g. make companion_aarch64 (boards/<dir>/<name>.conf)
 
@@ -15,7 +16,7 @@ CTEST_JOBS ?= $(JOBS)
 WERROR ?= ON
 SITL_ARGS ?=
 
-.PHONY: all setup configure build test sitl bench format clean
+.PHONY: all setup configure build test sitl bench experiments format clean
 
 all: build
 
@@ -36,6 +37,9 @@ sitl: build
 
 bench: build
 	@$(BUILD_DIR)/apflight_bench --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json $(BENCH_ARGS)
+
+experiments: build
+	@for e in benchmark wind transition; do $(BUILD_DIR)/bin/apflight-experiments $$e --build $(BUILD_DIR) $(EXPERIMENTS_ARGS) || exit 1; done
 
 format:
 	@git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format -i

@@ -7,24 +7,11 @@ usage: sitl_grid.py [--build build/sitl_default] [--speeds 8 10 12 14] [--airfra
 Each run is an independent apflight-sitl process writing its own metrics.json under --out.
 """
 import argparse
-import concurrent.futures as cf
-import json
 import os
-import subprocess
 import sys
 
-
-def run(build, out, scenario, speed, airframe, extra):
-    d = os.path.join(out, f"{scenario}_{speed:g}_{airframe}")
-    cmd = [os.path.join(build, "bin", "apflight-sitl"), "--scenario", scenario, "--speed", str(speed),
-           "--airframe", airframe, "--out", d, "--no-plots", "--quiet"] + extra
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        with open(os.path.join(d, "metrics.json")) as f:
-            m = json.load(f)
-    except (OSError, ValueError):
-        m = {"crashed": True, "crash_reason": f"no metrics (exit {p.returncode})"}
-    return scenario, speed, airframe, p.returncode, m
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sitl_jobs  # noqa: E402
 
 
 def main():
@@ -46,20 +33,13 @@ def main():
         for v in speeds:
             for af in a.airframes:
                 jobs.append((name, v, af))
+    sj = [sitl_jobs.Job(f"{sc}_{v:g}_{af}", ["--scenario", sc, "--speed", str(v), "--airframe", af] + a.extra)
+          for sc, v, af in jobs]
     if a.report_only:
-        results = []
-        for sc, v, af in jobs:
-            try:
-                with open(os.path.join(a.out, f"{sc}_{v:g}_{af}", "metrics.json")) as f:
-                    results.append((sc, v, af, 0 if not json.load(f).get("crashed") else 1, None))
-            except (OSError, ValueError):
-                results.append((sc, v, af, 1, {"crashed": True, "crash_reason": "no metrics"}))
-            if results[-1][4] is None:
-                with open(os.path.join(a.out, f"{sc}_{v:g}_{af}", "metrics.json")) as f:
-                    results[-1] = (sc, v, af, results[-1][3], json.load(f))
+        flown = sitl_jobs.collect(a.out, sj)
     else:
-        with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
-            results = list(ex.map(lambda j: run(a.build, a.out, j[0], j[1], j[2], a.extra), jobs))
+        flown = sitl_jobs.run_jobs(a.build, a.out, sj, a.jobs)
+    results = [(sc, v, af, rc, m) for (sc, v, af), (_, rc, m) in zip(jobs, flown)]
     print("| scenario | speed m/s | airframe | RMSE m | MaxAE m | fwd RMSE/MaxAE | level RMSE/MaxAE | back RMSE/MaxAE "
           "| max sideslip deg | peak m/s | MPC median/p99 us | targets |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")

@@ -110,7 +110,9 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
       p.kd_per_s = Eigen::Vector3d(param::get(param::Id::BC_KD_XY), param::get(param::Id::BC_KD_XY),
                                    param::get(param::Id::BC_KD_Z));
       p.ki_per_s3.setConstant(param::get(param::Id::BC_KI));
-      p.k_att_per_s.setConstant(param::get(param::Id::BC_K_ATT));
+      p.k_att_per_s = Eigen::Vector3d(param::get(param::Id::BC_K_ATT_X),
+                                      param::get(param::Id::BC_K_ATT),
+                                      param::get(param::Id::BC_K_ATT));
       p.rate_max_radps = rates;
       p.thrust_acc_max_mps2 = thrust_max;
       if (!cascaded_pid::valid(p)) {

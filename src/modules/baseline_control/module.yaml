@@ -8,7 +8,7 @@ parameters:
     description: Trajectory controller publishing mpc_command. 0 = ap-mpc (c_z estimated online); 1 = phi-mpc (the same MPC, c_z from the phi-theory model); 2 = hf-mpc (error-state MPC on the airframe model file); 3 = cascaded-pid (flatness-based, alpha from the airframe model file).
   BC_KP_XY:
     type: float
-    default: 3.0
+    default: 5.0
     min: 0.0
     max: 50.0
     unit: 1/s^2
@@ -47,7 +47,14 @@ parameters:
     min: 0.1
     max: 50.0
     unit: 1/s
-    description: cascaded-pid attitude gain.
+    description: cascaded-pid attitude gain about y_b and z_b.
+  BC_K_ATT_X:
+    type: float
+    default: 2.0
+    min: 0.1
+    max: 50.0
+    unit: 1/s
+    description: cascaded-pid attitude gain about the thrust axis x_b (the weak axis, see BC_HF_R_RATE_X).
   BC_HF_Q_ATT:
     type: float
     default: 20.0
