@@ -13,34 +13,14 @@
 #include <vector>
 
 #include "tests/support/run_command.hpp"
+#include "tests/support/sitl_flight.hpp"
 
 namespace fs = std::filesystem;
+using apflight::test_support::build_dir;
+using apflight::test_support::FlightRun;
+using apflight::test_support::fly;
 
 namespace {
-
-std::string build_dir() {
-  const char* b = std::getenv("APFLIGHT_BUILD_DIR");
-  return b ? b : ".";
-}
-
-struct FlightRun {
-  int exit_code = -1;
-  nlohmann::json metrics;
-  std::string out_dir;
-  std::string output;
-};
-
-FlightRun fly(const std::string& name, const std::string& args) {
-  FlightRun r;
-  r.out_dir = build_dir() + "/test_runs/" + name;
-  fs::remove_all(r.out_dir);
-  r.exit_code = apflight::test_support::run_command(
-      build_dir() + "/bin/apflight-sitl --quiet --no-plots --out " + r.out_dir + " " + args,
-      &r.output);
-  std::ifstream f(r.out_dir + "/metrics.json");
-  if (f) r.metrics = nlohmann::json::parse(f, nullptr, false);
-  return r;
-}
 
 std::vector<char> read_bytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

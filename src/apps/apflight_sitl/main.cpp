@@ -69,7 +69,8 @@ struct Options {
 };
 
 // --controller names in the order of the CTL_CONTROLLER values.
-const std::vector<std::string> kControllers = {"ap-mpc", "phi-mpc", "hf-mpc", "cascaded-pid"};
+const std::vector<std::string> kControllers = {"ap-mpc", "phi-mpc", "hf-mpc", "cascaded-pid",
+                                               "linear-transition"};
 
 bool parse_vec3(const std::string& s, Eigen::Vector3d* v) {
   std::stringstream ss(s);
@@ -107,7 +108,8 @@ int main(int argc, char** argv) {
   app.add_option("--airframe", o.airframe, "phi_theory | ma_bspline | lyu_global");
   app.add_option("--wind", o.wind, "constant wind N,E,D [m/s]");
   app.add_option("--estimator", o.estimator, "ekf | truth")->check(CLI::IsMember({"ekf", "truth"}));
-  app.add_option("--controller", o.controller, "ap-mpc | phi-mpc | hf-mpc | cascaded-pid")
+  app.add_option("--controller", o.controller,
+                 "ap-mpc | phi-mpc | hf-mpc | cascaded-pid | linear-transition")
       ->check(CLI::IsMember(kControllers));
   app.add_option("--sensors", o.sensors, "default | ideal")
       ->check(CLI::IsMember({"default", "ideal"}));
@@ -122,7 +124,11 @@ int main(int argc, char** argv) {
       ->take_all();
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help: 0; any bad option: the documented bad-input 2
+  }
 
   // ---- parameters
   std::string err;

@@ -17,15 +17,6 @@ bool positive(const Eigen::Vector3d& v) {
   return v.allFinite() && (v.array() >= 0.0).all();
 }
 
-// vee(log(R)) for a rotation matrix, via the quaternion (robust near pi).
-Eigen::Vector3d log_so3(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(Eigen::Quaterniond(R).normalized());
-  double angle = aa.angle();
-  Eigen::Vector3d axis = aa.axis();
-  if (angle > M_PI) angle -= 2.0 * M_PI;
-  return angle * axis;
-}
-
 }  // namespace
 
 bool valid(const CascadedPidParams& p) {
@@ -94,13 +85,10 @@ CascadedPidOutput CascadedPid::update(const VehicleState& state, const Reference
       model_flatness::attitude(model_, p_.mass_kg, f1, r0.alpha_rad, kAlphaWindowRad);
   alpha_ref_prev_ = r0.alpha_rad;
   has_alpha_ = true;
-  const Eigen::Vector3d omega_ff = log_so3(r0.R_b.transpose() * r1.R_b) / dt_ff_s;
-
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  const Eigen::Vector3d e_R = log_so3(md.R_b.transpose() * R);
-  Eigen::Vector3d rate = R.transpose() * md.R_b * omega_ff - p_.k_att_per_s.cwiseProduct(e_R);
-  for (int i = 0; i < 3; ++i)
-    rate[i] = std::clamp(rate[i], -p_.rate_max_radps[i], p_.rate_max_radps[i]);
+  const Eigen::Vector3d omega_ff =
+      model_flatness::rotation_log(r0.R_b.transpose() * r1.R_b) / dt_ff_s;
+  const Eigen::Vector3d rate = model_flatness::attitude_rate_command(
+      q.toRotationMatrix(), md.R_b, omega_ff, p_.k_att_per_s, p_.rate_max_radps);
 
   out.body_rate_radps = rate;
   out.thrust_acc_mps2 = std::clamp(md.thrust_acc_mps2, 0.0, p_.thrust_acc_max_mps2);

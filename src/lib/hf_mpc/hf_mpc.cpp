@@ -17,13 +17,6 @@ Mat3 skew(const Vec3& w) {
   return m;
 }
 
-Vec3 log_so3(const Mat3& R) {
-  const Eigen::AngleAxisd aa(Eigen::Quaterniond(R).normalized());
-  double angle = aa.angle();
-  if (angle > M_PI) angle -= 2.0 * M_PI;
-  return angle * aa.axis();
-}
-
 bool nonneg(const Vec3& v) {
   return v.allFinite() && (v.array() >= 0.0).all();
 }
@@ -74,7 +67,8 @@ void HfMpc::build_reference() {
   }
   alpha_guess_ = alpha_ref_[0];
   has_alpha_ = true;
-  for (int k = 0; k < n_; ++k) omega_ref_[k] = log_so3(R_ref_[k].transpose() * R_ref_[k + 1]) / dt_;
+  for (int k = 0; k < n_; ++k)
+    omega_ref_[k] = model_flatness::rotation_log(R_ref_[k].transpose() * R_ref_[k + 1]) / dt_;
   omega_ref_[n_] = omega_ref_[n_ - 1];
 }
 
@@ -126,7 +120,7 @@ HfMpcStatus HfMpc::solve(const HfMpcState& state, HfMpcOutput* out) {
   qp_.clear(n_);
   qp_.x0.segment<3>(0) = state.position_m - samples_[0].position_m;
   qp_.x0.segment<3>(3) = state.velocity_mps - samples_[0].velocity_mps;
-  qp_.x0.segment<3>(6) = log_so3(R_ref_[0].transpose() * q.toRotationMatrix());
+  qp_.x0.segment<3>(6) = model_flatness::rotation_log(R_ref_[0].transpose() * q.toRotationMatrix());
   Eigen::Matrix<double, kNx, 1> qd;
   qd << p_.q_position, p_.q_velocity, p_.q_attitude;
   Eigen::Matrix<double, kNu, 1> rd;

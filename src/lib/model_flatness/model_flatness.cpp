@@ -1,5 +1,6 @@
 #include "model_flatness/model_flatness.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -88,6 +89,23 @@ ModelAttitude attitude(const aero::AeroModel& model, double mass_kg,
   out.thrust_acc_mps2 =
       fs.ap_sx * c - fs.ap_sz * s - aero_accel_b(model, mass_kg, V, out.alpha_rad).x();
   return out;
+}
+
+Eigen::Vector3d rotation_log(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(Eigen::Quaterniond(R).normalized());
+  double angle = aa.angle();
+  if (angle > M_PI) angle -= 2.0 * M_PI;
+  return angle * aa.axis();
+}
+
+Eigen::Vector3d attitude_rate_command(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R_des,
+                                      const Eigen::Vector3d& omega_ff_radps,
+                                      const Eigen::Vector3d& gain_per_s,
+                                      const Eigen::Vector3d& rate_max_radps) {
+  const Eigen::Vector3d e_R = rotation_log(R_des.transpose() * R);
+  Eigen::Vector3d rate = R.transpose() * R_des * omega_ff_radps - gain_per_s.cwiseProduct(e_R);
+  for (int i = 0; i < 3; ++i) rate[i] = std::clamp(rate[i], -rate_max_radps[i], rate_max_radps[i]);
+  return rate;
 }
 
 }  // namespace apflight::model_flatness

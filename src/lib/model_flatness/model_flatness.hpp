@@ -40,4 +40,14 @@ ModelAttitude attitude(const aero::AeroModel& model, double mass_kg,
                        const flatness::FlatState<double>& fs, double alpha_guess_rad,
                        double window_rad = M_PI / 2);
 
+// vee(log(R)) of a rotation matrix, |result| <= pi (through the quaternion: robust near pi).
+Eigen::Vector3d rotation_log(const Eigen::Matrix3d& R);
+
+// The attitude loop of the prior-based baselines: Omega = R^T R_des Omega_ff - K vee(log(R_des^T
+// R)), clamped to +-rate_max (body rates, rad/s).
+Eigen::Vector3d attitude_rate_command(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R_des,
+                                      const Eigen::Vector3d& omega_ff_radps,
+                                      const Eigen::Vector3d& gain_per_s,
+                                      const Eigen::Vector3d& rate_max_radps);
+
 }  // namespace apflight::model_flatness

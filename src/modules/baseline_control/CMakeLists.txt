@@ -1,3 +1,3 @@
 apflight_module(NAME baseline_control SOURCES baseline_control_module.cpp
-  DEPENDS apflight::cascaded_pid apflight::hf_mpc apflight::aero apflight::trajectory
+  DEPENDS apflight::cascaded_pid apflight::hf_mpc apflight::linear_transition apflight::aero apflight::trajectory
           apflight::trajectory_msg apflight::vehicle_params)

@@ -1,5 +1,6 @@
 // baseline_control: the prior-based baseline controllers of the paper's benchmark, selected by
-// CTL_CONTROLLER (2 = hf-mpc, 3 = cascaded-pid; otherwise idle, the mpc module flies). They run
+// CTL_CONTROLLER (2 = hf-mpc, 3 = cascaded-pid, 4 = linear-transition; otherwise idle, the mpc
+// module flies). They run
 // on the mpc queue at MPC_RATE_HZ, follow the same reference (the active trajectory in a mission,
 // the commander's hold point otherwise) and publish mpc_command / mpc_status like the MPC, so the
 // commander, the 400 Hz loop and the failsafes are the same for every controller.
@@ -18,6 +19,7 @@
 #include "cascaded_pid/cascaded_pid.hpp"
 #include "flatness/flatness.hpp"
 #include "hf_mpc/hf_mpc.hpp"
+#include "linear_transition/linear_transition.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
@@ -35,6 +37,7 @@ namespace {
 
 constexpr int kHfMpc = 2;
 constexpr int kCascadedPid = 3;
+constexpr int kLinearTransition = 4;  // missions; hold, take-off and landing fly cascaded-pid
 
 // By file name (phi_theory.yaml, ma_bspline.yaml, lyu_global.json), else by trying each format.
 std::unique_ptr<aero::AeroModel> load_model(const std::filesystem::path& file, std::string* err) {
@@ -61,7 +64,8 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
 
   bool start(const module::StartContext& ctx) override {
     controller_ = param::get_int(param::Id::CTL_CONTROLLER);
-    if (controller_ != kHfMpc && controller_ != kCascadedPid) return true;  // the mpc module flies
+    if (controller_ != kHfMpc && controller_ != kCascadedPid && controller_ != kLinearTransition)
+      return true;  // the mpc module flies
     if (ctx.airframe_model_file == nullptr || ctx.airframe_model_file[0] == '\0') {
       std::fprintf(stderr, "baseline_control: controller %d needs an airframe model file\n",
                    controller_);
@@ -110,9 +114,9 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
       p.kd_per_s = Eigen::Vector3d(param::get(param::Id::BC_KD_XY), param::get(param::Id::BC_KD_XY),
                                    param::get(param::Id::BC_KD_Z));
       p.ki_per_s3.setConstant(param::get(param::Id::BC_KI));
-      p.k_att_per_s = Eigen::Vector3d(param::get(param::Id::BC_K_ATT_X),
-                                      param::get(param::Id::BC_K_ATT),
-                                      param::get(param::Id::BC_K_ATT));
+      p.k_att_per_s =
+          Eigen::Vector3d(param::get(param::Id::BC_K_ATT_X), param::get(param::Id::BC_K_ATT),
+                          param::get(param::Id::BC_K_ATT));
       p.rate_max_radps = rates;
       p.thrust_acc_max_mps2 = thrust_max;
       if (!cascaded_pid::valid(p)) {
@@ -120,6 +124,18 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
         return false;
       }
       pid_.emplace(*model_, p, flat_cfg_);
+      if (controller_ == kLinearTransition) {
+        linear_transition::LinearTransitionParams lp;
+        lp.level_pitch_rad = param::get(param::Id::BC_LT_PITCH) * M_PI / 180.0;
+        lp.k_att_per_s = p.k_att_per_s;
+        lp.rate_max_radps = rates;
+        lp.thrust_acc_max_mps2 = thrust_max;
+        if (!linear_transition::valid(lp)) {
+          std::fprintf(stderr, "baseline_control: invalid linear-transition parameters\n");
+          return false;
+        }
+        lt_.emplace(lp);
+      }
     }
     period_us_ = static_cast<uint64_t>(1e6 / param::get(param::Id::MPC_RATE_HZ));
     return ScheduleOnInterval(period_us_);
@@ -157,6 +173,7 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     if (!initialized_ || !in_control) {
       // Restart from the present (integrators, alpha continuity) while another controller flies.
       if (pid_) pid_->reset();
+      if (lt_) lt_->reset();
       if (hf_) hf_->reset();
       if (!initialized_ && trajectory_.empty()) {
         // Hover heading facing the current belly-out direction: y_b = down x heading.
@@ -170,7 +187,19 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     bool ok = false;
     Eigen::Vector3d rate = Eigen::Vector3d::Zero();
     double thrust = 0.0;
-    if (hf_) {
+    if (lt_ && mission_active()) {
+      const double t =
+          static_cast<double>(static_cast<int64_t>(now - status_.mission_start_us)) * 1e-6;
+      const trajectory::TrajectorySample r = reference(now, 0.0, p, true);
+      const linear_transition::LinearTransitionOutput out =
+          lt_->update(schedule_, t, p, v, q, r.position_m.z(), r.velocity_mps.z(),
+                      static_cast<double>(period_us_) * 1e-6);
+      ok = out.valid;
+      rate = out.body_rate_radps;
+      thrust = out.thrust_acc_mps2;
+      ref_alpha_ = out.pitch_ref_rad;  // logged in the alpha field: the pitch reference
+      ref_yb_ = linear_transition::attitude_of(out.pitch_ref_rad, schedule_.heading_rad).col(1);
+    } else if (hf_) {
       const double dt = hf_->stage_dt_s();
       for (int k = 0; k <= hf_->num_stages(); ++k) {
         const trajectory::TrajectorySample r = reference(now, k * dt, p, k == 0);
@@ -241,6 +270,20 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     // Hover heading: the direction the trajectory departs in (as the mpc module).
     const Eigen::Vector3d v1 = trajectory_.velocity(std::min(1.0, trajectory_.total_duration_s()));
     if (Eigen::Vector2d(v1.x(), v1.y()).norm() > 1e-3) set_heading(std::atan2(v1.y(), v1.x()));
+    // linear-transition: the ramps span the planned transitions (moving above 0.5 m/s).
+    const double T = trajectory_.total_duration_s();
+    schedule_ = linear_transition::TransitionSchedule{};
+    schedule_.forward_start_s = schedule_.backward_end_s = -1.0;
+    for (double tt = 0.0; tt <= T; tt += 0.01) {
+      if (trajectory_.velocity(tt).norm() < 0.5) continue;
+      if (schedule_.forward_start_s < 0.0) schedule_.forward_start_s = tt;
+      schedule_.backward_end_s = tt;
+    }
+    schedule_.forward_end_s = phases_.forward_end_s;
+    schedule_.backward_start_s = phases_.backward_start_s;
+    const Eigen::Vector3d v_level =
+        trajectory_.velocity(0.5 * (phases_.forward_end_s + phases_.backward_start_s));
+    schedule_.heading_rad = std::atan2(v_level.y(), v_level.x());
   }
 
   bool mission_active() const {
@@ -313,6 +356,8 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
   std::unique_ptr<aero::AeroModel> model_;
   std::optional<hf_mpc::HfMpc> hf_;
   std::optional<cascaded_pid::CascadedPid> pid_;
+  std::optional<linear_transition::LinearTransition> lt_;
+  linear_transition::TransitionSchedule schedule_;
   flatness::FlatnessConfig flat_cfg_;
   trajectory::PolyTrajectory trajectory_;
   trajectory::FlightPhaseTimes phases_;

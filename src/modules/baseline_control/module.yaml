@@ -4,8 +4,8 @@ parameters:
     type: int32
     default: 0
     min: 0
-    max: 3
-    description: Trajectory controller publishing mpc_command. 0 = ap-mpc (c_z estimated online); 1 = phi-mpc (the same MPC, c_z from the phi-theory model); 2 = hf-mpc (error-state MPC on the airframe model file); 3 = cascaded-pid (flatness-based, alpha from the airframe model file).
+    max: 4
+    description: Trajectory controller publishing mpc_command. 0 = ap-mpc (c_z estimated online); 1 = phi-mpc (the same MPC, c_z from the phi-theory model); 2 = hf-mpc (error-state MPC on the airframe model file); 3 = cascaded-pid (flatness-based, alpha from the airframe model file); 4 = linear-transition (pitch ramps with altitude hold in missions, cascaded-pid otherwise).
   BC_KP_XY:
     type: float
     default: 5.0
@@ -76,3 +76,10 @@ parameters:
     max: 1000.0
     unit: s^2/rad^2
     description: hf-mpc input weight on the rate about the thrust axis x_b (the axis with only propeller drag torque; with two motors at idle it barely responds).
+  BC_LT_PITCH:
+    type: float
+    default: 15.0
+    min: 5.0
+    max: 60.0
+    unit: deg
+    description: linear-transition level-flight pitch of the thrust axis above the horizon.
