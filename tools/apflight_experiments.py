@@ -294,7 +294,7 @@ def transition_scenario(a, level, a_max, a_min):
 
 def transition_jobs(a):
     jobs = []
-    post = [["{bin}/apflight-ulog", "csv", "{dir}/flight_000.ulg", "{dir}/csv"]]
+    post = [["mkdir", "-p", "{dir}/csv"], ["{bin}/apflight-ulog", "csv", "{dir}/flight_000.ulg", "{dir}/csv"]]
     for i, (amax, amin) in enumerate(a.levels, 1):
         sc = transition_scenario(a, i, amax, amin)
         for c in a.controllers:
@@ -315,7 +315,8 @@ def transition_traces(d, cruise_mps):
     mission = r[r["time_s"] >= 0.0]
     if len(mission) < 10:
         return None
-    t0, t1 = mission["t_s"][0], mission["t_s"][-1]
+    # The mission's reference ends at rest; the vehicle may still be slowing down: 5 s more.
+    t0, t1 = mission["t_s"][0], mission["t_s"][-1] + 5.0
     sel = (g["t_s"] >= t0) & (g["t_s"] <= t1)
     t = g["t_s"][sel] - t0
     v = np.sqrt(g["velocity_m0"][sel] ** 2 + g["velocity_m1"][sel] ** 2 + g["velocity_m2"][sel] ** 2) \
@@ -324,7 +325,7 @@ def transition_traces(d, cruise_mps):
     qw, qx, qy, qz = (g[f"q{i}"][sel] for i in range(4))
     xb_down = 2 * (qx * qz - qw * qy)  # (R e_x)_z
     pitch = np.degrees(np.arcsin(np.clip(-xb_down, -1, 1)))  # thrust axis above the horizon
-    ref_z = np.interp(g["t_s"][sel], r["t_s"], r["position_m2"])
+    ref_z = np.interp(g["t_s"][sel], mission["t_s"], mission["position_m2"])
     dh = -(g["position_m2"][sel] - ref_z)  # height error, up positive
     fast = np.nonzero(v >= 0.9 * cruise_mps)[0]
     moving = np.nonzero(v >= 0.5)[0]
@@ -433,7 +434,7 @@ def main():
                    help="tangential-acceleration bounds a_max:a_min per level [m/s^2]")
     t.add_argument("--speed", type=float, default=12.0)
     t.add_argument("--airframe", default="lyu_global")
-    t.add_argument("--controllers", nargs="+", default=["ap-mpc"])
+    t.add_argument("--controllers", nargs="+", default=["ap-mpc", "linear-transition"])
     a = ap.parse_args()
     if a.experiment == "transition":
         a.levels = [tuple(float(x) for x in lv.split(":")) for lv in a.levels]

@@ -9,6 +9,7 @@ import concurrent.futures as cf
 import json
 import os
 import shlex
+import shutil
 import subprocess
 import sys
 import time
@@ -44,8 +45,9 @@ def run_job(build, root, job):
     """Runs one job; returns (exit status of the flight, metrics)."""
     rc = 0
     for i, c in enumerate(job.commands(build, root)):
-        if i == 0:
-            os.makedirs(os.path.join(root, job.name), exist_ok=True)
+        if i == 0:  # a fresh directory: no stale metrics or logs of an earlier run
+            shutil.rmtree(os.path.join(root, job.name), ignore_errors=True)
+            os.makedirs(os.path.join(root, job.name))
         p = subprocess.run(c, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         if i == 0:
             rc = p.returncode

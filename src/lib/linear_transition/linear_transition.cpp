@@ -10,7 +10,8 @@ namespace apflight::linear_transition {
 bool valid(const LinearTransitionParams& p) {
   const double v[] = {p.level_pitch_rad,     p.kp_per_s2,           p.kd_per_s,
                       p.ki_per_s3,           p.integral_limit_mps2, p.sin_pitch_min,
-                      p.thrust_acc_max_mps2, p.gravity_mps2};
+                      p.thrust_acc_max_mps2, p.gravity_mps2,        p.pitch_per_height_rad_per_m,
+                      p.pitch_trim_max_rad};
   for (double x : v)
     if (!std::isfinite(x) || x < 0.0) return false;
   return p.sin_pitch_min > 0.0 && p.k_att_per_s.allFinite() && p.rate_max_radps.allFinite() &&
@@ -54,8 +55,15 @@ LinearTransitionOutput LinearTransition::update(const TransitionSchedule& s, dou
     return out;
   }
   constexpr double kFeedForwardDt = 0.02;
-  const double th0 = pitch_reference(s, p_, t_s),
-               th1 = pitch_reference(s, p_, t_s + kFeedForwardDt);
+  // Height error e (up positive: ref_down - p_down) also trims the pitch: a wing at a fixed pitch
+  // carries more lift than weight above its trim speed, which thrust alone (down to zero) cannot
+  // cancel. Too high: pitch up, which bleeds speed and with it lift (pitching down would speed
+  // the wing up and climb faster).
+  const double e = ref_down_m - position_m.z(), e_rate = ref_down_rate_mps - velocity_mps.z();
+  const double trim =
+      std::clamp(p_.pitch_per_height_rad_per_m * e, -p_.pitch_trim_max_rad, p_.pitch_trim_max_rad);
+  const double th0 = pitch_reference(s, p_, t_s) + trim,
+               th1 = pitch_reference(s, p_, t_s + kFeedForwardDt) + trim;
   const Eigen::Matrix3d R_des = attitude_of(th0, s.heading_rad);
   const Eigen::Vector3d omega_ff =
       model_flatness::rotation_log(R_des.transpose() * attitude_of(th1, s.heading_rad)) /
@@ -64,7 +72,6 @@ LinearTransitionOutput LinearTransition::update(const TransitionSchedule& s, dou
   out.body_rate_radps =
       model_flatness::attitude_rate_command(R, R_des, omega_ff, p_.k_att_per_s, p_.rate_max_radps);
   // Altitude hold through the thrust along the (measured) thrust axis.
-  const double e = ref_down_m - position_m.z(), e_rate = ref_down_rate_mps - velocity_mps.z();
   integral_ += e * std::min(dt_s, 0.1);
   if (p_.ki_per_s3 > 0.0) {
     const double lim = p_.integral_limit_mps2 / p_.ki_per_s3;

@@ -6,7 +6,8 @@
 // control and no speed control: the speed follows from the pitch.
 //   theta_ref(t): 90 deg before t_f0, linear to theta_level at t_f1, theta_level until t_b0,
 //                 linear to 90 deg at t_b1, 90 deg after.
-//   a_T = clamp((g - a_down,des) / max(sin theta, sin_min)),  a_down,des = PID on the height.
+//   a_T = clamp((g - a_down,des) / max(sin theta, sin_min)),  a_down,des = PID on the height,
+//   and theta_ref is trimmed by the height error (k_h, clamped): too high -> pitch up.
 // Flight-path safe: fixed-size Eigen, no heap, no exceptions.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -17,7 +18,9 @@ struct LinearTransitionParams {
   double level_pitch_rad = 15.0 * M_PI / 180.0;  // the paper's nominal level-flight pitch
   double kp_per_s2 = 3.0, kd_per_s = 3.0, ki_per_s3 = 1.0;  // altitude PID
   double integral_limit_mps2 = 6.0;
-  double sin_pitch_min = 0.25;  // below: thrust is not raised further for height
+  double sin_pitch_min = 0.25;               // below: thrust is not raised further for height
+  double pitch_per_height_rad_per_m = 0.15;  // pitch trim per m of height error (too high: up)
+  double pitch_trim_max_rad = 20.0 * M_PI / 180.0;
   Eigen::Vector3d k_att_per_s = Eigen::Vector3d(2.0, 6.0, 6.0);
   Eigen::Vector3d rate_max_radps = Eigen::Vector3d(1.5, 3.5, 1.5);
   double thrust_acc_max_mps2 = 24.0;
