@@ -58,6 +58,18 @@ TEST(BaselineFlight, PhiMpcFliesWithThePlannerModelCz) {
   EXPECT_GE(phase_rmse(r, "level"), 0.15) << "c_z does not look like the phi model's";
 }
 
+// linear-transition flies the fast-transition mission (pitch ramps 90 -> 15 -> 90 deg with
+// altitude hold) and lands: a wrong ramp sign or thrust law crashes or never reaches speed.
+TEST(BaselineFlight, LinearTransitionFliesTheFastTransitions) {
+  const FlightRun r = fly("linear_transition",
+                          "--controller linear-transition --scenario transition_fast --speed 12 "
+                          "--airframe lyu_global");
+  expect_flown(r);
+  EXPECT_GE(r.metrics["peak_speed_mps"].get<double>(), 11.0) << r.output;
+  EXPECT_LE(r.metrics["peak_speed_mps"].get<double>(), 18.0) << r.output;
+  EXPECT_LE(r.metrics["phases"]["forward_transition"]["maxae_m"].get<double>(), 3.0) << r.output;
+}
+
 TEST(BaselineFlight, UnknownControllerIsRejected) {
   const FlightRun r = fly("bad_controller", "--controller pid");
   EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -2,3 +2,4 @@
 # linearised with the true airframe model; solved by the Riccati interior-point QP.
 apflight_library(NAME hf_mpc SOURCES hf_mpc.cpp
                  DEPENDS Eigen3::Eigen apflight::qp apflight::model_flatness)
+apflight_test(NAME hf_mpc SOURCES test/hf_mpc_test.cpp DEPENDS apflight::hf_mpc)
