@@ -173,7 +173,7 @@ def benchmark_figure(a, s, path):
                 xs = [v for v in a.speeds if s.get((c, af, v), {}).get("ok")]
                 ax[1][2].plot(xs, [s[(c, af, v)]["max_sideslip_deg"] for v in xs], ["o-", "s-", "^-"][i % 3],
                               color=COLORS.get(c), label=f"{c} / {af}" if i == 0 else None)
-        ax[1][2].set_title("max sideslip in level flight [deg] (o lyu, s ma, ^ phi order as above)", fontsize=8)
+        ax[1][2].set_title("(d) max level-flight sideslip [deg], markers o/s/^ = airframes in (a) order", fontsize=8)
         ax[1][2].set_xlabel("speed [m/s]")
         ax[1][2].set_yscale("log")
         ax[1][2].legend(fontsize=7)
@@ -221,14 +221,18 @@ def wind_report(a, results):
         lon, cr = (float(x) for x in j.args[j.args.index("--wind") + 1].split(",")[:2])
         ok = flown_ok(rc, m)
         maxae = m.get("maxae_m", math.nan) if ok else math.nan
+        # A crash before the mission (no tracking sample): the take-off / hold in that wind failed.
+        before = not ok and m.get("phases", {}).get("forward_transition", {}).get("samples", 0) == 0
         rows.append({"longitudinal_mps": lon, "cross_mps": cr, "flown": ok, "maxae_m": maxae,
-                     "pass": bool(ok and maxae <= a.threshold), "crash_reason": m.get("crash_reason")})
+                     "pass": bool(ok and maxae <= a.threshold), "crash_reason": m.get("crash_reason"),
+                     "crashed_before_mission": bool(before)})
     lons, crs = frange(*a.longitudinal), frange(*a.cross)
     cell = {(r["longitudinal_mps"], r["cross_mps"]): r for r in rows}
     lines = [f"# Wind: operational boundary, {a.controller} on {a.airframe}, line at {a.speed:g} m/s", "",
              f"Command: `{command_line()}`", "",
              f"MaxAE (m) per cell; longitudinal wind north (+ tailwind, the line flies north), crosswind east. "
-             f"Pass: flown and MaxAE ≤ {a.threshold:g} m (**bold**: fail, ✗: crash or failed mission).", "",
+             f"Pass: flown and MaxAE ≤ {a.threshold:g} m (**bold**: fail; ✗: crash in the mission; ✗h: crash in "
+             f"the take-off or hold before the mission).", "",
              "| cross \\ long. m/s | " + " | ".join(f"{x:+g}" for x in lons) + " |",
              "|---|" + "---|" * len(lons)]
     for cr in reversed(crs):
@@ -238,12 +242,13 @@ def wind_report(a, results):
             if r is None:
                 cells.append("—")
             elif not r["flown"]:
-                cells.append("✗")
+                cells.append("✗h" if r["crashed_before_mission"] else "✗")
             else:
                 cells.append(f"{r['maxae_m']:.2f}" if r["pass"] else f"**{r['maxae_m']:.2f}**")
         lines.append(f"| {cr:+g} | " + " | ".join(cells) + " |")
     n_pass = sum(r["pass"] for r in rows)
-    lines += ["", f"{n_pass} of {len(rows)} cells pass."]
+    n_hover = sum(r["crashed_before_mission"] for r in rows)
+    lines += ["", f"{n_pass} of {len(rows)} cells pass; {n_hover} crashed before the mission started."]
     X = np.array([[r["longitudinal_mps"], r["cross_mps"]] for r in rows])
     y = np.array([1.0 if r["pass"] else 0.0 for r in rows])
     w = None

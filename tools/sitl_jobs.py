@@ -63,12 +63,19 @@ def run_jobs(build, root, jobs, workers, progress=True):
     t0 = time.monotonic()
     done = 0
 
+    tty = sys.stderr.isatty()
+    last_tenth = [-1]
+
     def bar():
+        if not tty:  # a log file: one line per tenth, not a carriage-return stream
+            if 10 * done // max(len(jobs), 1) == last_tenth[0]:
+                return
+            last_tenth[0] = 10 * done // max(len(jobs), 1)
         el = time.monotonic() - t0
         eta = el / done * (len(jobs) - done) if done else 0.0
         n = 30 * done // max(len(jobs), 1)
-        sys.stderr.write(f"\r  [{'#' * n}{'.' * (30 - n)}] {done}/{len(jobs)}  {el:6.0f} s elapsed, "
-                         f"~{eta:4.0f} s left ")
+        sys.stderr.write(f"{chr(13) if tty else ''}  [{'#' * n}{'.' * (30 - n)}] {done}/{len(jobs)}  "
+                         f"{el:6.0f} s elapsed, ~{eta:4.0f} s left {'' if tty else chr(10)}")
         sys.stderr.flush()
 
     with cf.ThreadPoolExecutor(max_workers=max(1, workers)) as ex:
@@ -98,5 +105,6 @@ def collect(root, jobs):
     out = []
     for j in jobs:
         m = load_metrics(root, j)
-        out.append((j, 1 if m.get("crashed") else 0, m))
+        # apflight-sitl exits 1 on a crash or an unfinished mission ("failure"), 0 when flown.
+        out.append((j, 1 if m.get("crashed") or "failure" in m else 0, m))
     return out
