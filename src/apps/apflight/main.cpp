@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   bool list = false;
   app.add_option("--params", params_file, "board parameter file (YAML NAME: value)");
   app.add_option("--log-dir", log_dir, "directory for ULog files");
+  std::string airframe_model_file;
+  app.add_option("--airframe-model", airframe_model_file,
+                 "aerodynamic model file for the prior-based baselines (CTL_CONTROLLER >= 2)");
   app.add_flag("!--no-realtime", realtime, "run the work queues at normal priority");
   app.add_flag("--list-modules", list, "print the modules of this board and exit");
   CLI11_PARSE(app, argc, argv);
@@ -48,6 +51,7 @@ int main(int argc, char** argv) {
   module::StartContext ctx;
   ctx.output_dir = log_dir.c_str();
   ctx.lockstep = false;
+  ctx.airframe_model_file = airframe_model_file.c_str();
   int failed = 0;
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();
