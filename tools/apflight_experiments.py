@@ -446,8 +446,10 @@ def main():
     a.runs = a.merge or a.runs or os.path.join("out", "experiments", a.experiment)
     jobs = {"benchmark": benchmark_jobs, "wind": wind_jobs, "transition": transition_jobs}[a.experiment](a)
     if a.emit_jobs:
-        sitl_jobs.emit_jobs(a.emit_jobs, a.build, a.runs, jobs)
-        print(f"{len(jobs)} jobs -> {a.emit_jobs}; then: apflight-experiments {a.experiment} --merge {a.runs}")
+        # Absolute paths: the lines may run from another directory or machine (shared file system).
+        sitl_jobs.emit_jobs(a.emit_jobs, os.path.abspath(a.build), os.path.abspath(a.runs), jobs)
+        print(f"{len(jobs)} jobs -> {a.emit_jobs}; then, with the same options: "
+              f"apflight-experiments {a.experiment} --merge {os.path.abspath(a.runs)}")
         return 0
     if a.merge:
         results = sitl_jobs.collect(a.runs, jobs)
