@@ -324,12 +324,15 @@ def transition_traces(d, cruise_mps):
     t0, t1 = mission["t_s"][0], mission["t_s"][-1] + 5.0
     sel = (g["t_s"] >= t0) & (g["t_s"] <= t1)
     t = g["t_s"][sel] - t0
-    v = np.sqrt(g["velocity_m0"][sel] ** 2 + g["velocity_m1"][sel] ** 2 + g["velocity_m2"][sel] ** 2) \
-        if "velocity_m0" in g.dtype.names else \
-        np.sqrt(g["velocity_mps0"][sel] ** 2 + g["velocity_mps1"][sel] ** 2 + g["velocity_mps2"][sel] ** 2)
+    v = np.sqrt(g["velocity_mps0"][sel] ** 2 + g["velocity_mps1"][sel] ** 2 + g["velocity_mps2"][sel] ** 2)
     qw, qx, qy, qz = (g[f"q{i}"][sel] for i in range(4))
-    xb_down = 2 * (qx * qz - qw * qy)  # (R e_x)_z
-    pitch = np.degrees(np.arcsin(np.clip(-xb_down, -1, 1)))  # thrust axis above the horizon
+    xb = np.stack([1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy + qw * qz), 2 * (qx * qz - qw * qy)])  # R e_x
+    # Pitch of the thrust axis in the vertical plane of the path (heading of the fastest flight):
+    # 0 level, 90 deg up, > 90 deg nose back past the vertical (hard deceleration).
+    vn, ve = (g[f"velocity_mps{i}"][sel] for i in range(2))
+    i_fast = int(np.argmax(vn * vn + ve * ve))
+    h = np.array([vn[i_fast], ve[i_fast]]) / max(math.hypot(vn[i_fast], ve[i_fast]), 1e-9)
+    pitch = np.degrees(np.arctan2(-xb[2], h[0] * xb[0] + h[1] * xb[1]))
     ref_z = np.interp(g["t_s"][sel], mission["t_s"], mission["position_m2"])
     dh = -(g["position_m2"][sel] - ref_z)  # height error, up positive
     fast = np.nonzero(v >= 0.9 * cruise_mps)[0]
