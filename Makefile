@@ -3,6 +3,7 @@
 #   make sitl            set-up, build build/sitl_default, fly the default SITL flight
 #   make test            set-up, build, run every test (ctest)
 #   make bench           the Google Benchmark suite (JSON in build/sitl_default/bench.json)
+#   make experiments     the paper's experiments (benchmark, wind, transition) into docs/results
 #   make format          clang-format the tree
 #   make test-sanitize   the test suite under ASan + UBSan (clang tree build/sanitize)
 #   make fuzz            every libFuzzer target for FUZZ_SECONDS each (same tree)
@@ -17,7 +18,7 @@ CTEST_JOBS ?= $(JOBS)
 WERROR ?= ON
 SITL_ARGS ?=
 
-.PHONY: all setup configure build test sitl bench format clean configure-sanitize test-sanitize fuzz
+.PHONY: all setup configure build test sitl bench experiments format clean configure-sanitize test-sanitize fuzz
 
 all: build
 
@@ -38,6 +39,9 @@ sitl: build
 
 bench: build
 	@$(BUILD_DIR)/apflight_bench --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json $(BENCH_ARGS)
+
+experiments: build
+	@for e in benchmark wind transition; do $(BUILD_DIR)/bin/apflight-experiments $$e --build $(BUILD_DIR) $(EXPERIMENTS_ARGS) || exit 1; done
 
 format:
 	@git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format -i
