@@ -76,7 +76,7 @@ const char* validate(const EkfConfig& c) {
   }
   if (!(c.max_measurement_late_s >= 0.0) || !(c.gnss_timeout_s > 0.0) ||
       !(c.dead_reckoning_max_s >= c.gnss_timeout_s) || !(c.gnss_reset_timeout_s > 0.0) ||
-      !(c.fake_pos_interval_s > 0.0)) {
+      !(c.baro_reset_timeout_s > 0.0) || !(c.fake_pos_interval_s > 0.0)) {
     return "timeouts must be positive (dead_reckoning_max_s >= gnss_timeout_s)";
   }
   if (c.align_imu_samples < 1 || !(c.align_accel_tol_mps2 > 0.0) ||
@@ -125,6 +125,7 @@ void Ekf::reset() {
   have_align_baro_ = false;
   gnss_aligned_ = false;
   last_gnss_fused_us_ = last_gnss_pos_fused_us_ = last_gnss_vel_fused_us_ = 0;
+  last_baro_fused_us_ = 0;
   last_fake_pos_us_ = 0;
   fake_pos_ned_m_.setZero();
   lpf_initialised_ = false;
@@ -373,6 +374,7 @@ bool Ekf::fuseGnss(const GnssSample& s) {
     }
     if (!accepted &&
         (!gnss_aligned_ || secondsSince(last_gnss_pos_fused_us_) > config_.gnss_reset_timeout_s)) {
+      if (gnss_aligned_) reopenAccelBias();
       resetPosition(s.pos_ned_m - state_.att * lever, var);
       accepted = true;
     }
@@ -398,6 +400,7 @@ bool Ekf::fuseGnss(const GnssSample& s) {
     }
     if (!accepted &&
         (!gnss_aligned_ || secondsSince(last_gnss_vel_fused_us_) > config_.gnss_reset_timeout_s)) {
+      if (gnss_aligned_) reopenAccelBias();
       resetVelocity(s.vel_ned_mps - (m.predicted - state_.vel_ned_mps), var);
       accepted = true;
     }
@@ -440,7 +443,33 @@ bool Ekf::fuseBaro(const BaroSample& s) {
   const MeasurementModel<1> m = baroModel(state_);
   const Eigen::Matrix<double, 1, 1> r(s.height_m - m.predicted(0));
   const Eigen::Matrix<double, 1, 1> R(config_.baro_noise_m * config_.baro_noise_m);
-  return fuse<1>(m.H, r, R, config_.baro_gate, &status_.baro);
+  const std::uint64_t now = status_.horizon_time_us;
+  if (last_baro_fused_us_ == 0) last_baro_fused_us_ = now;
+  if (fuse<1>(m.H, r, R, config_.baro_gate, &status_.baro)) {
+    last_baro_fused_us_ = now;
+    return true;
+  }
+  // Rejected for too long: the offset state is what is wrong (a locked-out barometer never
+  // comes back otherwise). Re-reference it to this sample; the height states are untouched.
+  if (secondsSince(last_baro_fused_us_) > config_.baro_reset_timeout_s) {
+    state_.baro_bias_m += r(0);
+    P_.row(kBaroBias).setZero();
+    P_.col(kBaroBias).setZero();
+    P_(kBaroBias, kBaroBias) = config_.baro_noise_m * config_.baro_noise_m;
+    last_baro_fused_us_ = now;
+    ++status_.baro_resets;
+  }
+  return false;
+}
+
+void Ekf::reopenAccelBias() {
+  // A reset after a rejection timeout means the filter was confidently wrong; the likeliest
+  // cause is an accelerometer bias change it believed impossible. Give the bias states their
+  // initial uncertainty back so the next measurements can correct them.
+  P_.middleRows<3>(kAccelBias).setZero();
+  P_.middleCols<3>(kAccelBias).setZero();
+  const double var = config_.init_accel_bias_std_mps2 * config_.init_accel_bias_std_mps2;
+  P_.block<3, 3>(kAccelBias, kAccelBias) = Eigen::Matrix3d::Identity() * var;
 }
 
 bool Ekf::fuseMag(const MagSample& s) {

@@ -63,6 +63,7 @@ class Ekf {
   bool fuseDueMeasurements();
   bool fuseGnss(const GnssSample& sample);
   bool fuseBaro(const BaroSample& sample);
+  void reopenAccelBias();
   bool fuseMag(const MagSample& sample);
   void fuseFakePosition();
   template <int M>
@@ -110,6 +111,7 @@ class Ekf {
   bool gnss_aligned_ = false;  // position/velocity reset to the first fix done
   std::uint64_t last_gnss_fused_us_ = 0;
   std::uint64_t last_gnss_pos_fused_us_ = 0;
+  std::uint64_t last_baro_fused_us_ = 0;  // 0: no baro sample seen yet
   std::uint64_t last_gnss_vel_fused_us_ = 0;
   std::uint64_t last_fake_pos_us_ = 0;
   Eigen::Vector3d fake_pos_ned_m_ = Eigen::Vector3d::Zero();

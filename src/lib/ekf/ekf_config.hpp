@@ -52,6 +52,7 @@ struct EkfConfig {
   double gnss_timeout_s = 1.0;           // no GNSS fused for longer -> dead reckoning
   double dead_reckoning_max_s = 10.0;    // dead reckoning longer -> position/velocity invalid
   double gnss_reset_timeout_s = 3.0;     // GNSS rejected for longer -> reset p, v to GNSS
+  double baro_reset_timeout_s = 3.0;     // baro rejected for longer -> re-reference its offset
   // Pseudo position fusion of a held position while not GNSS aided (as in PX4's ECL):
   // weak in flight (bounds drift, keeps tilt observable), tight when on the ground.
   double fake_pos_interval_s = 0.2;

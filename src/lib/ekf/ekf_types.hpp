@@ -100,6 +100,7 @@ struct EkfStatus {
   FusionStats<1> baro;
   FusionStats<1> mag;
   std::uint32_t gnss_resets = 0;       // p/v reset to GNSS (first fix or after long rejection)
+  std::uint32_t baro_resets = 0;       // baro offset re-referenced after long rejection
   std::uint32_t fake_pos_fusions = 0;  // pseudo position fusions while not GNSS aided
   std::uint32_t imu_rejected_nan = 0;
   std::uint32_t imu_rejected_time = 0;  // non-increasing time stamp

@@ -262,6 +262,37 @@ TEST(Ekf, RejectsASingleFiftyMetreGnssSpike) {
   EXPECT_LE(max_diff, 0.1);
 }
 
+// A barometer whose offset jumps (a pressure step, a knocked port) is rejected at first; after
+// baro_reset_timeout_s its offset state is re-referenced and it is fused again, while the
+// height estimate stays with GNSS throughout. Without the reset it would stay locked out.
+TEST(Ekf, ReReferencesABarometerLockedOutByAnOffsetStep) {
+  SimConfig sim;
+  sim.seed = 4;
+  sim.duration_s = 40.0;
+  sim.baro_step_time_s = 20.0;
+  sim.baro_step_m = 15.0;
+  Ekf ekf(test::matchedEkfConfig(sim));
+  Scenario scenario(sim);
+  double max_height_error_m = 0.0;
+  std::uint32_t accepted_at_step = 0;
+  while (scenario.step(ekf)) {
+    const double t = scenario.timeS();
+    if (t < 20.0) accepted_at_step = ekf.status().baro.accepted;
+    if (t > 5.0) {
+      max_height_error_m =
+          std::max(max_height_error_m,
+                   std::abs(ekf.output().pos_ned_m.z() - scenario.truthAt(t).pos_ned_m.z()));
+    }
+  }
+  std::printf("[baro step 15 m] max height error %.3g m, baro resets %u\n", max_height_error_m,
+              ekf.status().baro_resets);
+  EXPECT_EQ(ekf.status().baro_resets, 1u);
+  EXPECT_GT(ekf.status().baro.rejected, 0u);
+  // Fused again after the reset: most of the remaining ~17 s of samples at 50 Hz.
+  EXPECT_GT(ekf.status().baro.accepted, accepted_at_step + 500u);
+  EXPECT_LE(max_height_error_m, 0.5);
+}
+
 // Wilson-Hilferty approximation of the chi-square quantile (dof k, standard normal z).
 double chiSquareQuantile(double k, double z) {
   const double a = 2.0 / (9.0 * k);

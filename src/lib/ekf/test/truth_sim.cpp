@@ -172,6 +172,10 @@ bool Scenario::step(Ekf& ekf) {
     ++next_baro_;
     BaroSample b;
     b.time_us = us(tb);
+    if (!baro_step_done_ && config_.baro_step_time_s >= 0.0 && tb >= config_.baro_step_time_s) {
+      baro_bias_m_ += config_.baro_step_m;
+      baro_step_done_ = true;
+    }
     b.height_m = -traj_.at(tb).pos_ned_m.z() + baro_bias_m_ + config_.baro_noise_m * gauss();
     ekf.pushBaro(b);
   }

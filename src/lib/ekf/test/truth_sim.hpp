@@ -56,6 +56,8 @@ struct SimConfig {
   double gnss_outage_start_s = -1.0;  // no GNSS delivered with validity in [start, end)
   double gnss_outage_end_s = -1.0;
   double gnss_spike_time_s = -1.0;  // the fix closest to this time gets a position spike
+  double baro_step_time_s = -1.0;   // < 0: none; else the baro offset jumps by baro_step_m
+  double baro_step_m = 0.0;
   Eigen::Vector3d gnss_spike_m = Eigen::Vector3d(50.0, 0.0, 0.0);
   bool gnss_stamp_at_arrival = false;  // wrong time stamp (latency ignored)
   // Baro
@@ -110,6 +112,7 @@ class Scenario {
   std::int64_t next_mag_ = 0;
   std::uint32_t gnss_delivered_ = 0;
   bool spike_done_ = false;
+  bool baro_step_done_ = false;
 };
 
 // Attitude error angle between two quaternions, rad.
