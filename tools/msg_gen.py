@@ -37,6 +37,20 @@ TYPES = {
     "char": ("char", 1, "char", "char"),
 }
 NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
+# OMG IDL 4 keywords a field name may collide with (case-insensitively); such names are written
+# with IDL's escape prefix '_', which leaves the member name (and the C/C++ field) unchanged.
+IDL_KEYWORDS = {
+    "abstract", "any", "alias", "attribute", "bitfield", "bitmask", "bitset", "boolean", "case",
+    "char", "component", "connector", "const", "consumes", "context", "custom", "default",
+    "double", "emits", "enum", "eventtype", "exception", "factory", "false", "finder", "fixed",
+    "float", "getraises", "getter", "home", "import", "in", "inout", "interface", "local", "long",
+    "manages", "map", "mirrorport", "module", "multiple", "native", "object", "octet", "oneway",
+    "out", "primarykey", "private", "port", "porttype", "provides", "public", "publishes",
+    "raises", "readonly", "setraises", "setter", "sequence", "short", "string", "struct",
+    "supports", "switch", "true", "truncatable", "typedef", "typeid", "typename", "typeprefix",
+    "unsigned", "union", "uses", "valuebase", "valuetype", "void", "wchar", "wstring", "int8",
+    "uint8", "int16", "int32", "int64", "uint16", "uint32", "uint64",
+}
 CONST_RE = re.compile(r"^[A-Z][A-Z0-9_]*$")
 
 
@@ -244,7 +258,8 @@ def gen_idl(msg) -> str:
     for fl in msg["fields"]:
         it = TYPES[fl["type"]][3]
         arr = f"[{fl['count']}]" if fl["count"] else ""
-        out.append(f"        {it} {fl['name']}{arr};")
+        name = "_" + fl["name"] if fl["name"].lower() in IDL_KEYWORDS else fl["name"]
+        out.append(f"        {it} {name}{arr};")
     out.append("      };")
     out += ["    };", "  };", "};", ""]
     return "\n".join(out)

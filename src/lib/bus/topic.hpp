@@ -54,18 +54,17 @@ class Publication {
   uint32_t failed_ = 0;
 };
 
-template <class T>
-class Subscription {
-  static_assert(std::is_trivially_copyable_v<T>, "messages are plain structs");
-
+// Untyped subscription on one topic instance (generic readers: the DDS bridge). Not
+// thread-safe itself: one reader thread per subscription object.
+class RawSubscription {
  public:
-  explicit Subscription(int instance = 0) : instance_(instance) {}
+  RawSubscription(TopicBufferBase& buffer, int instance) : buf_(&buffer), instance_(instance) {}
 
-  bool updated() const { return topic_storage<T>().generation(instance_) != last_gen_; }
+  bool updated() const { return buf_->generation(instance_) != last_gen_; }
 
   // Copies the newest message (even if already seen); false if nothing was ever published.
-  bool copy(T* out) {
-    const uint64_t gen = topic_storage<T>().copy_latest(instance_, out);
+  bool copy(void* out) {
+    const uint64_t gen = buf_->copy_latest(instance_, out);
     if (gen == 0) return false;
     last_gen_ = gen;
     return true;
@@ -73,18 +72,17 @@ class Subscription {
 
   // Copies the next unseen message: in publication order for queued topics (counting any
   // lost to overflow), the newest for queue length 1. False when there is nothing new.
-  bool update(T* out) {
-    auto& buf = topic_storage<T>();
-    const uint64_t newest = buf.generation(instance_);
+  bool update(void* out) {
+    const uint64_t newest = buf_->generation(instance_);
     if (newest == last_gen_) return false;
     uint64_t next = last_gen_ + 1;
-    const uint64_t q = static_cast<uint64_t>(buf.queue_length());
+    const uint64_t q = static_cast<uint64_t>(buf_->queue_length());
     if (newest - last_gen_ > q) {
       lost_ += static_cast<uint32_t>(newest - last_gen_ - q);
       next = newest - q + 1;
     }
     for (; next <= newest; ++next) {
-      if (buf.copy_generation(instance_, next, out)) {
+      if (buf_->copy_generation(instance_, next, out)) {
         last_gen_ = next;
         return true;
       }
@@ -97,12 +95,35 @@ class Subscription {
   int instance() const { return instance_; }
   uint64_t last_generation() const { return last_gen_; }
   uint32_t lost_count() const { return lost_; }
-  bool advertised() const { return topic_storage<T>().advertised_count() > instance_; }
+  bool advertised() const { return buf_->advertised_count() > instance_; }
 
  private:
+  TopicBufferBase* buf_;
   int instance_;
   uint64_t last_gen_ = 0;
   uint32_t lost_ = 0;
+};
+
+template <class T>
+class Subscription {
+  static_assert(std::is_trivially_copyable_v<T>, "messages are plain structs");
+
+ public:
+  explicit Subscription(int instance = 0) : raw_(topic_storage<T>(), instance) {}
+
+  bool updated() const { return raw_.updated(); }
+  // Copies the newest message (even if already seen); false if nothing was ever published.
+  bool copy(T* out) { return raw_.copy(out); }
+  // Copies the next unseen message (see RawSubscription::update).
+  bool update(T* out) { return raw_.update(out); }
+
+  int instance() const { return raw_.instance(); }
+  uint64_t last_generation() const { return raw_.last_generation(); }
+  uint32_t lost_count() const { return raw_.lost_count(); }
+  bool advertised() const { return raw_.advertised(); }
+
+ private:
+  RawSubscription raw_;
 };
 
 }  // namespace apflight::bus

@@ -1,0 +1,3 @@
+# DDS offboard link (issue 8): Cyclone DDS is in the base package list; the cross-vendor
+# interoperability test also needs eProsima Fast DDS and its IDL code generator (Java).
+install_packages libfastrtps-dev libfastcdr-dev fastddsgen
