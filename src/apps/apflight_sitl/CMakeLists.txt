@@ -1,5 +1,5 @@
 # apflight-sitl: the stack + the simulated vehicle in lockstep.
-add_executable(apflight_sitl main.cpp flight_operator.cpp flight_metrics.cpp sensor_faults.cpp)
+add_executable(apflight_sitl main.cpp flight_operator.cpp flight_metrics.cpp sensor_faults.cpp offboard_flight.cpp)
 target_include_directories(apflight_sitl PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
 target_link_libraries(apflight_sitl PRIVATE apflight_modules apflight::sitl_vehicle apflight::planner
   apflight::trajectory apflight::trajectory_json apflight::trajectory_msg CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 // Plans (or loads) the trajectory, then flies: arm, take off, hover, the full-envelope
 // trajectory, hover, land, disarm. Writes DIR/metrics.json, the ULog, the trajectory and the
 // figures; prints a metrics table. Exit status: 0 flown, 1 crashed or failed, 2 bad input.
+// With --offboard there is no script: the DDS bridge runs and a ground station flies it.
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -19,8 +20,10 @@
 #include <vector>
 
 #include "apflight/msg/topics.hpp"
+#include "apflight_sitl/crash_check.hpp"
 #include "apflight_sitl/flight_metrics.hpp"
 #include "apflight_sitl/flight_operator.hpp"
+#include "apflight_sitl/offboard_flight.hpp"
 #include "apflight_sitl/sensor_faults.hpp"
 #include "bus/topic.hpp"
 #include "module/module.hpp"
@@ -64,6 +67,8 @@ struct Options {
   std::vector<std::string> faults;
   bool plots = true;
   bool quiet = false;
+  bool offboard = false;
+  sitl_app::OffboardOptions offboard_options;
 };
 
 bool parse_vec3(const std::string& s, Eigen::Vector3d* v) {
@@ -116,6 +121,14 @@ int main(int argc, char** argv) {
       ->take_all();
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
+  app.add_flag("--offboard", o.offboard,
+               "no scripted operator: run the DDS bridge and wait to be flown over DDS");
+  app.add_option("--time-factor", o.offboard_options.time_factor,
+                 "--offboard: simulated seconds per wall-clock second")
+      ->check(CLI::Range(0.1, 20.0));
+  app.add_option("--max-time", o.offboard_options.max_sim_s,
+                 "--offboard: stop after this many simulated seconds")
+      ->check(CLI::Range(1.0, 36000.0));
   CLI11_PARSE(app, argc, argv);
 
   // ---- parameters
@@ -133,6 +146,9 @@ int main(int argc, char** argv) {
     if (r != param::SetResult::kOk) return fail_input("--param " + kv + ": " + param::to_string(r));
   }
   param::set(param::Id::EST_SOURCE, o.estimator == "truth" ? 1.0 : 0.0);
+  // The offboard link runs only when something outside is to fly the vehicle: scripted
+  // flights stay deterministic and off the network.
+  param::set(param::Id::DDS_EN, o.offboard ? 1.0 : 0.0);
   std::vector<sitl_app::SensorFault> faults;
   for (const std::string& spec : o.faults) {
     sitl_app::SensorFault f;
@@ -155,7 +171,9 @@ int main(int argc, char** argv) {
   if (ec) return fail_input("cannot create " + o.out + ": " + ec.message());
   trajectory::PolyTrajectory traj;
   double plan_ms = 0.0;
-  if (!o.trajectory_file.empty()) {
+  if (o.offboard) {
+    // The ground station brings the trajectory; the vehicle starts at the origin.
+  } else if (!o.trajectory_file.empty()) {
     const auto r = trajectory::read_trajectory_file(o.trajectory_file);
     if (!r.ok) return fail_input(r.error);
     traj = r.file.trajectory;
@@ -167,14 +185,15 @@ int main(int argc, char** argv) {
     traj = pr.trajectory;
     plan_ms = pr.plan_ms;
   }
-  {
+  if (!o.offboard) {
     const std::string path = o.out + "/trajectory.json";
     const nlohmann::json planner_params = {{"scenario", sc.scenario.name},
                                            {"speed_mps", o.speed_mps}};
     if (!trajectory::write_trajectory_file(path, traj, planner_params, &err))
       return fail_input(err);
   }
-  const Eigen::Vector3d start = traj.position(0.0);
+  const Eigen::Vector3d start =
+      traj.num_pieces() > 0 ? traj.position(0.0) : Eigen::Vector3d::Zero();
   const trajectory::FlightPhaseTimes phase_times = trajectory::flight_phase_times(traj);
 
   // ---- vehicle
@@ -195,6 +214,14 @@ int main(int argc, char** argv) {
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();
     if (!m->start(ctx)) return fail_input(std::string("module ") + m->name() + " failed to start");
+  }
+
+  if (o.offboard) {
+    o.offboard_options.out = o.out;
+    o.offboard_options.quiet = o.quiet;
+    const int rc = sitl_app::run_offboard(o.offboard_options, vehicle);
+    for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
+    return rc;
   }
 
   // ---- fly
@@ -230,15 +257,8 @@ int main(int argc, char** argv) {
     const bool airborne_phase = op.phase() == sitl_app::OperatorPhase::kSettleBeforeMission ||
                                 op.phase() == sitl_app::OperatorPhase::kMission ||
                                 op.phase() == sitl_app::OperatorPhase::kSettleAfterMission;
-    // crash detection: NaN, attitude loss (nose more than 45 deg below the horizon or
-    // tumbling), ground contact outside take-off and landing
-    if (!ps.position_ned_m.allFinite() || !ps.attitude_b_to_ned.coeffs().allFinite()) {
-      metrics.mark_crash("non-finite plant state");
-    } else if ((ps.attitude_b_to_ned * Eigen::Vector3d::UnitX()).z() > 0.707 ||
-               ps.body_rate_radps.norm() > 10.0) {
-      metrics.mark_crash("attitude loss");
-    } else if (airborne_phase && po.ground_contact) {
-      metrics.mark_crash("ground contact in flight");
+    if (const char* crash = sitl_app::crash_reason(ps, po, airborne_phase)) {
+      metrics.mark_crash(crash);
     }
 
     if (op.in_mission() && t_us >= op.mission_start_us() &&

@@ -1,0 +1,216 @@
+#include "apflight_gcs/gcs_link.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+namespace apflight::gcs {
+
+namespace {
+constexpr int kMaxTake = 16;
+// 10 Hz: well inside the commander's link timeout (COM_LINK_TOUT, vehicle time) even when a
+// simulated vehicle runs several times faster than the wall clock.
+constexpr uint64_t kHeartbeatPeriodUs = 100000;
+}  // namespace
+
+uint64_t monotonic_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<uint64_t>(ts.tv_sec) * 1000000u + static_cast<uint64_t>(ts.tv_nsec) / 1000u;
+}
+
+GcsLink::~GcsLink() {
+  if (participant_ > 0) dds_delete(participant_);
+}
+
+bool GcsLink::open(int domain, const std::string& vehicle_ns, double discover_s,
+                   std::string* error) {
+  participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  if (participant_ < 0) {
+    *error = std::string("cannot create a DDS participant: ") + dds_strretcode(participant_);
+    return false;
+  }
+  ns_ = vehicle_ns;
+  if (ns_.empty()) {
+    const std::vector<std::string> found = discover(discover_s);
+    if (found.empty()) {
+      *error = "no vehicle found on DDS domain " + std::to_string(domain);
+      return false;
+    }
+    ns_ = found.front();
+  }
+  if (!dds::valid_namespace(ns_.c_str())) {
+    *error = "invalid vehicle namespace '" + ns_ + "'";
+    return false;
+  }
+  // Start the sequence numbers somewhere this process is unlikely to share with another.
+  next_sequence_ = static_cast<uint32_t>(monotonic_us() & 0x7fffffffu) | 1u;
+  std::size_t max_size = 0;
+  for (int i = 0; i < dds::kTopicEntryCount; ++i) {
+    const dds::TopicEntry& e = dds::kTopics[i];
+    Endpoint ep{&e, dds::create_topic(participant_, e, ns_.c_str()), 0};
+    if (ep.topic < 0) {
+      *error = std::string("topic ") + e.name + ": " + dds_strretcode(ep.topic);
+      return false;
+    }
+    dds_qos_t* qos = dds::create_qos(e.qos);
+    if (e.direction == dds::Direction::kOut) {
+      // Deeper than the writer's history: nothing is lost between two polls of this process.
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, e.qos == dds::QosProfile::kState ? 1 : 64);
+      ep.endpoint = dds_create_reader(participant_, ep.topic, qos, nullptr);
+    } else {
+      // The ground side may wait for a reliable write to be accepted.
+      dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(200));
+      ep.endpoint = dds_create_writer(participant_, ep.topic, qos, nullptr);
+    }
+    dds_delete_qos(qos);
+    if (ep.endpoint < 0) {
+      *error = std::string("endpoint ") + e.name + ": " + dds_strretcode(ep.endpoint);
+      return false;
+    }
+    endpoints_.push_back(ep);
+    max_size = std::max(max_size, e.sample_size);
+  }
+  scratch_.assign(((max_size + 7) & ~static_cast<std::size_t>(7)) * kMaxTake, 0);
+  return true;
+}
+
+std::vector<std::string> GcsLink::discover(double wait_s) {
+  std::vector<std::string> found;
+  const dds_entity_t reader =
+      dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  if (reader < 0) return found;
+  const std::string suffix = "/fmu/out/vehicle_state";
+  const uint64_t until = monotonic_us() + static_cast<uint64_t>(wait_s * 1e6);
+  while (found.empty() && monotonic_us() < until) {
+    void* samples[kMaxTake] = {};
+    dds_sample_info_t infos[kMaxTake];
+    const dds_return_t n = dds_take(reader, samples, infos, kMaxTake, kMaxTake);
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      const std::string name = ep->topic_name ? ep->topic_name : "";
+      if (name.rfind("rt/", 0) == 0 && name.size() > suffix.size() + 3 &&
+          name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        const std::string ns = name.substr(3, name.size() - suffix.size() - 3);
+        if (std::find(found.begin(), found.end(), ns) == found.end()) found.push_back(ns);
+      }
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+    if (found.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  dds_delete(reader);
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+void GcsLink::keep(const dds::TopicEntry& e, const void* data) {
+  ++received[static_cast<std::size_t>(e.id)];
+  switch (e.id) {
+    case msg::TopicId::vehicle_state: std::memcpy(&state, data, sizeof(state)); break;
+    case msg::TopicId::vehicle_status: std::memcpy(&status, data, sizeof(status)); break;
+    case msg::TopicId::estimator_status: std::memcpy(&estimator, data, sizeof(estimator)); break;
+    case msg::TopicId::aero_estimate: std::memcpy(&aero, data, sizeof(aero)); break;
+    case msg::TopicId::mpc_status: std::memcpy(&mpc, data, sizeof(mpc)); break;
+    case msg::TopicId::mpc_timing: std::memcpy(&mpc_timing, data, sizeof(mpc_timing)); break;
+    case msg::TopicId::dds_bridge_status: std::memcpy(&bridge, data, sizeof(bridge)); break;
+    case msg::TopicId::trajectory:
+      std::memcpy(&active_trajectory, data, sizeof(active_trajectory));
+      break;
+    default: break;
+  }
+}
+
+void GcsLink::handle_answers(const dds::TopicEntry& e, const void* data) {
+  if (e.id == msg::TopicId::vehicle_command_ack) {
+    const auto* a = static_cast<const msg::VehicleCommandAck*>(data);
+    answers_.push_back(
+        {a->sequence, a->result == msg::VehicleCommandAck::RESULT_ACCEPTED,
+         std::string(a->reason_text, strnlen(a->reason_text, sizeof(a->reason_text)))});
+  } else if (e.id == msg::TopicId::dds_bridge_status) {
+    const auto* b = static_cast<const msg::DdsBridgeStatus*>(data);
+    if (b->last_rejected_us != 0 && b->last_rejected_us != last_rejection_us_ &&
+        b->last_rejected_topic == msg::DdsBridgeStatus::TOPIC_VEHICLE_COMMAND) {
+      answers_.push_back(
+          {b->last_rejected_sequence, false, std::string("bridge: ") + b->last_reason_text});
+    }
+    last_rejection_us_ = b->last_rejected_us;
+  }
+  if (answers_.size() > 64) answers_.erase(answers_.begin(), answers_.end() - 64);
+}
+
+int GcsLink::poll(const std::function<void(const Received&)>& on_sample) {
+  int total = 0;
+  const std::size_t stride = scratch_.size() / kMaxTake;
+  for (const Endpoint& ep : endpoints_) {
+    if (ep.entry->direction != dds::Direction::kOut) continue;
+    void* samples[kMaxTake];
+    dds_sample_info_t infos[kMaxTake];
+    for (int i = 0; i < kMaxTake; ++i) samples[i] = scratch_.data() + stride * i;
+    dds_return_t n;
+    while ((n = dds_take(ep.endpoint, samples, infos, kMaxTake, kMaxTake)) > 0) {
+      const uint64_t now = monotonic_us();
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        keep(*ep.entry, samples[i]);
+        handle_answers(*ep.entry, samples[i]);
+        const Received r{ep.entry, samples[i], now};
+        if (observer_) observer_(r);
+        if (on_sample) on_sample(r);
+        ++total;
+      }
+    }
+  }
+  return total;
+}
+
+uint32_t GcsLink::send_command(uint16_t command, double param0) {
+  msg::VehicleCommand c{};
+  c.timestamp = monotonic_us();
+  c.command = command;
+  c.param[0] = param0;
+  c.source = msg::VehicleCommand::SOURCE_OFFBOARD;
+  c.sequence = next_sequence_++;
+  for (const Endpoint& ep : endpoints_) {
+    if (ep.entry->id == msg::TopicId::vehicle_command && ep.entry->direction == dds::Direction::kIn)
+      return dds_write(ep.endpoint, &c) == DDS_RETCODE_OK ? c.sequence : 0;
+  }
+  return 0;
+}
+
+bool GcsLink::send_trajectory(const msg::Trajectory& t) {
+  for (const Endpoint& ep : endpoints_) {
+    if (ep.entry->id == msg::TopicId::trajectory && ep.entry->direction == dds::Direction::kIn)
+      return dds_write(ep.endpoint, &t) == DDS_RETCODE_OK;
+  }
+  return false;
+}
+
+void GcsLink::heartbeat() {
+  const uint64_t now = monotonic_us();
+  if (now - last_heartbeat_us_ < kHeartbeatPeriodUs) return;
+  last_heartbeat_us_ = now;
+  send_command(msg::VehicleCommand::CMD_LINK_HEARTBEAT);
+}
+
+bool GcsLink::wait_answer(uint32_t sequence, double timeout_s, std::string* text) {
+  const uint64_t until = monotonic_us() + static_cast<uint64_t>(timeout_s * 1e6);
+  while (monotonic_us() < until) {
+    poll();
+    for (const Answer& a : answers_) {
+      if (a.sequence == sequence) {
+        *text = a.text;
+        return a.accepted;
+      }
+    }
+    heartbeat();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  *text = "no answer within " + std::to_string(timeout_s) + " s";
+  return false;
+}
+
+}  // namespace apflight::gcs

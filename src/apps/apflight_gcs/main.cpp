@@ -1,0 +1,210 @@
+// apflight-gcs: the ground station of the DDS offboard link.
+//
+//   apflight-gcs watch                      live telemetry page (a few times a second)
+//   apflight-gcs arm | takeoff [--height H] | land | hold | start
+//   apflight-gcs upload traj.json           upload a trajectory (trajectory_json format)
+//   apflight-gcs record FILE                every received sample as JSON lines
+//   apflight-gcs plan-and-fly --scenario circle --speed 12   plan on the ground, fly it
+//   apflight-gcs list                       vehicles on the domain
+// Exit status: 0 accepted / done, 1 refused or failed, 2 bad input, 3 no vehicle.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "apflight_gcs/fly.hpp"
+#include "apflight_gcs/gcs_link.hpp"
+#include "apflight_gcs/telemetry_view.hpp"
+#include "planner/planner.hpp"
+#include "planner/scenario.hpp"
+#include "trajectory/trajectory_json.hpp"
+#include "trajectory_msg/trajectory_msg.hpp"
+
+#ifndef APFLIGHT_SOURCE_DIR
+#define APFLIGHT_SOURCE_DIR "."
+#endif
+
+using namespace apflight;
+
+namespace {
+bool g_stop = false;
+void on_signal(int) {
+  g_stop = true;
+}
+
+int bad_input(const std::string& what) {
+  std::fprintf(stderr, "apflight-gcs: %s\n", what.c_str());
+  return 2;
+}
+
+int send_one(gcs::GcsLink& link, uint16_t command, double param0, const char* what,
+             double timeout_s) {
+  const uint32_t seq = link.send_command(command, param0);
+  std::string text;
+  if (seq == 0) {
+    std::printf("%s: DDS write failed\n", what);
+    return 1;
+  }
+  const bool ok = link.wait_answer(seq, timeout_s, &text);
+  std::printf("%s: %s (%s)\n", what, ok ? "accepted" : "REFUSED", text.c_str());
+  return ok ? 0 : 1;
+}
+
+int upload(gcs::GcsLink& link, const trajectory::PolyTrajectory& t, double timeout_s) {
+  msg::Trajectory m{};
+  const uint32_t id = static_cast<uint32_t>(gcs::monotonic_us() & 0x7fffffffu) | 1u;
+  if (!trajectory_msg::to_message(t, id, gcs::monotonic_us(), &m))
+    return bad_input("trajectory has no pieces or more than 64");
+  link.poll();
+  const uint64_t rejected_before = link.bridge.last_rejected_us;
+  if (!link.send_trajectory(m)) {
+    std::printf("upload: DDS write failed\n");
+    return 1;
+  }
+  const uint64_t until = gcs::monotonic_us() + static_cast<uint64_t>(timeout_s * 1e6);
+  while (gcs::monotonic_us() < until) {
+    link.poll();
+    if (link.active_trajectory.trajectory_id == id) {
+      std::printf("upload: accepted (trajectory %u, %d pieces, %.1f s)\n", id, m.piece_count,
+                  t.total_duration_s());
+      return 0;
+    }
+    if (link.bridge.last_rejected_us != rejected_before &&
+        link.bridge.last_rejected_topic == msg::DdsBridgeStatus::TOPIC_TRAJECTORY) {
+      std::printf("upload: REFUSED (%s)\n", link.bridge.last_reason_text);
+      return 1;
+    }
+    link.heartbeat();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::printf("upload: no answer within %.1f s\n", timeout_s);
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"apflight ground station: telemetry and commands over DDS"};
+  app.require_subcommand(1);
+  int domain = 0;
+  std::string vehicle;
+  std::string dds_config;
+  double timeout_s = 10.0;
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--vehicle", vehicle, "vehicle namespace (e.g. vehicle1); default: discover");
+  app.add_option("--dds-config", dds_config,
+                 "Cyclone DDS configuration file (sets CYCLONEDDS_URI)");
+  app.add_option("--timeout", timeout_s, "seconds to wait for a vehicle or an answer");
+
+  double duration_s = 0.0;
+  double refresh_hz = 4.0;
+  auto* watch = app.add_subcommand("watch", "print live telemetry");
+  watch->add_option("--duration", duration_s, "seconds (0: until Ctrl-C)");
+  watch->add_option("--rate", refresh_hz, "refreshes per second")->check(CLI::Range(0.5, 20.0));
+  app.add_subcommand("list", "list the vehicles on the domain");
+  app.add_subcommand("arm", "arm");
+  double height_m = 0.0;
+  app.add_subcommand("takeoff", "take off")
+      ->add_option("--height", height_m, "height above the take-off point [m] (0: default)");
+  app.add_subcommand("land", "land");
+  app.add_subcommand("hold", "hold position");
+  app.add_subcommand("start", "start the mission (fly the uploaded trajectory)");
+  std::string traj_file;
+  app.add_subcommand("upload", "upload a trajectory JSON file")
+      ->add_option("file", traj_file, "trajectory JSON")
+      ->required();
+  std::string record_file;
+  auto* rec = app.add_subcommand("record", "record telemetry as JSON lines");
+  rec->add_option("file", record_file, "output file")->required();
+  rec->add_option("--duration", duration_s, "seconds (0: until Ctrl-C)");
+  std::string scenario = "circle";
+  std::string scenario_dir = std::string(APFLIGHT_SOURCE_DIR) + "/sitl/scenarios";
+  double speed_mps = 12.0;
+  double radius_m = 0.0;
+  std::string summary_file;
+  gcs::FlyOptions fly_opts;
+  auto* paf =
+      app.add_subcommand("plan-and-fly", "plan a scenario on the ground, upload it and fly it");
+  paf->add_option("--scenario", scenario, "scenario name or YAML path");
+  paf->add_option("--scenario-dir", scenario_dir, "directory of scenario files");
+  paf->add_option("--speed", speed_mps, "cruise speed [m/s]")->check(CLI::Range(0.5, 40.0));
+  paf->add_option("--radius", radius_m, "radius [m] (0: scenario's)");
+  paf->add_option("--trajectory", traj_file, "fly this trajectory JSON instead of planning");
+  paf->add_option("--summary", summary_file, "write the flight summary JSON here");
+  paf->add_option("--max-wall", fly_opts.max_wall_s, "give up after this many seconds");
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  dds::use_config_file(dds_config.c_str());
+  CLI::App* sub = app.get_subcommands().front();
+  const std::string cmd = sub->get_name();
+
+  // Plan before joining the domain: planning errors are input errors.
+  trajectory::PolyTrajectory traj;
+  if (cmd == "upload" || (cmd == "plan-and-fly" && !traj_file.empty())) {
+    const auto r = trajectory::read_trajectory_file(traj_file);
+    if (!r.ok) return bad_input(r.error);
+    traj = r.file.trajectory;
+  } else if (cmd == "plan-and-fly") {
+    planner::ScenarioOverrides ov;
+    ov.speed_mps = speed_mps;
+    if (radius_m > 0.0) ov.radius_m = radius_m;
+    const auto sc = planner::load_scenario_file(planner::scenario_path(scenario_dir, scenario), ov);
+    if (!sc.ok) return bad_input(sc.error);
+    const planner::ProblemBuildResult pb = planner::make_problem(sc.scenario);
+    if (!pb.ok) return bad_input(pb.error);
+    const planner::PlanResult pr = planner::plan(pb.problem, sc.scenario.planner, false);
+    if (!pr.ok) return bad_input("planning failed: " + pr.error);
+    traj = pr.trajectory;
+    std::printf("apflight-gcs: planned %s at %.1f m/s: %d pieces, %.1f s, %.1f ms\n",
+                sc.scenario.name.c_str(), speed_mps, traj.num_pieces(), traj.total_duration_s(),
+                pr.plan_ms);
+  }
+
+  gcs::GcsLink link;
+  std::string err;
+  if (cmd == "list") {
+    if (!link.open(domain, "vehicle0", 0.0, &err)) return bad_input(err);
+    const auto found = link.discover(timeout_s);
+    for (const std::string& v : found) std::printf("%s\n", v.c_str());
+    return found.empty() ? 3 : 0;
+  }
+  if (!link.open(domain, vehicle, timeout_s, &err)) {
+    std::fprintf(stderr, "apflight-gcs: %s\n", err.c_str());
+    return 3;
+  }
+  // Let the reliable endpoints match before the first write.
+  const uint64_t match_until = gcs::monotonic_us() + 300000;
+  while (gcs::monotonic_us() < match_until) {
+    link.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  using msg::VehicleCommand;
+  if (cmd == "watch") return gcs::watch(link, duration_s, refresh_hz, g_stop);
+  if (cmd == "record") return gcs::record(link, record_file, duration_s, g_stop);
+  if (cmd == "arm") return send_one(link, VehicleCommand::CMD_ARM, 0.0, "arm", timeout_s);
+  if (cmd == "takeoff")
+    return send_one(link, VehicleCommand::CMD_TAKEOFF, height_m, "takeoff", timeout_s);
+  if (cmd == "land") return send_one(link, VehicleCommand::CMD_LAND, 0.0, "land", timeout_s);
+  if (cmd == "hold") return send_one(link, VehicleCommand::CMD_HOLD, 0.0, "hold", timeout_s);
+  if (cmd == "start")
+    return send_one(link, VehicleCommand::CMD_MISSION_START, 0.0, "start", timeout_s);
+  if (cmd == "upload") return upload(link, traj, timeout_s);
+  // plan-and-fly
+  const nlohmann::json summary = gcs::fly(link, traj, fly_opts);
+  if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2) << "\n";
+  std::printf(
+      "apflight-gcs: flight %s%s; vehicle_state %.1f Hz (max gap %.1f ms); tracking RMSE "
+      "%.3f m, MaxAE %.3f m (from telemetry)\n",
+      summary["ok"].get<bool>() ? "done" : "FAILED: ",
+      summary.value("failure", std::string()).c_str(),
+      summary["vehicle_state"]["rate_hz"].get<double>(),
+      summary["vehicle_state"]["max_gap_ms"].get<double>(),
+      summary["tracking"]["rmse_m"].get<double>(), summary["tracking"]["maxae_m"].get<double>());
+  return summary["ok"].get<bool>() ? 0 : 1;
+}

@@ -1,0 +1,2 @@
+apflight_module(NAME dds_bridge SOURCES dds_bridge.cpp
+  DEPENDS apflight::dds_topics apflight::offboard_validation)
