@@ -7,3 +7,9 @@ if(TARGET apflight_sitl)
   add_dependencies(test_sitl_flight apflight_sitl apflight_ulog_tool)
   apflight_test(NAME rate_step SOURCES sitl/rate_step_test.cpp DEPENDS apflight_modules apflight::sitl_vehicle LABELS integration)
 endif()
+if(TARGET apflight_sitl AND TARGET apflight_gcs)
+  apflight_test(NAME dds_flight SOURCES dds/dds_flight_test.cpp
+    DEPENDS apflight_gcs_lib apflight::offboard_validation nlohmann_json::nlohmann_json apflight_test_support
+    TIMEOUT 300 LABELS integration)
+  add_dependencies(test_dds_flight apflight_sitl apflight_gcs)
+endif()
