@@ -1,0 +1,241 @@
+// apflight-dds-bench: figures of the DDS offboard link on this machine (loopback).
+//
+//   apflight-dds-bench latency [--samples 3000]
+//     vehicle_state published on the bus at 400 Hz (as the estimator does) -> dds_bridge (50 Hz
+//     rate tap, DDS write) -> Cyclone over loopback -> a separate receiver process. Prints the
+//     publish-to-receive latency p50 / p99 / max. The publisher stamps timestamp_sample with
+//     CLOCK_MONOTONIC so the receiver, on the same machine, can subtract.
+//   apflight-dds-bench loop [--seconds 10]
+//     A 400 Hz work item on the rate_ctrl queue (threaded, SCHED_FIFO when permitted) that
+//     publishes vehicle_state; its run-time statistics without the bridge, then with the bridge
+//     publishing vehicle_state at 50 Hz to three subscriber processes.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apflight/msg/topics.hpp"
+#include "apflight_gcs/gcs_link.hpp"
+#include "bus/topic.hpp"
+#include "module/module.hpp"
+#include "param/param.hpp"
+#include "time/clock.hpp"
+#include "work_queue/work_queue.hpp"
+
+extern char** environ;
+
+using namespace apflight;
+
+namespace {
+
+constexpr int kDomain = 71;
+
+// The 400 Hz loop stand-in: on the rate_ctrl queue, publishes vehicle_state every 2.5 ms and
+// does a rate-controller's worth of arithmetic.
+class LoopItem final : public wq::WorkItem {
+ public:
+  LoopItem() : WorkItem("loop_400hz", wq::QueueId::kRateCtrl) {}
+
+ protected:
+  void Run() override {
+    msg::VehicleState s{};
+    s.timestamp = time::now_us();
+    s.timestamp_sample = gcs::monotonic_us();
+    double acc = 0.0;
+    for (int i = 0; i < 200; ++i) acc += std::sin(static_cast<double>(i) * 1e-3 + phase_);
+    phase_ += 1e-3;
+    s.position_m[0] = acc;
+    s.q[0] = 1.0;
+    s.position_valid = s.velocity_valid = s.attitude_valid = true;
+    pub_.publish(s);
+  }
+
+ private:
+  double phase_ = 0.0;
+  bus::Publication<msg::VehicleState> pub_{0};
+};
+
+pid_t spawn_self(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {"/proc/self/exe"};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+bool start_bridge() {
+  param::set(param::Id::DDS_EN, 1.0);
+  param::set(param::Id::DDS_DOMAIN, kDomain);
+  module::Module* m = module::find("dds_bridge");
+  module::StartContext ctx;
+  return m != nullptr && m->start(ctx);
+}
+
+// Receiver process: vehicle_state latencies (or just counts) for up to duration_s.
+int receiver(int samples, double duration_s) {
+  gcs::GcsLink link;
+  std::string err;
+  if (!link.open(kDomain, "", 20.0, &err)) {
+    std::fprintf(stderr, "receiver: %s\n", err.c_str());
+    return 3;
+  }
+  std::vector<double> lat_us;
+  lat_us.reserve(static_cast<std::size_t>(samples));
+  link.set_observer([&](const gcs::Received& r) {
+    if (r.entry->id != msg::TopicId::vehicle_state) return;
+    const auto* s = static_cast<const msg::VehicleState*>(r.data);
+    if (static_cast<int>(lat_us.size()) < samples)
+      lat_us.push_back(static_cast<double>(r.receive_mono_us - s->timestamp_sample));
+  });
+  const uint64_t until = gcs::monotonic_us() + static_cast<uint64_t>(duration_s * 1e6);
+  while (static_cast<int>(lat_us.size()) < samples && gcs::monotonic_us() < until) {
+    link.poll();
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  std::sort(lat_us.begin(), lat_us.end());
+  auto q = [&](double f) {
+    return lat_us.empty()
+               ? 0.0
+               : lat_us[static_cast<std::size_t>(f * static_cast<double>(lat_us.size() - 1))];
+  };
+  std::printf("%zu %.1f %.1f %.1f\n", lat_us.size(), q(0.5), q(0.99),
+              lat_us.empty() ? 0.0 : lat_us.back());
+  return 0;
+}
+
+// Reads "count p50 p99 max" from a receiver's stdout pipe.
+struct ReceiverResult {
+  std::size_t count = 0;
+  double p50 = 0, p99 = 0, max = 0;
+};
+
+int latency(int samples) {
+  if (!start_bridge()) return 1;
+  int pipefd[2];
+  if (pipe(pipefd) != 0) return 1;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, pipefd[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&fa, pipefd[0]);
+  std::vector<std::string> args = {"receiver", "--samples", std::to_string(samples), "--duration",
+                                   std::to_string(samples / 50.0 + 30.0)};
+  std::vector<char*> argv = {const_cast<char*>("/proc/self/exe")};
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ) != 0) return 1;
+  close(pipefd[1]);
+  // Publish at 400 Hz like the estimator until the receiver is done.
+  bus::Publication<msg::VehicleState> pub{0};
+  auto next = std::chrono::steady_clock::now();
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    msg::VehicleState s{};
+    s.timestamp = time::now_us();
+    s.timestamp_sample = gcs::monotonic_us();
+    s.position_valid = true;
+    pub.publish(s);
+    next += std::chrono::microseconds(2500);
+    std::this_thread::sleep_until(next);
+  }
+  char buf[256] = {};
+  const ssize_t n = read(pipefd[0], buf, sizeof(buf) - 1);
+  close(pipefd[0]);
+  ReceiverResult r;
+  if (n <= 0 || std::sscanf(buf, "%zu %lf %lf %lf", &r.count, &r.p50, &r.p99, &r.max) != 4) {
+    std::fprintf(stderr, "latency: no result from the receiver\n");
+    return 1;
+  }
+  std::printf(
+      "vehicle_state publish -> receive (bus -> dds_bridge -> Cyclone loopback -> other "
+      "process)\n");
+  std::printf("  samples %zu  p50 %.0f us  p99 %.0f us  max %.0f us\n", r.count, r.p50, r.p99,
+              r.max);
+  module::find("dds_bridge")->stop();
+  return 0;
+}
+
+void print_stats(const char* label, const wq::RunStats& s, double seconds) {
+  std::printf(
+      "  %-34s runs %6llu (%.1f Hz)  run mean %5.2f us  max so far %6.1f us  start latency "
+      "p50 %4.0f us  p99 %4.0f us  misses %llu\n",
+      label, static_cast<unsigned long long>(s.runs), static_cast<double>(s.runs) / seconds,
+      s.mean_run_us(), s.max_run_us(), s.latency_quantile_us(0.5), s.latency_quantile_us(0.99),
+      static_cast<unsigned long long>(s.deadline_misses));
+}
+
+int loop(double seconds) {
+  static LoopItem item;
+  item.ScheduleOnInterval(2500);
+  wq::ThreadOptions opt;
+  opt.realtime = true;
+  auto& mgr = wq::WorkQueueManager::instance();
+  const int refused = mgr.start_threads(opt);
+  std::printf("400 Hz loop on rate_ctrl (%s), %.0f s per case\n",
+              refused == 0 ? "SCHED_FIFO" : "SCHED_FIFO refused: normal priority", seconds);
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  const wq::RunStats without = item.stats();
+  if (!start_bridge()) return 1;
+  std::vector<pid_t> subs;
+  for (int i = 0; i < 3; ++i)
+    subs.push_back(spawn_self(
+        {"receiver", "--samples", "100000000", "--duration", std::to_string(seconds + 25.0)}));
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // discovery and matching
+  const wq::RunStats before = item.stats();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  wq::RunStats with = item.stats();
+  // The second case only: subtract the counters at its start (histogram and totals).
+  with.runs -= before.runs;
+  with.run_ns_total -= before.run_ns_total;
+  with.deadline_misses -= before.deadline_misses;
+  for (std::size_t b = 0; b < with.latency_hist.size(); ++b)
+    with.latency_hist[b] -= before.latency_hist[b];
+  // (run_ns_max is the maximum over both cases' whole time so far: reported as such.)
+  print_stats("without bridge", without, seconds);
+  print_stats("bridge, 3 subscribers @ 50 Hz", with, seconds);
+  char status[8192];
+  mgr.format_status(status, sizeof(status));
+  for (pid_t p : subs) {
+    kill(p, SIGTERM);
+    waitpid(p, nullptr, 0);
+  }
+  module::find("dds_bridge")->stop();
+  mgr.stop_threads();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"apflight DDS link figures (loopback)"};
+  app.require_subcommand(1);
+  int samples = 3000;
+  double seconds = 10.0;
+  double duration_s = 60.0;
+  std::string dds_config;
+  app.add_option("--dds-config", dds_config, "Cyclone DDS configuration file");
+  app.add_subcommand("latency", "publish -> receive latency")->add_option("--samples", samples);
+  app.add_subcommand("loop", "400 Hz loop statistics with and without the bridge")
+      ->add_option("--seconds", seconds);
+  auto* rx = app.add_subcommand("receiver", "internal: the receiving process");
+  rx->add_option("--samples", samples);
+  rx->add_option("--duration", duration_s);
+  CLI11_PARSE(app, argc, argv);
+  dds::use_config_file(dds_config.c_str());
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  if (cmd == "receiver") return receiver(samples, duration_s);
+  if (cmd == "latency") return latency(samples);
+  return loop(seconds);
+}
