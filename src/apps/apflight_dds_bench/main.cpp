@@ -9,6 +9,11 @@
 //     A 400 Hz work item on the rate_ctrl queue (threaded, SCHED_FIFO when permitted) that
 //     publishes vehicle_state; its run-time statistics without the bridge, then with the bridge
 //     publishing vehicle_state at 50 Hz to three subscriber processes.
+//   apflight-dds-bench flood [--rate 10000] [--seconds 30]
+//     The bridge, the commander and the 400 Hz loop in this process; a second process floods
+//     fmu/in/vehicle_command with half garbage (unknown code, NaN parameter), half valid
+//     commands. Prints the loop statistics under the flood, what the status topic reported and
+//     whether every command the bridge let through was answered (reliable acks, none lost).
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -216,6 +221,110 @@ int loop(double seconds) {
   return 0;
 }
 
+// The flooding process: writes rate_hz commands per second for seconds, counts the answers.
+int flooder(double rate_hz, double seconds) {
+  gcs::GcsLink link;
+  std::string err;
+  if (!link.open(kDomain, "", 20.0, &err)) {
+    std::fprintf(stderr, "flooder: %s\n", err.c_str());
+    return 3;
+  }
+  uint64_t acks = 0;
+  link.set_observer([&](const gcs::Received& r) {
+    if (r.entry->id == msg::TopicId::vehicle_command_ack) ++acks;
+  });
+  const uint64_t settle_until = gcs::monotonic_us() + 1000000;
+  while (gcs::monotonic_us() < settle_until) link.poll();
+  const uint64_t start = gcs::monotonic_us();
+  const uint64_t end = start + static_cast<uint64_t>(seconds * 1e6);
+  uint64_t sent = 0, failed = 0;
+  const double nan = std::nan("");
+  while (gcs::monotonic_us() < end) {
+    const uint64_t due = start + static_cast<uint64_t>(static_cast<double>(sent) * 1e6 / rate_hz);
+    if (gcs::monotonic_us() < due) {
+      link.poll();
+      continue;
+    }
+    uint32_t seq = 0;
+    switch (sent % 4) {
+      case 0: seq = link.send_command(99); break;                                     // unknown
+      case 1: seq = link.send_command(msg::VehicleCommand::CMD_TAKEOFF, nan); break;  // NaN
+      default: seq = link.send_command(msg::VehicleCommand::CMD_HOLD); break;         // valid
+    }
+    if (seq == 0) ++failed;
+    ++sent;
+  }
+  // Drain: answers still in flight, then the final status.
+  const uint64_t drain_until = gcs::monotonic_us() + 2000000;
+  while (gcs::monotonic_us() < drain_until) {
+    link.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const msg::DdsBridgeStatus& b = link.bridge;
+  std::printf("%llu %llu %llu %u %u %u %u %u\n", static_cast<unsigned long long>(sent),
+              static_cast<unsigned long long>(failed), static_cast<unsigned long long>(acks),
+              b.samples_in, b.accepted_in, b.rejected_in, b.dropped_in, b.tap_overflows);
+  return 0;
+}
+
+int flood(double rate_hz, double seconds) {
+  static LoopItem item;
+  item.ScheduleOnInterval(2500);
+  module::StartContext ctx;
+  module::Module* commander = module::find("commander");
+  if (commander == nullptr || !commander->start(ctx) || !start_bridge()) return 1;
+  wq::ThreadOptions opt;
+  opt.realtime = true;
+  auto& mgr = wq::WorkQueueManager::instance();
+  const int refused = mgr.start_threads(opt);
+  int pipefd[2];
+  if (pipe(pipefd) != 0) return 1;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, pipefd[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&fa, pipefd[0]);
+  std::vector<std::string> args = {"flooder", "--rate", std::to_string(rate_hz), "--seconds",
+                                   std::to_string(seconds)};
+  std::vector<char*> argv = {const_cast<char*>("/proc/self/exe")};
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ) != 0) return 1;
+  close(pipefd[1]);
+  const wq::RunStats before = item.stats();
+  int status = 0;
+  waitpid(pid, &status, 0);
+  wq::RunStats during = item.stats();
+  during.runs -= before.runs;
+  during.run_ns_total -= before.run_ns_total;
+  during.deadline_misses -= before.deadline_misses;
+  for (std::size_t b = 0; b < during.latency_hist.size(); ++b)
+    during.latency_hist[b] -= before.latency_hist[b];
+  char buf[512] = {};
+  const ssize_t n = read(pipefd[0], buf, sizeof(buf) - 1);
+  close(pipefd[0]);
+  unsigned long long sent = 0, failed = 0, acks = 0;
+  unsigned in = 0, accepted = 0, rejected = 0, dropped = 0, overflows = 0;
+  if (n <= 0 || std::sscanf(buf, "%llu %llu %llu %u %u %u %u %u", &sent, &failed, &acks, &in,
+                            &accepted, &rejected, &dropped, &overflows) != 8) {
+    std::fprintf(stderr, "flood: no result from the flooder\n");
+    return 1;
+  }
+  std::printf("flood: %.0f commands/s for %.0f s (1/4 unknown code, 1/4 NaN, 1/2 valid), %s\n",
+              rate_hz, seconds, refused == 0 ? "SCHED_FIFO" : "normal priority");
+  print_stats("400 Hz loop during the flood", during, seconds + 3.0);
+  std::printf(
+      "  sent %llu (write failures %llu); bridge took %u from DDS: %u rejected by "
+      "validation, %u over the DDS_CMD_RATE budget, %u accepted\n",
+      sent, failed, in, rejected, dropped, accepted);
+  std::printf(
+      "  commands accepted by the bridge %u, acks received %llu (%s); rate-tap overflows %u\n",
+      accepted, acks, acks == accepted ? "none lost" : "LOST", overflows);
+  module::find("dds_bridge")->stop();
+  mgr.stop_threads();
+  return acks == accepted ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -229,6 +338,13 @@ int main(int argc, char** argv) {
   app.add_subcommand("latency", "publish -> receive latency")->add_option("--samples", samples);
   app.add_subcommand("loop", "400 Hz loop statistics with and without the bridge")
       ->add_option("--seconds", seconds);
+  double rate_hz = 10000.0;
+  auto* fl = app.add_subcommand("flood", "inbound flood against the bridge");
+  fl->add_option("--rate", rate_hz, "commands per second");
+  fl->add_option("--seconds", seconds);
+  auto* flr = app.add_subcommand("flooder", "internal: the flooding process");
+  flr->add_option("--rate", rate_hz);
+  flr->add_option("--seconds", seconds);
   auto* rx = app.add_subcommand("receiver", "internal: the receiving process");
   rx->add_option("--samples", samples);
   rx->add_option("--duration", duration_s);
@@ -237,5 +353,7 @@ int main(int argc, char** argv) {
   const std::string cmd = app.get_subcommands().front()->get_name();
   if (cmd == "receiver") return receiver(samples, duration_s);
   if (cmd == "latency") return latency(samples);
+  if (cmd == "flooder") return flooder(rate_hz, seconds);
+  if (cmd == "flood") return flood(rate_hz, seconds);
   return loop(seconds);
 }
