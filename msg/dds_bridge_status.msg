@@ -10,6 +10,7 @@ uint32 dropped_in           # inbound samples over the DDS_CMD_RATE budget, drop
 uint32[12] rejected_by_reason  # per offboard_validation::Reason code
 uint32 write_failures       # DDS writes that returned an error
 uint32 tap_overflows        # rate-limited samples dropped because the bridge thread fell behind
+uint32 bus_overruns         # every-message topics: bus messages overwritten before the bridge read them
 uint32 last_rejected_sequence  # vehicle_command.sequence of the latest rejected command
 char[64] last_reason_text   # latest rejection, human-readable, NUL-terminated
 uint8 last_reason           # offboard_validation::Reason of the latest rejection

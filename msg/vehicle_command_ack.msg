@@ -1,5 +1,5 @@
 # The commander's answer to a vehicle_command.
-# QUEUE_LENGTH 4
+# QUEUE_LENGTH 8
 uint64 timestamp            # [us]
 uint32 sequence             # of the command answered
 uint16 command

@@ -261,9 +261,10 @@ int flooder(double rate_hz, double seconds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   const msg::DdsBridgeStatus& b = link.bridge;
-  std::printf("%llu %llu %llu %u %u %u %u %u\n", static_cast<unsigned long long>(sent),
+  std::printf("%llu %llu %llu %u %u %u %u %u %u\n", static_cast<unsigned long long>(sent),
               static_cast<unsigned long long>(failed), static_cast<unsigned long long>(acks),
-              b.samples_in, b.accepted_in, b.rejected_in, b.dropped_in, b.tap_overflows);
+              b.samples_in, b.accepted_in, b.rejected_in, b.dropped_in, b.tap_overflows,
+              b.bus_overruns);
   return 0;
 }
 
@@ -304,9 +305,9 @@ int flood(double rate_hz, double seconds) {
   const ssize_t n = read(pipefd[0], buf, sizeof(buf) - 1);
   close(pipefd[0]);
   unsigned long long sent = 0, failed = 0, acks = 0;
-  unsigned in = 0, accepted = 0, rejected = 0, dropped = 0, overflows = 0;
-  if (n <= 0 || std::sscanf(buf, "%llu %llu %llu %u %u %u %u %u", &sent, &failed, &acks, &in,
-                            &accepted, &rejected, &dropped, &overflows) != 8) {
+  unsigned in = 0, accepted = 0, rejected = 0, dropped = 0, overflows = 0, overruns = 0;
+  if (n <= 0 || std::sscanf(buf, "%llu %llu %llu %u %u %u %u %u %u", &sent, &failed, &acks, &in,
+                            &accepted, &rejected, &dropped, &overflows, &overruns) != 9) {
     std::fprintf(stderr, "flood: no result from the flooder\n");
     return 1;
   }
@@ -318,8 +319,9 @@ int flood(double rate_hz, double seconds) {
       "validation, %u over the DDS_CMD_RATE budget, %u accepted\n",
       sent, failed, in, rejected, dropped, accepted);
   std::printf(
-      "  commands accepted by the bridge %u, acks received %llu (%s); rate-tap overflows %u\n",
-      accepted, acks, acks == accepted ? "none lost" : "LOST", overflows);
+      "  commands accepted by the bridge %u, acks received %llu (%s); rate-tap overflows %u, bus "
+      "overruns %u\n",
+      accepted, acks, acks == accepted ? "none lost" : "LOST", overflows, overruns);
   module::find("dds_bridge")->stop();
   mgr.stop_threads();
   return acks == accepted ? 0 : 1;

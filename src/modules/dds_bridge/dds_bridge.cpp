@@ -7,7 +7,7 @@
 // bus callback (O(1): a copy into a bounded ring, dropped and counted when full, never blocking),
 // so that what goes out is exactly one sample per period of vehicle time even when this thread
 // is scheduled late. Its DDS writers never block (a reliable write that cannot be queued fails
-// and is counted); inbound work per cycle is bounded (at most kMaxTakePerCycle samples per topic
+// and is counted); inbound work per cycle is bounded (at most kMaxInboundPerCycle samples per topic
 // and a token budget of DDS_CMD_RATE per second).
 #include <dds/dds.h>
 
@@ -37,10 +37,13 @@ using msg::VehicleCommand;
 
 namespace {
 
-constexpr int kMaxTakePerCycle = 8;
 constexpr auto kCyclePeriod = std::chrono::milliseconds(1);
 constexpr uint64_t kStatusPeriodUs = 500000;  // 2 Hz
 constexpr uint64_t kStateFreshUs = 500000;    // vehicle_state older than this: no state
+// Inbound samples per topic taken from DDS per cycle: bursts stay well inside the bus queues
+// (vehicle_command holds 4), so the commander sees every command let through; a burst waits in
+// the DDS reader's history for the next cycles.
+constexpr int kMaxInboundPerCycle = 2;
 
 constexpr ov::CommandRule kCommandRules[] = {
     {VehicleCommand::CMD_ARM, 0.0, 0.0},
@@ -189,7 +192,7 @@ class DdsBridge final : public module::Module {
       }
     }
     sample_size_ = (max_sample + 7) & ~static_cast<std::size_t>(7);
-    scratch_.assign(sample_size_ * kMaxTakePerCycle, 0);
+    scratch_.assign(sample_size_ * kMaxInboundPerCycle, 0);
     running_.store(true);
     thread_ = std::thread([this] { thread_main(); });
     return true;
@@ -264,11 +267,11 @@ class DdsBridge final : public module::Module {
   }
 
   void pump_in(Endpoint& ep, uint64_t now) {
-    void* samples[kMaxTakePerCycle];
-    dds_sample_info_t infos[kMaxTakePerCycle];
-    for (int i = 0; i < kMaxTakePerCycle; ++i) samples[i] = scratch_.data() + sample_size_ * i;
+    void* samples[kMaxInboundPerCycle];
+    dds_sample_info_t infos[kMaxInboundPerCycle];
+    for (int i = 0; i < kMaxInboundPerCycle; ++i) samples[i] = scratch_.data() + sample_size_ * i;
     const dds_return_t n =
-        dds_take(ep.endpoint, samples, infos, kMaxTakePerCycle, kMaxTakePerCycle);
+        dds_take(ep.endpoint, samples, infos, kMaxInboundPerCycle, kMaxInboundPerCycle);
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       ++status_.samples_in;
@@ -345,6 +348,12 @@ class DdsBridge final : public module::Module {
     for (int i = 0; i < tap_count_; ++i)
       overflows += taps_[static_cast<std::size_t>(i)].overflows();
     status_.tap_overflows = overflows;
+    uint32_t lost = 0;
+    for (int i = 0; i < endpoint_count_; ++i) {
+      const Endpoint& ep = endpoints_[static_cast<std::size_t>(i)];
+      if (ep.sub) lost += ep.sub->lost_count();
+    }
+    status_.bus_overruns = lost;
     status_pub_.publish(status_);
     next_status_us_ = now + kStatusPeriodUs;
     status_changed_ = false;
