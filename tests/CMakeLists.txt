@@ -14,3 +14,21 @@ if(TARGET apflight_sitl)
     --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/test_runs/faults --jobs 1)
   set_tests_properties(fault_campaign PROPERTIES TIMEOUT 900 LABELS integration)
 endif()
+if(TARGET apflight_sitl AND TARGET apflight_gcs)
+  apflight_test(NAME dds_flight SOURCES dds/dds_flight_test.cpp
+    DEPENDS apflight_gcs_lib apflight::offboard_validation nlohmann_json::nlohmann_json apflight_test_support
+    TIMEOUT 300 LABELS integration)
+  add_dependencies(test_dds_flight apflight_sitl apflight_gcs)
+endif()
+# Cross-vendor interoperability: Fast DDS (tools/setup.d/dds.sh installs it and fastddsgen).
+find_package(fastrtps QUIET)
+find_package(fastcdr QUIET)
+find_program(APFLIGHT_FASTDDSGEN fastddsgen)
+if(TARGET apflight_sitl AND TARGET apflight_gcs AND fastrtps_FOUND AND fastcdr_FOUND AND APFLIGHT_FASTDDSGEN)
+  add_subdirectory(dds/fastdds_peer)
+  apflight_test(NAME dds_interop SOURCES dds/dds_interop_test.cpp
+    DEPENDS apflight_gcs_lib apflight_test_support TIMEOUT 120 LABELS integration)
+  add_dependencies(test_dds_interop apflight_sitl fastdds_vehicle_state_sub)
+elseif(APFLIGHT_BUILD_TESTS)
+  message(WARNING "Fast DDS or fastddsgen missing (run tools/setup.sh): no DDS interoperability test")
+endif()
