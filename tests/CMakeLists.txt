@@ -12,6 +12,9 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs)
     DEPENDS apflight_gcs_lib apflight::offboard_validation nlohmann_json::nlohmann_json apflight_test_support
     TIMEOUT 300 LABELS integration)
   add_dependencies(test_dds_flight apflight_sitl apflight_gcs)
+  apflight_test(NAME dds_security SOURCES dds/dds_security_test.cpp
+    DEPENDS apflight_gcs_lib apflight_test_support TIMEOUT 120 LABELS integration)
+  add_dependencies(test_dds_security apflight_sitl apflight_gcs)
 endif()
 # Cross-vendor interoperability: Fast DDS (tools/setup.d/dds.sh installs it and fastddsgen).
 find_package(fastrtps QUIET)

@@ -189,6 +189,23 @@ bool GcsLink::send_trajectory(const msg::Trajectory& t) {
   return false;
 }
 
+bool GcsLink::wait_command_matched(double timeout_s) {
+  const uint64_t until = monotonic_us() + static_cast<uint64_t>(timeout_s * 1e6);
+  for (const Endpoint& ep : endpoints_) {
+    if (ep.entry->id != msg::TopicId::vehicle_command || ep.entry->direction != dds::Direction::kIn)
+      continue;
+    while (monotonic_us() < until) {
+      dds_publication_matched_status_t st{};
+      if (dds_get_publication_matched_status(ep.endpoint, &st) == DDS_RETCODE_OK &&
+          st.current_count > 0)
+        return true;
+      poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  return false;
+}
+
 void GcsLink::heartbeat() {
   const uint64_t now = monotonic_us();
   if (now - last_heartbeat_us_ < kHeartbeatPeriodUs) return;

@@ -53,6 +53,9 @@ class GcsLink {
   // Waits (polling, heartbeating) for the answer to a command: the commander's ack or
   // the bridge's rejection. True if accepted; *text says why not.
   bool wait_answer(uint32_t sequence, double timeout_s, std::string* text);
+  // Waits (polling) until the vehicle's command reader has matched our writer: with DDS
+  // Security that follows the authentication handshake. False at the timeout.
+  bool wait_command_matched(double timeout_s);
   // Heartbeat (CMD_LINK_HEARTBEAT) at most every 0.1 s; call often.
   void heartbeat();
 

@@ -178,12 +178,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "apflight-gcs: %s\n", err.c_str());
     return 3;
   }
-  // Let the reliable endpoints match before the first write.
-  const uint64_t match_until = gcs::monotonic_us() + 300000;
-  while (gcs::monotonic_us() < match_until) {
-    link.poll();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // Let the reliable endpoints match before the first write (after the DDS Security handshake
+  // when the domain is secured); telemetry alone needs no match.
+  if (cmd != "watch" && cmd != "record" && !link.wait_command_matched(timeout_s)) {
+    std::fprintf(stderr, "apflight-gcs: %s does not take commands from this participant\n",
+                 link.vehicle().c_str());
+    return 1;
   }
+  link.poll();
   using msg::VehicleCommand;
   if (cmd == "watch") return gcs::watch(link, duration_s, refresh_hz, g_stop);
   if (cmd == "record") return gcs::record(link, record_file, duration_s, g_stop);
