@@ -65,10 +65,10 @@ TEST(DdsInterop, FastDdsSubscriberDecodesTheCycloneBridgesVehicleState) {
   int fast_rc = -1;
   std::atomic<bool> fast_done{false};
   std::thread fast([&] {
-    fast_rc = apflight::test_support::run_command("bin/fastdds-vehicle-state-sub 63 rt/" +
-                                                      cyclone.vehicle() +
-                                                      "/fmu/out/vehicle_state 100 30",
-                                                  &fast_out);
+    fast_rc =
+        apflight::test_support::run_command("bin/fastdds-vehicle-state-sub 63 rt/" +
+                                                cyclone.vehicle() + "/fmu/out/vehicle_state 100 30",
+                                            &fast_out);
     fast_done = true;
   });
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(40);
