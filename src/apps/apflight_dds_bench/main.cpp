@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <vector>
@@ -351,6 +352,9 @@ int main(int argc, char** argv) {
   rx->add_option("--samples", samples);
   rx->add_option("--duration", duration_s);
   CLI11_PARSE(app, argc, argv);
+  // Loopback unless told otherwise: the repo's configuration, or --dds-config / CYCLONEDDS_URI.
+  if (dds_config.empty() && std::getenv("CYCLONEDDS_URI") == nullptr)
+    dds_config = std::string(APFLIGHT_SOURCE_DIR) + "/config/dds/cyclonedds_loopback.xml";
   dds::use_config_file(dds_config.c_str());
   const std::string cmd = app.get_subcommands().front()->get_name();
   if (cmd == "receiver") return receiver(samples, duration_s);

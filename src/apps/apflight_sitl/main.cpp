@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -149,6 +150,12 @@ int main(int argc, char** argv) {
   // The offboard link runs only when something outside is to fly the vehicle: scripted
   // flights stay deterministic and off the network.
   param::set(param::Id::DDS_EN, o.offboard ? 1.0 : 0.0);
+  // SITL stays on loopback unless told otherwise (CYCLONEDDS_URI).
+  if (o.offboard && std::getenv("CYCLONEDDS_URI") == nullptr) {
+    const std::string uri =
+        std::string("file://") + APFLIGHT_SOURCE_DIR + "/config/dds/cyclonedds_loopback.xml";
+    setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  }
   std::vector<sitl_app::SensorFault> faults;
   for (const std::string& spec : o.faults) {
     sitl_app::SensorFault f;
