@@ -6,6 +6,10 @@ if(TARGET apflight_sitl)
   apflight_test(NAME sitl_flight SOURCES sitl/sitl_flight_test.cpp DEPENDS nlohmann_json::nlohmann_json apflight_test_support TIMEOUT 600 LABELS integration)
   add_dependencies(test_sitl_flight apflight_sitl apflight_ulog_tool)
   apflight_test(NAME rate_step SOURCES sitl/rate_step_test.cpp DEPENDS apflight_modules apflight::sitl_vehicle LABELS integration)
+  apflight_test(NAME sitl_invariants SOURCES sitl/invariants_test.cpp
+    ${CMAKE_SOURCE_DIR}/src/apps/apflight_sitl/invariants.cpp
+    DEPENDS apflight_core apflight::dshot nlohmann_json::nlohmann_json)
+  target_include_directories(test_sitl_invariants PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
   # Every fault of the README's Reliability table, flown and checked (tools/fault_table.py).
   add_test(NAME fault_campaign COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/fault_table.py
     --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/test_runs/faults --jobs 1)
