@@ -1,4 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
+include(cmake/apflight_board_toolchain.cmake)  # before project(): cross boards pick their toolchain
 project(apflight VERSION 0.1.0 LANGUAGES C CXX)
 
 # apflight: flight software for quadrotor tail-sitters (see README.md).
@@ -15,7 +16,12 @@ endif()
 set(APFLIGHT_BOARD "sitl/default" CACHE STRING "Board configuration under boards/ (e.g. sitl/default)")
 option(APFLIGHT_WERROR "Treat warnings as errors" OFF)
 option(APFLIGHT_BUILD_TESTS "Build unit and integration tests" ON)
-option(APFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+# Cross builds skip the benchmarks: under an emulator they measure nothing.
+if(CMAKE_CROSSCOMPILING)
+  option(APFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+else()
+  option(APFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(apflight_dependencies)
@@ -36,4 +42,5 @@ add_subdirectory(src/apps)
 if(APFLIGHT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+include(apflight_package)
 

@@ -4,6 +4,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# Cross builds: yaml-cpp's static library from the build-local sysroot (tools/setup.d/cross.sh),
+# so the flight binary needs nothing on the board beyond libc and libstdc++.
+if(CMAKE_CROSSCOMPILING AND APFLIGHT_CROSS_SYSROOT AND EXISTS "${APFLIGHT_CROSS_SYSROOT}/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libyaml-cpp.a")
+  set_target_properties(yaml-cpp PROPERTIES
+    IMPORTED_LOCATION_NONE "${APFLIGHT_CROSS_SYSROOT}/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libyaml-cpp.a"
+    IMPORTED_SONAME_NONE "")
+endif()
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 if(APFLIGHT_BUILD_TESTS)

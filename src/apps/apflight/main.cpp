@@ -1,5 +1,9 @@
 // apflight: the flight stack on a companion computer. Loads the board parameters, starts the
-// board's modules on real-time work queues, and runs until SIGINT/SIGTERM.
+// board's modules on real-time work queues (SCHED_FIFO, mlockall, WQ_CPU_* pinning), and runs
+// until SIGINT/SIGTERM. SIGUSR1 prints the work-queue status table (rate, run time, latency,
+// jitter, deadline misses) on demand; it is printed at exit too, and logged as
+// work_queue_status.
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <csignal>
@@ -9,6 +13,7 @@
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "work_queue/work_queue.hpp"
+#include "work_queue_status/thread_options.hpp"
 
 #ifndef APFLIGHT_DEFAULT_PARAMS
 #define APFLIGHT_DEFAULT_PARAMS ""
@@ -16,8 +21,18 @@
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_print_status = 0;
 void on_signal(int) {
   g_stop = 1;
+}
+void on_status_signal(int) {
+  g_print_status = 1;
+}
+void print_status() {
+  static char status[8192];
+  apflight::wq::WorkQueueManager::instance().format_status(status, sizeof(status));
+  std::fputs(status, stdout);
+  std::fflush(stdout);
 }
 }  // namespace
 
@@ -56,18 +71,24 @@ int main(int argc, char** argv) {
       ++failed;
     }
   }
-  wq::ThreadOptions opt;
-  opt.realtime = realtime;
+  const wq::ThreadOptions opt = work_queue_status::thread_options_from_params(realtime);
   wq::WorkQueueManager::instance().start_threads(opt);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::printf("apflight: %d modules running%s\n", module::kModuleCount - failed,
-              failed ? " (some failed)" : "");
-  while (!g_stop) pause();
+  std::signal(SIGUSR1, on_status_signal);
+  std::printf("apflight: %d modules running%s (kill -USR1 %d prints the work-queue status)\n",
+              module::kModuleCount - failed, failed ? " (some failed)" : "",
+              static_cast<int>(getpid()));
+  std::fflush(stdout);
+  while (!g_stop) {
+    pause();
+    if (g_print_status) {
+      g_print_status = 0;
+      print_status();
+    }
+  }
   wq::WorkQueueManager::instance().stop_threads();
   for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
-  char status[8192];
-  wq::WorkQueueManager::instance().format_status(status, sizeof(status));
-  std::fputs(status, stdout);
+  print_status();
   return failed ? 1 : 0;
 }

@@ -1,5 +1,6 @@
 #include "apflight_sitl/flight_operator.hpp"
 
+#include "commander/commander.hpp"
 #include "time/clock.hpp"
 #include "trajectory_msg/trajectory_msg.hpp"
 
@@ -130,7 +131,12 @@ void FlightOperator::step(uint64_t now_us) {
       }
       if (status_.nav_state != VS::NAV_MISSION && now_us - phase_since_us_ > 100000) {
         mission_done_ = true;
-        if (!status_.mission_complete) failure_ = "mission ended early (commander failsafe)";
+        if (!status_.mission_complete) {
+          failure_ =
+              std::string("mission ended early (commander failsafe: ") +
+              commander::to_string(static_cast<commander::TransitionReason>(status_.last_reason)) +
+              ")";
+        }
         enter(OperatorPhase::kSettleAfterMission, now_us);
       }
       break;

@@ -1,10 +1,15 @@
-// apflight-sitl: the whole stack against the simulated vehicle, in lockstep.
+// apflight-sitl: the whole stack against the simulated vehicle, in lockstep, or with
+// --realtime on real-time work-queue threads (SCHED_FIFO, mlockall, WQ_CPU_* pinning, as on a
+// board) against the plant paced by the wall clock; then the work-queue status table (rate, run
+// time, latency and period jitter p99, deadline misses) is printed and saved in metrics.json.
 //
 //   apflight-sitl --scenario circle --speed 12 --airframe lyu_global --out out/sitl
 //
 // Plans (or loads) the trajectory, then flies: arm, take off, hover, the full-envelope
 // trajectory, hover, land, disarm. Writes DIR/metrics.json, the ULog, the trajectory and the
 // figures; prints a metrics table. Exit status: 0 flown, 1 crashed or failed, 2 bad input.
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -15,7 +20,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "apflight/msg/topics.hpp"
@@ -32,6 +36,7 @@
 #include "trajectory/trajectory_json.hpp"
 #include "vehicle/sitl_vehicle.hpp"
 #include "work_queue/work_queue.hpp"
+#include "work_queue_status/thread_options.hpp"
 
 #ifndef APFLIGHT_SOURCE_DIR
 #define APFLIGHT_SOURCE_DIR "."
@@ -83,6 +88,37 @@ int fail_input(const std::string& what) {
   return 2;
 }
 
+// The simulator stands in for the sensor drivers: above every work queue when permitted.
+void raise_simulator_priority() {
+  sched_param sp{};
+  sp.sched_priority = wq::kQueueConfigs[0].rt_priority + 5;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
+    std::fprintf(stderr, "apflight-sitl: warning: SCHED_FIFO refused for the simulator thread\n");
+  }
+}
+
+nlohmann::json work_queue_status_json() {
+  wq::StatusRow rows[64];
+  const int n = wq::WorkQueueManager::instance().collect_status(rows, 64);
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < n; ++i) {
+    const wq::StatusRow& r = rows[i];
+    a.push_back({{"queue", r.queue},
+                 {"item", r.item},
+                 {"nominal_rate_hz", r.nominal_rate_hz},
+                 {"rate_hz", r.measured_rate_hz},
+                 {"runs", r.runs},
+                 {"run_mean_us", r.run_mean_us},
+                 {"run_max_us", r.run_max_us},
+                 {"latency_p99_us", r.latency_p99_us},
+                 {"jitter_p99_us", r.jitter_p99_us},
+                 {"jitter_max_us", r.jitter_max_us},
+                 {"deadline_misses", r.deadline_misses},
+                 {"coalesced", r.coalesced}});
+  }
+  return a;
+}
+
 uint64_t deadline_misses(wq::QueueId q) {
   auto& queue = wq::WorkQueueManager::instance().queue(q);
   uint64_t n = 0;
@@ -106,7 +142,9 @@ int main(int argc, char** argv) {
   app.add_option("--sensors", o.sensors, "default | ideal")
       ->check(CLI::IsMember({"default", "ideal"}));
   app.add_option("--seed", o.seed, "random seed of sensors and wind");
-  app.add_flag("--realtime", o.realtime, "pace the simulation with the wall clock");
+  app.add_flag("--realtime", o.realtime,
+               "real-time mode: work-queue threads (SCHED_FIFO when permitted) against the "
+               "plant paced by the wall clock; prints the work-queue status table");
   app.add_option("--out", o.out, "output directory");
   app.add_option("--trajectory", o.trajectory_file, "fly this trajectory JSON instead of planning");
   app.add_option("--params", o.params_file, "board parameter file");
@@ -188,10 +226,10 @@ int main(int argc, char** argv) {
   if (!vehicle.init(vc, &err)) return fail_input(err);
 
   // ---- firmware
-  time::enable_lockstep(0);
+  if (!o.realtime) time::enable_lockstep(0);
   module::StartContext ctx;
   ctx.output_dir = o.out.c_str();
-  ctx.lockstep = true;
+  ctx.lockstep = !o.realtime;
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();
     if (!m->start(ctx)) return fail_input(std::string("module ") + m->name() + " failed to start");
@@ -207,14 +245,31 @@ int main(int argc, char** argv) {
   bus::Subscription<msg::SimGroundTruth> truth_sub{0};
   auto& mgr = wq::WorkQueueManager::instance();
   const uint64_t dt_us = vehicle.step_us();
-  const uint64_t max_us = static_cast<uint64_t>((traj.total_duration_s() + 150.0) * 1e6);
+  // Real-time: the plant's time is the stack's clock, started on a 10 ms grid so the 100 Hz
+  // metric samples fall on plant steps as in lockstep.
+  const uint64_t t_start_us = o.realtime ? (time::now_us() / 10000 + 2) * 10000 : 0;
+  const uint64_t max_us =
+      t_start_us + static_cast<uint64_t>((traj.total_duration_s() + 150.0) * 1e6);
+  if (o.realtime) {
+    mgr.start_threads(work_queue_status::thread_options_from_params(true));
+    raise_simulator_priority();
+  }
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
   const auto wall0 = std::chrono::steady_clock::now();
-  uint64_t t_us = 0;
+  uint64_t t_us = t_start_us;
   uint64_t next_progress_us = 0;
+  // Real-time: how late the simulator (the sensor "driver", highest priority) wakes for each
+  // step. The stack's jitter cannot be smaller: it is the OS's share of the figures.
+  wq::MicrosHistogram sim_wake_late;
   for (; t_us <= max_us && !op.finished() && !metrics.crashed(); t_us += dt_us) {
-    vehicle.publish_sensors(t_us);
-    mgr.advance_to(t_us);
+    if (o.realtime) {
+      time::sleep_until_us(t_us);  // the firmware threads run meanwhile
+      sim_wake_late.add(time::age_us(t_us, time::now_us()));
+      vehicle.publish_sensors(t_us);
+    } else {
+      vehicle.publish_sensors(t_us);
+      mgr.advance_to(t_us);
+    }
     vehicle.apply_actuators(t_us);
     op.step(t_us);
 
@@ -270,18 +325,15 @@ int main(int argc, char** argv) {
     if (tty && t_us >= next_progress_us) {
       next_progress_us = t_us + 250000;
       std::fprintf(stderr, "\r  t %6.1f s  %-8s  speed %5.1f m/s  alt %5.1f m  err %5.2f m   ",
-                   static_cast<double>(t_us) * 1e-6, sitl_app::to_string(op.phase()),
+                   static_cast<double>(t_us - t_start_us) * 1e-6, sitl_app::to_string(op.phase()),
                    ps.velocity_ned_mps.norm(), -ps.position_ned_m.z(),
                    op.in_mission() ? metrics.last_error_m() : 0.0);
-    }
-    if (o.realtime) {
-      const auto target = wall0 + std::chrono::microseconds(t_us);
-      std::this_thread::sleep_until(target);
     }
   }
   if (tty) std::fprintf(stderr, "\n");
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (o.realtime) mgr.stop_threads();
   for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
 
   bool ok = !metrics.crashed() && op.phase() == sitl_app::OperatorPhase::kDone;
@@ -305,9 +357,16 @@ int main(int argc, char** argv) {
                           {"logger", deadline_misses(wq::QueueId::kLogger)}};
   j["dshot"] = {{"frames", vehicle.stats().dshot_frames},
                 {"bad_crc", vehicle.stats().dshot_bad_crc}};
-  j["sim_s"] = static_cast<double>(t_us) * 1e-6;
+  const double sim_s = static_cast<double>(t_us - t_start_us) * 1e-6;
+  j["sim_s"] = sim_s;
   j["wall_s"] = wall_s;
-  j["realtime_factor"] = wall_s > 0 ? static_cast<double>(t_us) * 1e-6 / wall_s : 0.0;
+  j["realtime_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  if (o.realtime) {
+    j["work_queues"] = work_queue_status_json();
+    j["simulator_wake_late_us"] = {{"p50", sim_wake_late.quantile_us(0.5)},
+                                   {"p99", sim_wake_late.quantile_us(0.99)},
+                                   {"max", sim_wake_late.max_us()}};
+  }
   j["plan_ms"] = plan_ms;
   if (!faults.empty()) {
     j["faults"] = injector.to_json();
@@ -338,6 +397,14 @@ int main(int argc, char** argv) {
               j["estimator"]["att_rms_deg"].get<double>());
   std::printf("  sim %.1f s in %.1f s wall (%.0fx real time)\n", j["sim_s"].get<double>(), wall_s,
               j["realtime_factor"].get<double>());
+  if (o.realtime) {
+    static char status[8192];
+    mgr.format_status(status, sizeof(status));
+    std::printf("  simulator (sensor) wake-up late: p50 %.0f us, p99 %.0f us, max %.0f us\n",
+                sim_wake_late.quantile_us(0.5), sim_wake_late.quantile_us(0.99),
+                static_cast<double>(sim_wake_late.max_us()));
+    std::printf("  work queues (real-time mode):\n%s", status);
+  }
   if (metrics.crashed()) std::printf("  CRASHED: %s\n", metrics.crash_reason().c_str());
   if (!op.failure().empty()) std::printf("  operator: %s\n", op.failure().c_str());
 

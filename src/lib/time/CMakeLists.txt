@@ -1,1 +1,2 @@
 apflight_library(NAME time SOURCES clock.cpp)
+apflight_test(NAME clock SOURCES test/clock_test.cpp DEPENDS apflight::time)

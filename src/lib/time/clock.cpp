@@ -1,6 +1,7 @@
 #include "time/clock.hpp"
 
 #include <atomic>
+#include <cerrno>
 #include <ctime>
 
 namespace apflight::time {
@@ -35,6 +36,16 @@ bool lockstep_enabled() {
 void set_lockstep_time(Micros t_us) {
   Micros cur = g_sim_us.load(std::memory_order_relaxed);
   while (t_us > cur && !g_sim_us.compare_exchange_weak(cur, t_us, std::memory_order_acq_rel)) {
+  }
+}
+
+void sleep_until_us(Micros t_us) {
+  if (g_lockstep.load(std::memory_order_relaxed)) return;
+  const uint64_t abs_ns = g_start_ns + t_us * 1000u;
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(abs_ns / 1000000000ull);
+  ts.tv_nsec = static_cast<long>(abs_ns % 1000000000ull);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
 }
 

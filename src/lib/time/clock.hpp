@@ -18,6 +18,17 @@ bool lockstep_enabled();
 // Advances lockstep time (never backwards). Only the lockstep driver calls this.
 void set_lockstep_time(Micros t_us);
 
+// Age of a message stamped at stamp_us, at now_us. Saturates at 0: in real-time mode another
+// thread may publish (and stamp) a message after this one read now_us; unsigned now - stamp
+// would then wrap to ~584 000 years and a fresh message would look stale.
+inline Micros age_us(Micros stamp_us, Micros now_us) {
+  return now_us > stamp_us ? now_us - stamp_us : 0;
+}
+
+// Blocks the calling thread until now_us() >= t_us (real-time mode, absolute: no drift from
+// the caller's own run time). Returns at once in lockstep mode.
+void sleep_until_us(Micros t_us);
+
 // Wall-clock monotonic nanoseconds, for measuring run times (never for control).
 uint64_t wall_ns();
 

@@ -42,6 +42,7 @@ void WorkItem::ScheduleNow() {
 bool WorkItem::ScheduleOnInterval(uint64_t interval_us, uint64_t delay_us) {
   if (interval_us == 0) return false;
   interval_us_ = interval_us;
+  timer_period_us_ = interval_us;
   const uint64_t now = time::now_us();
   return WorkQueueManager::instance().queue(queue_).add_timer(
       this, now + (delay_us ? delay_us : interval_us));
@@ -160,11 +161,11 @@ void WorkQueue::fire_due_timers_locked(uint64_t now_us) {
     if (t->next_due_us_ <= now_us) {
       // Late by one or more whole periods: skip them, count them, realign to the grid.
       const uint64_t missed = (now_us - t->next_due_us_) / t->interval_us_ + 1;
-      t->stats_.deadline_misses += missed;
+      t->stats_.add_deadline_misses(missed);
       t->next_due_us_ += missed * t->interval_us_;
     }
     if (t->pending_.exchange(true, std::memory_order_acq_rel)) {
-      ++t->stats_.deadline_misses;  // previous period has not even started
+      t->stats_.add_deadline_misses(1);  // previous period has not even started
       continue;
     }
     t->ready_since_us_ = due;
@@ -192,15 +193,21 @@ WorkItem* WorkQueue::pop_locked() {
   return it;
 }
 
-namespace {
-void run_item(WorkItem* it, uint64_t ready_since_us, RunStats& stats, void (*run)(WorkItem*)) {
+void WorkQueue::run_item(WorkItem* it, uint64_t ready_since_us) {
   const uint64_t start_us = time::now_us();
   const uint64_t t0 = time::wall_ns();
-  run(it);
+  it->Run();
   const uint64_t t1 = time::wall_ns();
-  stats.record_run(t1 - t0, start_us > ready_since_us ? start_us - ready_since_us : 0);
+  it->stats_.record_run(start_us, start_us > ready_since_us ? start_us - ready_since_us : 0,
+                        t1 - t0, it->nominal_interval_us());
+  // An item run on publish misses its deadline when it finishes more than one nominal period
+  // after its input arrived (the next input is due). Measured on the stack's clock, so a
+  // lockstep run, where time stands still during Run, only misses if scheduled late.
+  if (it->interval_us_ == 0 && it->nominal_interval_us_ > 0 &&
+      time::now_us() - ready_since_us > it->nominal_interval_us_) {
+    it->stats_.add_deadline_misses(1);
+  }
 }
-}  // namespace
 
 bool WorkQueue::run_one() {
   WorkItem* it = nullptr;
@@ -213,27 +220,34 @@ bool WorkQueue::run_one() {
     // Cleared before Run so a publish during Run schedules the item again.
     it->pending_.store(false, std::memory_order_release);
   }
-  run_item(it, ready, it->stats_, [](WorkItem* w) { w->Run(); });
+  run_item(it, ready);
   return true;
 }
 
-bool WorkQueue::start_thread(bool realtime, int cpu) {
+WorkQueue::ThreadStart WorkQueue::start_thread(bool realtime, int cpu) {
   running_.store(true);
   thread_ = std::thread([this] { thread_main(); });
   pthread_setname_np(thread_.native_handle(), cfg_.name);
-  bool ok = true;
+  ThreadStart r{true, true};
   if (realtime) {
     sched_param sp{};
     sp.sched_priority = cfg_.rt_priority;
-    ok = pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp) == 0;
+    r.sched_fifo_ok = pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp) == 0;
   }
   if (cpu >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    pthread_setaffinity_np(thread_.native_handle(), sizeof(set), &set);
+    r.pin_ok = cpu < CPU_SETSIZE;
+    if (r.pin_ok) {
+      CPU_SET(cpu, &set);
+      r.pin_ok = pthread_setaffinity_np(thread_.native_handle(), sizeof(set), &set) == 0;
+    }
+    if (!r.pin_ok) {
+      std::fprintf(stderr, "work_queue: warning: cannot pin %s to CPU %d; it runs on any CPU\n",
+                   cfg_.name, cpu);
+    }
   }
-  return ok;
+  return r;
 }
 
 void WorkQueue::stop_thread() {
@@ -251,7 +265,7 @@ void WorkQueue::thread_main() {
       const uint64_t ready = it->ready_since_us_;
       it->pending_.store(false, std::memory_order_release);
       lock.unlock();
-      run_item(it, ready, it->stats_, [](WorkItem* w) { w->Run(); });
+      run_item(it, ready);
       lock.lock();
       continue;
     }
@@ -305,22 +319,28 @@ void WorkQueueManager::advance_to(time::Micros t_us) {
   run_ready();
 }
 
-int WorkQueueManager::start_threads(const ThreadOptions& opt) {
-  int refused = 0;
+StartResult WorkQueueManager::start_threads(const ThreadOptions& opt) {
+  StartResult r;
   if (opt.realtime && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    std::fprintf(stderr, "work_queue: warning: mlockall failed (not permitted?)\n");
+    r.mlock_failed = true;
+    std::fprintf(stderr,
+                 "work_queue: warning: mlockall failed (needs CAP_IPC_LOCK or a higher "
+                 "RLIMIT_MEMLOCK); pages may be swapped out\n");
   }
   for (int i = 0; i < kQueueCount; ++i) {
-    if (!queues_[i]->start_thread(opt.realtime, opt.cpu[i])) ++refused;
+    const WorkQueue::ThreadStart t = queues_[i]->start_thread(opt.realtime, opt.cpu[i]);
+    r.sched_fifo_refused += t.sched_fifo_ok ? 0 : 1;
+    r.pin_failed += t.pin_ok ? 0 : 1;
   }
-  if (refused > 0) {
-    std::fprintf(
-        stderr,
-        "work_queue: warning: SCHED_FIFO refused for %d queues; running at normal priority\n",
-        refused);
+  if (r.sched_fifo_refused > 0) {
+    std::fprintf(stderr,
+                 "work_queue: warning: SCHED_FIFO refused for %d of %d queues (needs root, "
+                 "CAP_SYS_NICE or RLIMIT_RTPRIO >= %d); running at normal priority: expect "
+                 "jitter and deadline misses under load\n",
+                 r.sched_fifo_refused, kQueueCount, kQueueConfigs[0].rt_priority);
   }
   threads_running_ = true;
-  return refused;
+  return r;
 }
 
 void WorkQueueManager::stop_threads() {
@@ -328,24 +348,49 @@ void WorkQueueManager::stop_threads() {
   threads_running_ = false;
 }
 
-int WorkQueueManager::format_status(char* buf, int size) const {
-  int n = std::snprintf(buf, static_cast<std::size_t>(size),
-                        "%-11s %-18s %8s %10s %9s %9s %9s %7s %7s\n", "queue", "item", "rate_hz",
-                        "runs", "mean_us", "max_us", "p99lat_us", "misses", "coalesc");
+int WorkQueueManager::collect_status(StatusRow* rows, int max_rows) const {
+  int n = 0;
   for (const WorkQueue* q : queues_) {
-    for (int i = 0; i < q->item_count() && n < size; ++i) {
+    for (int i = 0; i < q->item_count() && n < max_rows; ++i) {
       const WorkItem* it = q->item(i);
       const RunStats& s = it->stats();
-      const double rate = it->interval_us() ? 1e6 / static_cast<double>(it->interval_us()) : 0.0;
-      n += std::snprintf(buf + n, static_cast<std::size_t>(size - n),
-                         "%-11s %-18s %8.1f %10llu %9.2f %9.2f %9.0f %7llu %7llu\n", q->name(),
-                         it->name(), rate, static_cast<unsigned long long>(s.runs), s.mean_run_us(),
-                         s.max_run_us(), s.latency_quantile_us(0.99),
-                         static_cast<unsigned long long>(s.deadline_misses),
-                         static_cast<unsigned long long>(s.coalesced));
+      const uint64_t nominal = it->nominal_interval_us();
+      rows[n++] = StatusRow{q->name(),
+                            it->name(),
+                            nominal ? 1e6 / static_cast<double>(nominal) : 0.0,
+                            s.measured_rate_hz(),
+                            s.runs.load(std::memory_order_relaxed),
+                            s.mean_run_us(),
+                            s.max_run_us(),
+                            s.latency_quantile_us(0.99),
+                            nominal ? s.jitter_quantile_us(0.99) : 0.0,
+                            static_cast<double>(s.jitter.max_us()),
+                            s.deadline_misses.load(std::memory_order_relaxed),
+                            s.coalesced.load(std::memory_order_relaxed)};
     }
   }
   return n;
+}
+
+int WorkQueueManager::format_status(char* buf, int size) const {
+  if (size <= 0) return 0;
+  constexpr int kMaxRows = kQueueCount * WorkQueue::kMaxItems;
+  StatusRow rows[kMaxRows];
+  const int count = collect_status(rows, kMaxRows);
+  auto room = [&](int used) { return static_cast<std::size_t>(used < size ? size - used : 0); };
+  int n = std::snprintf(buf, room(0), "%-11s %-18s %8s %10s %9s %9s %10s %10s %10s %7s %7s\n",
+                        "queue", "item", "rate_hz", "runs", "mean_us", "max_us", "p99lat_us",
+                        "p99jit_us", "maxjit_us", "misses", "coalesc");
+  for (int i = 0; i < count && n < size; ++i) {
+    const StatusRow& r = rows[i];
+    n += std::snprintf(buf + n, room(n),
+                       "%-11s %-18s %8.1f %10llu %9.2f %9.2f %10.0f %10.0f %10.0f %7llu %7llu\n",
+                       r.queue, r.item, r.measured_rate_hz, static_cast<unsigned long long>(r.runs),
+                       r.run_mean_us, r.run_max_us, r.latency_p99_us, r.jitter_p99_us,
+                       r.jitter_max_us, static_cast<unsigned long long>(r.deadline_misses),
+                       static_cast<unsigned long long>(r.coalesced));
+  }
+  return n < size ? n : size - 1;
 }
 
 }  // namespace apflight::wq

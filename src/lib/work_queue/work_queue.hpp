@@ -46,6 +46,12 @@ class WorkItem : public bus::PublishListener {
   // Runs every interval_us, first after delay_us (0: one interval from now).
   bool ScheduleOnInterval(uint64_t interval_us, uint64_t delay_us = 0);
   void ScheduleClear();
+  // The period an item run on publish should keep (e.g. one IMU sample), so its start-to-start
+  // jitter is measured; timer items use their interval.
+  void set_nominal_interval_us(uint64_t period_us) { nominal_interval_us_ = period_us; }
+  uint64_t nominal_interval_us() const {
+    return nominal_interval_us_ ? nominal_interval_us_ : timer_period_us_;
+  }
   // Runs this item whenever a topic instance is published (a callback subscription).
   bool ScheduleOnPublish(bus::TopicBufferBase& topic, int instance = 0);
 
@@ -65,10 +71,12 @@ class WorkItem : public bus::PublishListener {
   const char* name_;
   QueueId queue_;
   std::atomic<bool> pending_{false};
-  WorkItem* next_ = nullptr;     // pending list link (guarded by the queue mutex)
-  uint64_t interval_us_ = 0;     // 0: not on a timer
-  uint64_t next_due_us_ = 0;     // timer deadline (guarded by the queue mutex)
-  uint64_t ready_since_us_ = 0;  // when it became ready, for the latency histogram
+  WorkItem* next_ = nullptr;  // pending list link (guarded by the queue mutex)
+  uint64_t interval_us_ = 0;  // 0: not on a timer
+  uint64_t nominal_interval_us_ = 0;
+  uint64_t timer_period_us_ = 0;  // the last interval, kept after ScheduleClear for the table
+  uint64_t next_due_us_ = 0;      // timer deadline (guarded by the queue mutex)
+  uint64_t ready_since_us_ = 0;   // when it became ready, for the latency histogram
   RunStats stats_;
   std::array<bus::TopicBufferBase*, kMaxCallbackTopics> cb_topics_{};
   std::array<int, kMaxCallbackTopics> cb_instances_{};
@@ -80,6 +88,10 @@ class WorkQueue {
   static constexpr int kMaxItems = 32;
 
   explicit WorkQueue(const QueueConfig& cfg) : cfg_(cfg) {}
+  struct ThreadStart {
+    bool sched_fifo_ok;
+    bool pin_ok;
+  };
   const char* name() const { return cfg_.name; }
   const QueueConfig& config() const { return cfg_; }
 
@@ -96,7 +108,7 @@ class WorkQueue {
   bool run_one();  // runs the first ready item; false if none
 
   // --- threaded execution
-  bool start_thread(bool realtime, int cpu);  // returns false if SCHED_FIFO was refused
+  ThreadStart start_thread(bool realtime, int cpu);
   void stop_thread();
 
   // Items attached to this queue (for the status table).
@@ -105,6 +117,7 @@ class WorkQueue {
 
  private:
   void thread_main();
+  static void run_item(WorkItem* it, uint64_t ready_since_us);
   WorkItem* pop_locked();
   void fire_due_timers_locked(uint64_t now_us);
   uint64_t next_due_locked() const;
@@ -126,6 +139,29 @@ struct ThreadOptions {
   std::array<int, kQueueCount> cpu{-1, -1, -1, -1, -1};  // CPU to pin each queue to, -1: any
 };
 
+// What start_threads could not grant (each also reported on stderr).
+struct StartResult {
+  int sched_fifo_refused = 0;  // queues left at normal priority
+  int pin_failed = 0;          // queues whose CPU pinning failed (no such CPU, not permitted)
+  bool mlock_failed = false;
+};
+
+// A work item's statistics at one moment, for the status table and the status topic.
+struct StatusRow {
+  const char* queue;
+  const char* item;
+  double nominal_rate_hz;   // from the interval or nominal period (0: event-driven)
+  double measured_rate_hz;  // runs per second between the first and the last start
+  uint64_t runs;
+  double run_mean_us;
+  double run_max_us;
+  double latency_p99_us;  // start minus due (timer) or ready time
+  double jitter_p99_us;   // |period - nominal period|; 0 without a nominal
+  double jitter_max_us;
+  uint64_t deadline_misses;
+  uint64_t coalesced;
+};
+
 class WorkQueueManager {
  public:
   static WorkQueueManager& instance();
@@ -137,12 +173,18 @@ class WorkQueueManager {
   // Runs everything ready now (highest-priority queue first) without moving time.
   void run_ready();
 
-  // Threaded mode. Returns the number of queues whose real-time request was refused.
-  int start_threads(const ThreadOptions& opt);
+  // Threaded mode: one thread per queue, SCHED_FIFO at the queue's priority and mlockall when
+  // opt.realtime, pinned where opt.cpu says.
+  StartResult start_threads(const ThreadOptions& opt);
   void stop_threads();
   bool threads_running() const { return threads_running_; }
 
-  // Writes a status table (queue, item, rate, runs, mean/max run time, p99 latency, misses).
+  // One row per work item of every queue, highest-priority queue first; returns the count
+  // (at most max_rows).
+  int collect_status(StatusRow* rows, int max_rows) const;
+  // Writes the status table (one line per item: queue, item, measured rate, runs, mean/max run
+  // time, p99 start latency, p99 and max period jitter, deadline misses, coalesced); returns its
+  // length.
   int format_status(char* buf, int size) const;
 
  private:

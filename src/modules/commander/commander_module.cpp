@@ -90,7 +90,7 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     commander::VehicleStatus s;
     s.time_us = now;
     state_sub_.copy(&state_);
-    const bool have_state = state_.timestamp != 0 && now - state_.timestamp < 100000;
+    const bool have_state = state_.timestamp != 0 && time::age_us(state_.timestamp, now) < 100000;
     s.estimate_valid =
         have_state && state_.attitude_valid && state_.velocity_valid && state_.position_valid;
     s.dead_reckoning = state_.dead_reckoning;
@@ -102,7 +102,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     const bool have_cmd = mpc_command_sub_.copy(&mc);
     s.mpc_ok = have_status && (ms.status == msg::MpcStatus::STATUS_OK ||
                                ms.status == msg::MpcStatus::STATUS_QP_MAX_ITER);
-    s.mpc_command_fresh = have_cmd && mc.valid && now - mc.timestamp <= mpc_timeout_us_;
+    s.mpc_command_fresh =
+        have_cmd && mc.valid && time::age_us(mc.timestamp, now) <= mpc_timeout_us_;
     if (trajectory_sub_.update(&trajectory_) || trajectory_.piece_count > 0) {
       s.trajectory_loaded = trajectory_.piece_count > 0;
       s.trajectory_start_ned_m =
@@ -115,7 +116,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
         total_s += trajectory_.duration_s[i];
       s.trajectory_complete = static_cast<double>(now - mission_start_us_) * 1e-6 >= total_s;
     }
-    s.offboard_link_alive = !link_seen_ || now - last_heartbeat_us_ <= link_timeout_us_;
+    s.offboard_link_alive =
+        !link_seen_ || time::age_us(last_heartbeat_us_, now) <= link_timeout_us_;
     const double speed = std::sqrt(state_.velocity_mps[0] * state_.velocity_mps[0] +
                                    state_.velocity_mps[1] * state_.velocity_mps[1] +
                                    state_.velocity_mps[2] * state_.velocity_mps[2]);

@@ -12,6 +12,7 @@
 #include "param/param.hpp"
 #include "time/clock.hpp"
 #include "work_queue/work_queue.hpp"
+#include "work_queue_status/thread_options.hpp"
 
 namespace apflight::estimator {
 
@@ -60,6 +61,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
       std::fprintf(stderr, "estimator: invalid c_z estimator parameters\n");
       return false;
     }
+    set_nominal_interval_us(work_queue_status::inner_loop_period_us());  // one run per IMU sample
     return ScheduleOnPublish(bus::topic_storage<msg::SensorImu>(), 0);
   }
 

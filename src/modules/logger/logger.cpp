@@ -27,7 +27,7 @@ constexpr ProfileEntry kProfile[] = {
     {TopicId::vehicle_command_ack, 0, false}, {TopicId::sensor_imu, 0, false},
     {TopicId::sensor_gnss, 0, false},         {TopicId::sensor_baro, 0, false},
     {TopicId::sensor_mag, 0, false},          {TopicId::dshot_frames, 10000, false},
-    {TopicId::trajectory, 0, false},
+    {TopicId::trajectory, 0, false},          {TopicId::work_queue_status, 0, true},
 };
 }  // namespace
 

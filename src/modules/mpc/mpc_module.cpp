@@ -93,8 +93,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     status_sub_.copy(&status_);
     update_trajectory();
     msg::VehicleState s{};
-    const bool have_state = state_sub_.copy(&s) && now - s.timestamp < 50000 && s.attitude_valid &&
-                            s.velocity_valid && s.position_valid;
+    const bool have_state = state_sub_.copy(&s) && time::age_us(s.timestamp, now) < 50000 &&
+                            s.attitude_valid && s.velocity_valid && s.position_valid;
     const bool flying = status_.nav_state == VehicleStatus::NAV_TAKEOFF ||
                         status_.nav_state == VehicleStatus::NAV_HOLD ||
                         status_.nav_state == VehicleStatus::NAV_MISSION ||

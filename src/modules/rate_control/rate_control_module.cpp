@@ -15,6 +15,7 @@
 #include "time/clock.hpp"
 #include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
+#include "work_queue_status/thread_options.hpp"
 
 namespace apflight::rate_control_module {
 
@@ -54,6 +55,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       std::fprintf(stderr, "rate_control: invalid configuration\n");
       return false;
     }
+    set_nominal_interval_us(work_queue_status::inner_loop_period_us());  // one run per IMU sample
     return ScheduleOnPublish(bus::topic_storage<msg::VehicleState>(), 0);
   }
 
@@ -72,7 +74,8 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     status_sub_.copy(&status_);
     const uint64_t now = time::now_us();
     const bool have_cmd = mpc_sub_.copy(&cmd_);
-    const bool mpc_fresh = have_cmd && cmd_.valid && now - cmd_.timestamp <= mpc_timeout_us_;
+    const bool mpc_fresh =
+        have_cmd && cmd_.valid && time::age_us(cmd_.timestamp, now) <= mpc_timeout_us_;
 
     Mode mode = Mode::kOff;
     uint8_t source = msg::RateSetpoint::SOURCE_IDLE;

@@ -2,6 +2,8 @@
 // variable with a bounded timeout; never sleeps.
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -46,4 +48,46 @@ TEST(ThreadedWorkQueue, IntervalAndImmediateItemsRunOnTheQueueThread) {
   EXPECT_NE(periodic.thread_id, std::this_thread::get_id());
   EXPECT_NE(periodic.thread_id, immediate.thread_id);
   EXPECT_GE(periodic.stats().runs, 50u);
+}
+
+namespace {
+struct CpuRecorder final : wq::WorkItem {
+  explicit CpuRecorder(wq::QueueId q) : WorkItem("cpu_recorder", q) {}
+  void Run() override {
+    std::lock_guard<std::mutex> lock(m);
+    cpu = sched_getcpu();
+    ran = true;
+    cv.notify_all();
+  }
+  bool wait_for_run() {
+    std::unique_lock<std::mutex> lock(m);
+    return cv.wait_for(lock, std::chrono::seconds(10), [&] { return ran; });
+  }
+  std::mutex m;
+  std::condition_variable cv;
+  bool ran = false;
+  int cpu = -1;
+};
+}  // namespace
+
+TEST(ThreadedWorkQueue, QueuesRunOnTheirPinnedCpuAndABadCpuIsReported) {
+  auto& mgr = wq::WorkQueueManager::instance();
+  cpu_set_t allowed;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(allowed), &allowed), 0);
+  int last_cpu = -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &allowed)) last_cpu = c;
+  }
+  ASSERT_GE(last_cpu, 0);
+  wq::ThreadOptions opt;
+  opt.cpu[static_cast<int>(wq::QueueId::kMpc)] = last_cpu;
+  opt.cpu[static_cast<int>(wq::QueueId::kLogger)] = CPU_SETSIZE + 1;  // no such CPU
+  CpuRecorder pinned(wq::QueueId::kMpc);
+  const wq::StartResult r = mgr.start_threads(opt);
+  pinned.ScheduleNow();
+  ASSERT_TRUE(pinned.wait_for_run());
+  mgr.stop_threads();
+  EXPECT_EQ(pinned.cpu, last_cpu);
+  EXPECT_EQ(r.pin_failed, 1);
+  EXPECT_EQ(r.sched_fifo_refused, 0);  // not asked for
 }

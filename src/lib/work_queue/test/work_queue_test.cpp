@@ -202,3 +202,65 @@ TEST_F(LockstepTest, StatusTableListsItems) {
   EXPECT_NE(std::string(buf).find("50.0"), std::string::npos);
   r.ScheduleClear();
 }
+
+TEST(RunStats, JitterIsTheDeviationOfThePeriodFromTheNominal) {
+  wq::RunStats s;
+  // 400 Hz nominal; 100 periods: 98 exact, one 40 us late, one 300 us early.
+  uint64_t t = 1000;
+  s.record_run(t, 0, 1000, 2500);
+  for (int i = 0; i < 100; ++i) {
+    const uint64_t period = i == 10 ? 2540 : (i == 20 ? 2200 : 2500);
+    t += period;
+    s.record_run(t, 0, 1000, 2500);
+  }
+  EXPECT_EQ(s.jitter.total(), 100u);            // the first run has no period
+  EXPECT_EQ(s.jitter_quantile_us(0.98), 8.0);   // exact periods: the first bucket
+  EXPECT_EQ(s.jitter_quantile_us(0.99), 48.0);  // 40 us lands in [40, 48)
+  EXPECT_EQ(s.jitter_quantile_us(1.0), 304.0);  // 300 us in [296, 304)
+  EXPECT_EQ(s.jitter.max_us(), 300u);
+  EXPECT_NEAR(s.measured_rate_hz(), 100.0 * 1e6 / static_cast<double>(t - 1000), 1e-9);
+  EXPECT_DOUBLE_EQ(s.mean_run_us(), 1.0);
+
+  wq::RunStats no_nominal;
+  no_nominal.record_run(0, 0, 1, 0);
+  no_nominal.record_run(2500, 0, 1, 0);
+  EXPECT_EQ(no_nominal.jitter.total(), 0u);
+}
+
+TEST_F(LockstepTest, CallbackItemsAreMeasuredAgainstTheirNominalPeriod) {
+  Trace trace;
+  Recorder r("on_publish", QueueId::kEstimator, &trace);
+  r.set_nominal_interval_us(2500);
+  EXPECT_EQ(r.nominal_interval_us(), 2500u);
+  // Published every 2.5 ms except once 1 ms late (and so 1 ms early the period after).
+  uint64_t t = start_;
+  for (int i = 0; i < 200; ++i) {
+    t += 2500;
+    const uint64_t at = i == 100 ? t + 1000 : t;
+    WorkQueueManager::instance().advance_to(at);
+    r.ScheduleNow();
+    WorkQueueManager::instance().run_ready();
+  }
+  EXPECT_EQ(r.stats().runs, 200u);
+  EXPECT_EQ(r.stats().jitter.total(), 199u);
+  EXPECT_EQ(r.stats().jitter_quantile_us(0.98), 8.0);
+  EXPECT_EQ(r.stats().jitter_quantile_us(1.0), 1008.0);
+  char buf[4096];
+  WorkQueueManager::instance().format_status(buf, sizeof(buf));
+  EXPECT_NE(std::string(buf).find("p99jit_us"), std::string::npos);
+}
+
+TEST_F(LockstepTest, ACallbackItemStartedAfterItsNextInputWasDueIsADeadlineMiss) {
+  Trace trace;
+  Recorder r("late_reader", QueueId::kEstimator, &trace);
+  r.set_nominal_interval_us(2500);
+  r.ScheduleNow();
+  time::set_lockstep_time(start_ + 2000);  // runs 2 ms after its input: in time
+  WorkQueueManager::instance().run_ready();
+  EXPECT_EQ(r.stats().deadline_misses, 0u);
+  r.ScheduleNow();
+  time::set_lockstep_time(start_ + 5000);  // 3 ms: the next input was due
+  WorkQueueManager::instance().run_ready();
+  EXPECT_EQ(r.stats().runs, 2u);
+  EXPECT_EQ(r.stats().deadline_misses, 1u);
+}

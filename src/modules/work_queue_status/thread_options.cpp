@@ -1,0 +1,24 @@
+#include "work_queue_status/thread_options.hpp"
+
+#include <cmath>
+
+#include "param/param.hpp"
+
+namespace apflight::work_queue_status {
+
+wq::ThreadOptions thread_options_from_params(bool realtime) {
+  wq::ThreadOptions opt;
+  opt.realtime = realtime;
+  opt.cpu[static_cast<int>(wq::QueueId::kRateCtrl)] = param::get_int(param::Id::WQ_CPU_RATE);
+  opt.cpu[static_cast<int>(wq::QueueId::kEstimator)] = param::get_int(param::Id::WQ_CPU_EST);
+  opt.cpu[static_cast<int>(wq::QueueId::kMpc)] = param::get_int(param::Id::WQ_CPU_MPC);
+  opt.cpu[static_cast<int>(wq::QueueId::kLpDefault)] = param::get_int(param::Id::WQ_CPU_LP);
+  opt.cpu[static_cast<int>(wq::QueueId::kLogger)] = param::get_int(param::Id::WQ_CPU_LOG);
+  return opt;
+}
+
+uint64_t inner_loop_period_us() {
+  return static_cast<uint64_t>(std::lround(1e6 / param::get(param::Id::WQ_INNER_HZ)));
+}
+
+}  // namespace apflight::work_queue_status

@@ -1,0 +1,13 @@
+#pragma once
+// The board's real-time settings (WQ_* parameters) as work-queue thread options.
+#include "work_queue/work_queue.hpp"
+
+namespace apflight::work_queue_status {
+
+// SCHED_FIFO + mlockall as asked, each queue pinned to its WQ_CPU_* CPU (-1: any).
+wq::ThreadOptions thread_options_from_params(bool realtime);
+
+// The nominal period of the items run once per IMU sample (WQ_INNER_HZ) [us].
+uint64_t inner_loop_period_us();
+
+}  // namespace apflight::work_queue_status
