@@ -246,7 +246,8 @@ int main(int argc, char** argv) {
   auto& mgr = wq::WorkQueueManager::instance();
   const uint64_t dt_us = vehicle.step_us();
   // Real-time: the plant's time is the stack's clock, started on a 10 ms grid so the 100 Hz
-  // metric samples fall on plant steps as in lockstep.
+  // metric samples fall on plant steps (the mission's start, stamped by the commander's
+  // thread, is not on that grid: tracking is sampled on the plant's grid instead).
   const uint64_t t_start_us = o.realtime ? (time::now_us() / 10000 + 2) * 10000 : 0;
   const uint64_t max_us =
       t_start_us + static_cast<uint64_t>((traj.total_duration_s() + 150.0) * 1e6);
@@ -297,7 +298,7 @@ int main(int argc, char** argv) {
     }
 
     if (op.in_mission() && t_us >= op.mission_start_us() &&
-        (t_us - op.mission_start_us()) % 10000 == 0) {
+        (t_us - (o.realtime ? t_start_us : op.mission_start_us())) % 10000 == 0) {
       const double tt = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
       if (tt <= traj.total_duration_s()) {
         metrics.add_tracking(tt, ps.position_ned_m, traj.position(tt), po.air.beta_rad,
