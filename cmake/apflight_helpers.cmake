@@ -57,6 +57,9 @@ function(apflight_test)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 120)
   endif()
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    math(EXPR A_TIMEOUT "${A_TIMEOUT} * 5")  # qemu-user runs the numerical sweeps ~10x slower
+  endif()
   gtest_discover_tests(${tgt} DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
     PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS ${A_NAME}
