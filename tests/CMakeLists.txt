@@ -4,21 +4,33 @@ add_library(apflight_test_support STATIC support/allocation_counter.cpp support/
   support/sitl_flight.cpp)
 target_link_libraries(apflight_test_support PUBLIC apflight_build_flags nlohmann_json::nlohmann_json)
 if(TARGET apflight_sitl)
-  apflight_test(NAME sitl_flight SOURCES sitl/sitl_flight_test.cpp DEPENDS nlohmann_json::nlohmann_json apflight_test_support TIMEOUT 600 LABELS integration)
-  add_dependencies(test_sitl_flight apflight_sitl apflight_ulog_tool)
-  apflight_test(NAME baseline_flight SOURCES sitl/baseline_flight_test.cpp DEPENDS apflight_test_support TIMEOUT 300 LABELS integration)
-  add_dependencies(test_baseline_flight apflight_sitl)
   apflight_test(NAME rate_step SOURCES sitl/rate_step_test.cpp DEPENDS apflight_modules apflight::sitl_vehicle LABELS integration)
-  apflight_test(NAME sitl_invariants SOURCES sitl/invariants_test.cpp
-    ${CMAKE_SOURCE_DIR}/src/apps/apflight_sitl/invariants.cpp
-    DEPENDS apflight_core apflight::dshot nlohmann_json::nlohmann_json)
-  target_include_directories(test_sitl_invariants PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
-  # Every fault of the README's Reliability table, flown and checked (tools/fault_table.py).
-  add_test(NAME fault_campaign COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/fault_table.py
-    --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/test_runs/faults --jobs 1)
-  set_tests_properties(fault_campaign PROPERTIES TIMEOUT 900 LABELS integration)
+  if(CMAKE_CROSSCOMPILING)
+    # Cross-compiled boards: one short hover flight under the emulator (the flight suite, which
+    # starts the SITL binary from the test process, runs natively).
+    add_test(NAME sitl_hover_emulated
+      COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sitl/check_flight.py
+              ${CMAKE_BINARY_DIR}/test_runs/hover_emulated
+              --max maxae_m=0.3 --max estimator.pos_rms_m=0.05 --max mpc_failures=0
+              -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:apflight_sitl>
+              --scenario hover --airframe lyu_global --quiet --no-plots)
+    set_tests_properties(sitl_hover_emulated PROPERTIES TIMEOUT 900 LABELS integration)
+  else()
+    apflight_test(NAME sitl_flight SOURCES sitl/sitl_flight_test.cpp DEPENDS nlohmann_json::nlohmann_json apflight_test_support TIMEOUT 600 LABELS integration)
+    add_dependencies(test_sitl_flight apflight_sitl apflight_ulog_tool)
+    apflight_test(NAME baseline_flight SOURCES sitl/baseline_flight_test.cpp DEPENDS apflight_test_support TIMEOUT 300 LABELS integration)
+    add_dependencies(test_baseline_flight apflight_sitl)
+    apflight_test(NAME sitl_invariants SOURCES sitl/invariants_test.cpp
+      ${CMAKE_SOURCE_DIR}/src/apps/apflight_sitl/invariants.cpp
+      DEPENDS apflight_core apflight::dshot nlohmann_json::nlohmann_json)
+    target_include_directories(test_sitl_invariants PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
+    # Every fault of the README's Reliability table, flown and checked (tools/fault_table.py).
+    add_test(NAME fault_campaign COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/fault_table.py
+      --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/test_runs/faults --jobs 1)
+    set_tests_properties(fault_campaign PROPERTIES TIMEOUT 900 LABELS integration)
+  endif()
 endif()
-if(TARGET apflight_sitl AND TARGET apflight_gcs)
+if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
   apflight_test(NAME dds_flight SOURCES dds/dds_flight_test.cpp
     DEPENDS apflight_gcs_lib apflight::offboard_validation nlohmann_json::nlohmann_json apflight_test_support
     TIMEOUT 300 LABELS integration)
@@ -31,11 +43,11 @@ endif()
 find_package(fastrtps QUIET)
 find_package(fastcdr QUIET)
 find_program(APFLIGHT_FASTDDSGEN fastddsgen)
-if(TARGET apflight_sitl AND TARGET apflight_gcs AND fastrtps_FOUND AND fastcdr_FOUND AND APFLIGHT_FASTDDSGEN)
+if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING AND fastrtps_FOUND AND fastcdr_FOUND AND APFLIGHT_FASTDDSGEN)
   add_subdirectory(dds/fastdds_peer)
   apflight_test(NAME dds_interop SOURCES dds/dds_interop_test.cpp
     DEPENDS apflight_gcs_lib apflight_test_support TIMEOUT 120 LABELS integration)
   add_dependencies(test_dds_interop apflight_sitl fastdds_vehicle_state_sub)
-elseif(APFLIGHT_BUILD_TESTS)
+elseif(APFLIGHT_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
   message(WARNING "Fast DDS or fastddsgen missing (run tools/setup.sh): no DDS interoperability test")
 endif()

@@ -175,40 +175,40 @@ int latency(int samples) {
 
 void print_stats(const char* label, const wq::RunStats& s, double seconds) {
   std::printf(
-      "  %-34s runs %6llu (%.1f Hz)  run mean %5.2f us  max so far %6.1f us  start latency "
+      "  %-34s runs %6llu (%.1f Hz)  run mean %5.2f us  max %6.1f us  start latency "
       "p50 %4.0f us  p99 %4.0f us  misses %llu\n",
-      label, static_cast<unsigned long long>(s.runs), static_cast<double>(s.runs) / seconds,
-      s.mean_run_us(), s.max_run_us(), s.latency_quantile_us(0.5), s.latency_quantile_us(0.99),
-      static_cast<unsigned long long>(s.deadline_misses));
+      label, static_cast<unsigned long long>(s.runs.load()),
+      static_cast<double>(s.runs.load()) / seconds, s.mean_run_us(), s.max_run_us(),
+      s.latency_quantile_us(0.5), s.latency_quantile_us(0.99),
+      static_cast<unsigned long long>(s.deadline_misses.load()));
 }
 
 int loop(double seconds) {
-  static LoopItem item;
-  item.ScheduleOnInterval(2500);
+  // One item per case, so each case's statistics are its own (the counters are not copyable).
+  static LoopItem without_bridge;
+  static LoopItem with_bridge;
+  without_bridge.ScheduleOnInterval(2500);
   wq::ThreadOptions opt;
   opt.realtime = true;
   auto& mgr = wq::WorkQueueManager::instance();
-  const int refused = mgr.start_threads(opt);
-  std::printf("400 Hz loop on rate_ctrl (%s), %.0f s per case\n",
-              refused == 0 ? "SCHED_FIFO" : "SCHED_FIFO refused: normal priority", seconds);
+  const wq::StartResult started = mgr.start_threads(opt);
+  std::printf(
+      "400 Hz loop on rate_ctrl (%s), %.0f s per case\n",
+      started.sched_fifo_refused == 0 ? "SCHED_FIFO" : "SCHED_FIFO refused: normal priority",
+      seconds);
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  const wq::RunStats without = item.stats();
+  without_bridge.ScheduleClear();
   if (!start_bridge()) return 1;
   std::vector<pid_t> subs;
   for (int i = 0; i < 3; ++i)
     subs.push_back(spawn_self(
         {"receiver", "--samples", "100000000", "--duration", std::to_string(seconds + 25.0)}));
   std::this_thread::sleep_for(std::chrono::seconds(3));  // discovery and matching
-  const wq::RunStats before = item.stats();
+  with_bridge.ScheduleOnInterval(2500);
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  wq::RunStats with = item.stats();
-  // The second case only: subtract the counters at its start (histogram and totals).
-  with.runs -= before.runs;
-  with.run_ns_total -= before.run_ns_total;
-  with.deadline_misses -= before.deadline_misses;
-  for (std::size_t b = 0; b < with.latency_hist.size(); ++b)
-    with.latency_hist[b] -= before.latency_hist[b];
-  // (run_ns_max is the maximum over both cases' whole time so far: reported as such.)
+  with_bridge.ScheduleClear();
+  const wq::RunStats& without = without_bridge.stats();
+  const wq::RunStats& with = with_bridge.stats();
   print_stats("without bridge", without, seconds);
   print_stats("bridge, 3 subscribers @ 50 Hz", with, seconds);
   char status[8192];
@@ -270,15 +270,14 @@ int flooder(double rate_hz, double seconds) {
 }
 
 int flood(double rate_hz, double seconds) {
-  static LoopItem item;
-  item.ScheduleOnInterval(2500);
+  static LoopItem item;  // runs only while the flooder runs: its statistics are the flood's
   module::StartContext ctx;
   module::Module* commander = module::find("commander");
   if (commander == nullptr || !commander->start(ctx) || !start_bridge()) return 1;
   wq::ThreadOptions opt;
   opt.realtime = true;
   auto& mgr = wq::WorkQueueManager::instance();
-  const int refused = mgr.start_threads(opt);
+  const wq::StartResult started = mgr.start_threads(opt);
   int pipefd[2];
   if (pipe(pipefd) != 0) return 1;
   posix_spawn_file_actions_t fa;
@@ -293,15 +292,11 @@ int flood(double rate_hz, double seconds) {
   pid_t pid = -1;
   if (posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ) != 0) return 1;
   close(pipefd[1]);
-  const wq::RunStats before = item.stats();
+  item.ScheduleOnInterval(2500);
   int status = 0;
   waitpid(pid, &status, 0);
-  wq::RunStats during = item.stats();
-  during.runs -= before.runs;
-  during.run_ns_total -= before.run_ns_total;
-  during.deadline_misses -= before.deadline_misses;
-  for (std::size_t b = 0; b < during.latency_hist.size(); ++b)
-    during.latency_hist[b] -= before.latency_hist[b];
+  item.ScheduleClear();
+  const wq::RunStats& during = item.stats();
   char buf[512] = {};
   const ssize_t n = read(pipefd[0], buf, sizeof(buf) - 1);
   close(pipefd[0]);
@@ -313,7 +308,7 @@ int flood(double rate_hz, double seconds) {
     return 1;
   }
   std::printf("flood: %.0f commands/s for %.0f s (1/4 unknown code, 1/4 NaN, 1/2 valid), %s\n",
-              rate_hz, seconds, refused == 0 ? "SCHED_FIFO" : "normal priority");
+              rate_hz, seconds, started.sched_fifo_refused == 0 ? "SCHED_FIFO" : "normal priority");
   print_stats("400 Hz loop during the flood", during, seconds + 3.0);
   std::printf(
       "  sent %llu (write failures %llu); bridge took %u from DDS: %u rejected by "
