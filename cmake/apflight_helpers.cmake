@@ -2,7 +2,7 @@
 #
 #   apflight_library(NAME <n> [SOURCES ...] [DEPENDS ...])   -> target apflight_<n>, alias apflight::<n>
 #   apflight_module(NAME <n> SOURCES ... [DEPENDS ...])      -> built when Kconfig selects MODULES_<N>
-#   apflight_test(NAME <n> SOURCES ... [DEPENDS ...] [LABELS ...] [TIMEOUT s])
+#   apflight_test(NAME <n> SOURCES ... [DEPENDS ...] [LABELS ...] [TIMEOUT s] [NO_SANITIZE])
 #   apflight_benchmark(SOURCES ... [DEPENDS ...])            -> linked into the one apflight_bench binary
 #
 # Include paths: src/lib (so "flatness/flatness.hpp"), src/modules, and the generated headers.
@@ -47,8 +47,9 @@ function(apflight_module)
 endfunction()
 
 function(apflight_test)
-  cmake_parse_arguments(A "" "NAME;TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
-  if(NOT APFLIGHT_BUILD_TESTS)
+  cmake_parse_arguments(A "NO_SANITIZE" "NAME;TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  # NO_SANITIZE: the test cannot run under ASan (e.g. it replaces malloc); not built there.
+  if(NOT APFLIGHT_BUILD_TESTS OR (A_NO_SANITIZE AND APFLIGHT_SANITIZE))
     return()
   endif()
   set(tgt test_${A_NAME})
