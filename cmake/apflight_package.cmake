@@ -8,6 +8,8 @@ if(NOT CONFIG_BOARD_PACKAGE)
   return()
 endif()
 
+# The image holds the flight binary only: installing it must not wait for every test target.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 set(APFLIGHT_DDS_CONFIG_DIR "${CMAKE_SOURCE_DIR}/config/dds" CACHE PATH
     "DDS configuration shipped in the image as /etc/apflight/dds")
 install(TARGETS apflight RUNTIME DESTINATION usr/bin)
