@@ -84,7 +84,7 @@ FUZZ_SECONDS ?= 30
 # floating point (passes with GCC; no sanitizer report); the integration tests, by name
 # (apflight_test does not apply its LABELS): one 50 s SITL flight takes ~120 s CPU in this
 # tree and they fly ~30. Run one by hand: build/sanitize/bin/apflight-sitl --no-plots.
-SANITIZE_CTEST_ARGS ?= -E '^(Lbfgs[.]QuadraticMatchesLinearSolve|SitlFlight[.].*|RateStep[.].*|fault_campaign)$$'
+SANITIZE_CTEST_ARGS ?= -E '^(Lbfgs[.]QuadraticMatchesLinearSolve|(SitlFlight|BaselineFlight|RateStep|DdsFlight|DdsSecurity|DdsInterop)[.].*|fault_campaign)$$'
 configure-sanitize: setup
 	@CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) \
 	  -DAPFLIGHT_WERROR=OFF -DAPFLIGHT_SANITIZE=ON -DAPFLIGHT_BUILD_BENCHMARKS=OFF $(CMAKE_ARGS) >/dev/null
