@@ -40,14 +40,9 @@ CASES = [
 ]
 
 # Open failures found by this campaign (case description -> cause). They stay in the table.
-KNOWN_FAILURES = {
-    "MPC solver fails 1 cycle":
-        "hover fallback at 12 m/s, then the hold hands back to the MPC mid-manoeuvre: tumbles",
-    "MPC solver fails 5 cycles":
-        "hover fallback at 12 m/s, then the hold hands back to the MPC mid-manoeuvre: tumbles",
-    "offboard link lost 5 s":
-        "MPC hold from 12 m/s steps the reference to rest at the hold point: tumbles",
-}
+# Cases that still fail, each with why (none at present: a hold entered at cruise speed is flown
+# by the hover controller until the vehicle has braked; commander, hover_hold_handback_speed_mps).
+KNOWN_FAILURES = {}
 
 
 def run_case(build, out_root, index, faults):

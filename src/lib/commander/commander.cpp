@@ -86,7 +86,8 @@ bool Commander::configure(const CommanderConfig& c) {
                            c.dead_reckoning_land_timeout_s,
                            c.mission_dead_reckoning_s,
                            c.auto_disarm_delay_s,
-                           c.armed_idle_disarm_s};
+                           c.armed_idle_disarm_s,
+                           c.hover_hold_handback_speed_mps};
   for (double v : values)
     if (!std::isfinite(v) || v < 0.0) return false;
   if (c.takeoff_climb_speed_mps <= 0.0 || c.land_descent_speed_mps <= 0.0) return false;
@@ -100,6 +101,9 @@ TransitionEvent Commander::transition(State to, TransitionReason reason, std::ui
   state_since_us_ = time_us;
   hold_for_mpc_ = to == State::kHold && (reason == TransitionReason::kMpcFailure ||
                                          reason == TransitionReason::kMpcStale);
+  hover_hold_ = to == State::kHold &&
+                (hold_for_mpc_ ||
+                 (e.from == State::kMission && speed_mps_ > config_.hover_hold_handback_speed_mps));
   mpc_unhealthy_since_us_.reset();
   if (hold_for_mpc_) mpc_unhealthy_since_us_ = time_us;
   return e;
@@ -177,6 +181,8 @@ std::optional<TransitionEvent> Commander::update(const VehicleStatus& s) {
   track(dead_reckoning_since_us_, s.dead_reckoning, now);
   track(landed_since_us_, s.landed, now);
   const bool mpc_healthy = s.mpc_ok && s.mpc_command_fresh;
+  speed_mps_ = s.velocity_ned_mps.allFinite() ? s.velocity_ned_mps.norm() : 0.0;
+  const bool slow = speed_mps_ <= config_.hover_hold_handback_speed_mps;
 
   if (airborne(state_) && state_ != State::kLand && !estimate_usable(s)) {
     return transition(State::kLand, TransitionReason::kEstimatorInvalid, now);
@@ -221,10 +227,14 @@ std::optional<TransitionEvent> Commander::update(const VehicleStatus& s) {
       if (hold_for_mpc_) {
         track(mpc_unhealthy_since_us_, !mpc_healthy, now);
         if (mpc_healthy) {
-          hold_for_mpc_ = false;  // recovered: stay in hold, the operator restarts the mission
+          // Recovered: stay in hold (the operator restarts the mission); the MPC takes over
+          // once the hover controller has braked.
+          if (slow) hold_for_mpc_ = hover_hold_ = false;
         } else if (elapsed_s(*mpc_unhealthy_since_us_, now) >= config_.mpc_failure_land_timeout_s) {
           return transition(State::kLand, TransitionReason::kMpcFailureTimeout, now);
         }
+      } else if (hover_hold_ && slow) {
+        hover_hold_ = false;
       }
       if (dead_reckoning_since_us_ &&
           elapsed_s(*dead_reckoning_since_us_, now) >= config_.dead_reckoning_land_timeout_s) {
@@ -252,8 +262,9 @@ ControlRequest Commander::control_request() const {
       r.vertical_speed_down_mps = -config_.takeoff_climb_speed_mps;
       break;
     case State::kHold:
-      // The MPC holds position; after an MPC failure the hover controller does (no MPC needed).
-      r.source = hold_for_mpc_ ? ControlSource::kHover : ControlSource::kMpc;
+      // The MPC holds position; after an MPC failure, and while braking from cruise speed, the
+      // hover controller does.
+      r.source = hover_hold_ ? ControlSource::kHover : ControlSource::kMpc;
       break;
     case State::kMission: r.source = ControlSource::kMpc; break;
     case State::kLand:

@@ -83,6 +83,7 @@ struct VehicleStatus {
   bool estimate_valid = false;
   bool dead_reckoning = false;  // position integrated without an absolute reference
   Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
   bool mpc_ok = false;             // solver status acceptable
   bool mpc_command_fresh = false;  // latest MPC command younger than its deadline
   bool trajectory_loaded = false;
@@ -104,7 +105,13 @@ struct CommanderConfig {
   double dead_reckoning_land_timeout_s = 10.0;
   double mission_dead_reckoning_s = 8.0;  // dead reckoning this long in a mission -> hold
   LinkLossAction link_loss_action = LinkLossAction::kHold;
-  double auto_disarm_delay_s = 1.0;   // landed continuously in land
+  double auto_disarm_delay_s = 1.0;  // landed continuously in land
+  // A hold entered from the mission faster than this (a failsafe at cruise speed) is flown by
+  // the hover controller, which brakes through the backward transition, and handed to the MPC
+  // once the vehicle is slower: the MPC's hold reference is a point at rest, a step it cannot
+  // fly from level flight, and a hand-back in the middle of the hover controller's pitch-up
+  // tumbles the vehicle.
+  double hover_hold_handback_speed_mps = 1.5;
   double armed_idle_disarm_s = 10.0;  // armed without take-off; 0 disables
 };
 
@@ -149,6 +156,8 @@ class Commander {
   std::uint64_t state_since_us_ = 0;
   double takeoff_target_down_m_ = 0.0;
   bool hold_for_mpc_ = false;  // hold entered by an MPC failsafe
+  bool hover_hold_ = false;    // the hover controller flies this hold (see CommanderConfig)
+  double speed_mps_ = 0.0;     // of the last update
   std::optional<std::uint64_t> mpc_unhealthy_since_us_;
   std::optional<std::uint64_t> dead_reckoning_since_us_;
   std::optional<std::uint64_t> landed_since_us_;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
@@ -47,6 +48,7 @@ commander::CommanderConfig config_from_params() {
   c.link_loss_action =
       static_cast<commander::LinkLossAction>(param::get_int(param::Id::COM_LINK_ACT));
   c.auto_disarm_delay_s = param::get(param::Id::COM_DISARM_LAND);
+  c.hover_hold_handback_speed_mps = param::get(param::Id::COM_HOLD_HB_V);
   return c;
 }
 
@@ -82,7 +84,17 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     msg::VehicleCommand cmd{};
     while (command_sub_.update(&cmd)) handle(cmd, s);
     s = snapshot(now);
-    if (auto ev = commander_.update(s)) on_transition(*ev, s);
+    const commander::ControlSource source_before = commander_.control_request().source;
+    const std::optional<commander::TransitionEvent> ev = commander_.update(s);
+    if (ev) on_transition(*ev, s);
+    if (!ev && commander_.state() == State::kHold &&
+        source_before == commander::ControlSource::kHover &&
+        commander_.control_request().source == commander::ControlSource::kMpc) {
+      // The hover controller braked the vehicle (it may have overshot the hold point by the
+      // braking distance): the MPC holds where the vehicle is now.
+      hold_position_ = s.position_ned_m;
+      changed_ = true;
+    }
     if (changed_ || now - last_status_us_ >= kStatusPeriodUs) publish_status(now);
   }
 
@@ -96,6 +108,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     s.dead_reckoning = state_.dead_reckoning;
     s.position_ned_m =
         Eigen::Vector3d(state_.position_m[0], state_.position_m[1], state_.position_m[2]);
+    s.velocity_ned_mps =
+        Eigen::Vector3d(state_.velocity_mps[0], state_.velocity_mps[1], state_.velocity_mps[2]);
     msg::MpcStatus ms{};
     msg::MpcCommand mc{};
     const bool have_status = mpc_status_sub_.copy(&ms);

@@ -48,6 +48,13 @@ parameters:
     max: 60.0
     unit: s
     description: Offboard link considered lost after this long without a heartbeat (once one was seen).
+  COM_HOLD_HB_V:
+    type: float
+    default: 1.5
+    min: 0.2
+    max: 10.0
+    unit: m/s
+    description: A hold entered from the mission faster than this (or after an MPC failure) is flown by the hover controller and handed to the MPC below this speed.
   COM_DISARM_LAND:
     type: float
     default: 1.0

@@ -342,6 +342,55 @@ TEST(Commander, OffboardLinkLossFollowsTheParameter) {
   EXPECT_FALSE(h.update(s).has_value());
 }
 
+// A hold entered at cruise speed is a step to rest the MPC cannot fly: the hover controller
+// brakes first and hands over below hover_hold_handback_speed_mps. After an MPC failure the
+// recovered MPC also waits for that.
+TEST(Commander, HoldAtCruiseSpeedIsFlownByTheHoverControllerUntilBraked) {
+  {
+    Commander c;
+    VehicleStatus s = drive_to(c, State::kMission);
+    s.velocity_ned_mps = {12.0, 0.0, 0.0};
+    ASSERT_FALSE(c.update(s).has_value());
+    s.offboard_link_alive = false;
+    expect_event(c.update(s), State::kMission, State::kHold, TransitionReason::kOffboardLinkLost);
+    EXPECT_EQ(c.control_request().source, ControlSource::kHover);
+    s.velocity_ned_mps = {4.0, 0.0, 0.0};
+    EXPECT_FALSE(c.update(s).has_value());
+    EXPECT_EQ(c.control_request().source, ControlSource::kHover);
+    s.velocity_ned_mps = {1.0, 0.0, 0.0};
+    EXPECT_FALSE(c.update(s).has_value());
+    EXPECT_EQ(c.control_request().source, ControlSource::kMpc);
+    s.velocity_ned_mps = {3.0, 0.0, 0.0};  // handed over for good
+    EXPECT_FALSE(c.update(s).has_value());
+    EXPECT_EQ(c.control_request().source, ControlSource::kMpc);
+  }
+  {
+    Commander c;
+    VehicleStatus s = drive_to(c, State::kMission);
+    s.velocity_ned_mps = {0.0, 12.0, 0.0};
+    s.mpc_ok = false;
+    s.time_us = 5 * kSecond;
+    expect_event(c.update(s), State::kMission, State::kHold, TransitionReason::kMpcFailure);
+    s.mpc_ok = true;  // recovered after one cycle, still fast
+    s.time_us += 20000;
+    EXPECT_FALSE(c.update(s).has_value());
+    EXPECT_EQ(c.control_request().source, ControlSource::kHover);
+    s.velocity_ned_mps = {0.0, 0.5, 0.0};
+    s.time_us += kSecond;
+    EXPECT_FALSE(c.update(s).has_value());
+    EXPECT_EQ(c.control_request().source, ControlSource::kMpc);
+  }
+  {
+    // The mission's end (at rest) and a hold at low speed stay with the MPC.
+    Commander c;
+    VehicleStatus s = drive_to(c, State::kMission);
+    s.velocity_ned_mps = {0.5, 0.0, 0.0};
+    s.trajectory_complete = true;
+    expect_event(c.update(s), State::kMission, State::kHold, TransitionReason::kMissionComplete);
+    EXPECT_EQ(c.control_request().source, ControlSource::kMpc);
+  }
+}
+
 TEST(Commander, FailsafePriorityOneTransitionPerUpdate) {
   Commander c;
   VehicleStatus s = drive_to(c, State::kMission);
