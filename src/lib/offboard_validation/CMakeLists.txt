@@ -2,3 +2,5 @@
 apflight_library(NAME offboard_validation SOURCES offboard_validation.cpp)
 apflight_test(NAME offboard_validation SOURCES test/offboard_validation_test.cpp
   DEPENDS apflight::offboard_validation apflight::trajectory)
+apflight_fuzz(NAME offboard_validation SOURCES fuzz/offboard_validation_fuzz.cpp
+  DEPENDS apflight::offboard_validation)
