@@ -204,10 +204,12 @@ void BM_MpcStep(benchmark::State& state) {
       {0.5 * (phases.forward_end_s + phases.backward_start_s), "circle12_level_turn"},
       {phases.backward_start_s + 1.0, "circle12_backward_transition"},
   }};
-  bool first_flight = true;
+  // The first flight is a warm-up, not counted: it pre-faults the MPC's memory and warms the
+  // caches (the flight binary does both before its loops start: mlockall at start-up).
+  int flight = -1;
   for (auto _ : state) {
     if (i == steps) {
-      first_flight = times.steps == 0;
+      ++flight;
       x = scenario::hover_state(plant.params(), 0.0, kFlatPlateCz);
       x.segment<3>(sidx::kPos) = traj.position(0.0);
       mpc->initialize(scenario::measure(x), x.segment<4>(sidx::kThrust));
@@ -220,7 +222,7 @@ void BM_MpcStep(benchmark::State& state) {
     const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     const MpcStatus st = mpc->feedback(meas, &out);
-    if (record_dir != nullptr && first_flight) {
+    if (record_dir != nullptr && flight == 0) {
       for (const auto& [t_record, name] : record_at) {
         if (t <= t_record && t_record < t + period_s) {
           std::ofstream os(std::string(record_dir) + "/" + name + ".qp");
@@ -233,24 +235,27 @@ void BM_MpcStep(benchmark::State& state) {
     const auto t1 = std::chrono::steady_clock::now();
     const double c1 = thread_cpu_us();
     state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
-    if (times.cpu_us.size() < times.cpu_us.capacity()) times.cpu_us.push_back(c1 - c0);
-    times.failures += usable(st) ? 0 : 1;
-    times.qp_iterations += out.qp_iterations;
-    times.sq_error_m2 +=
-        (x.segment<3>(sidx::kPos) - traj.position(std::min(t, traj.total_duration_s())))
-            .squaredNorm();
-    ++times.steps;
+    if (flight > 0) {
+      if (times.cpu_us.size() < times.cpu_us.capacity()) times.cpu_us.push_back(c1 - c0);
+      times.failures += usable(st) ? 0 : 1;
+      times.qp_iterations += out.qp_iterations;
+      times.sq_error_m2 +=
+          (x.segment<3>(sidx::kPos) - traj.position(std::min(t, traj.total_duration_s())))
+              .squaredNorm();
+      ++times.steps;
+    }
     x = plant_step(plant, x, out.thrust_rate_nps, period_s);
     ++i;
   }
   times.report(state);
   state.counters["steps_per_flight"] = steps;
 }
-// Argument: 1 dual warm start (the default), 0 cold QP starts.
+// Argument: 1 dual warm start (the default), 0 cold QP starts. Three flights of 1001 steps:
+// the warm-up and two counted.
 BENCHMARK(BM_MpcStep)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
-    ->Iterations(2000)
+    ->Iterations(3003)
     ->Arg(1)
     ->Arg(0);
 
