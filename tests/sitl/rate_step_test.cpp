@@ -23,8 +23,8 @@ using namespace apflight;
 namespace {
 
 struct StepResult {
-  double overshoot = 1e9;    // (peak - step) / step
-  double settle_s = 1e9;     // last time outside +-10 % of the step, after the step
+  double overshoot = 1e9;  // (peak - step) / step
+  double settle_s = 1e9;   // last time outside +-10 % of the step, after the step
   double final_rate = 0.0;
 };
 
@@ -40,7 +40,8 @@ struct CommandSource final : wq::WorkItem {
     status.publish(s);
     msg::MpcCommand c{};
     c.timestamp = s.timestamp;
-    for (int i = 0; i < 3; ++i) c.angular_velocity_radps[i] = s.timestamp >= step_us && i == axis ? 0.5 : 0.0;
+    for (int i = 0; i < 3; ++i)
+      c.angular_velocity_radps[i] = s.timestamp >= step_us && i == axis ? 0.5 : 0.0;
     c.thrust_acc_mps2 = 9.80665;
     c.valid = true;
     cmd.publish(c);
@@ -76,7 +77,7 @@ StepResult fly_step(const std::string& airframe, int axis) {
   }
   static CommandSource source;
   source.axis = axis;
-  source.step_us = 1000000;  // 1 s of hover with zero rates first
+  source.step_us = 1000000;          // 1 s of hover with zero rates first
   source.ScheduleOnInterval(20000);  // 50 Hz, as the MPC
 
   StepResult r;
@@ -90,7 +91,8 @@ StepResult fly_step(const std::string& airframe, int axis) {
     EXPECT_TRUE(vehicle.step());
     const double w = vehicle.plant().state().body_rate_radps[axis];
     if (t < source.step_us) {
-      EXPECT_LT(vehicle.plant().state().body_rate_radps.norm(), 0.05) << "rates not held at zero in hover";
+      EXPECT_LT(vehicle.plant().state().body_rate_radps.norm(), 0.05)
+          << "rates not held at zero in hover";
       continue;
     }
     const double since = static_cast<double>(t - source.step_us) * 1e-6;
@@ -108,18 +110,36 @@ void check(const std::string& airframe, int axis) {
   EXPECT_LT(r.overshoot, 0.20) << airframe << " axis " << axis;
   EXPECT_LE(r.settle_s, 0.30) << airframe << " axis " << axis;
   EXPECT_NEAR(r.final_rate, 0.5, 0.05) << airframe << " axis " << axis;
-  std::printf("rate step %s axis %d: overshoot %.1f %%, settled after %.3f s\n", airframe.c_str(), axis,
-              100.0 * r.overshoot, r.settle_s);
+  std::printf("rate step %s axis %d: overshoot %.1f %%, settled after %.3f s\n", airframe.c_str(),
+              axis, 100.0 * r.overshoot, r.settle_s);
 }
 
 }  // namespace
 
-TEST(RateStep, LyuGlobalX) { check("lyu_global", 0); }
-TEST(RateStep, LyuGlobalY) { check("lyu_global", 1); }
-TEST(RateStep, LyuGlobalZ) { check("lyu_global", 2); }
-TEST(RateStep, MaBsplineX) { check("ma_bspline", 0); }
-TEST(RateStep, MaBsplineY) { check("ma_bspline", 1); }
-TEST(RateStep, MaBsplineZ) { check("ma_bspline", 2); }
-TEST(RateStep, PhiTheoryX) { check("phi_theory", 0); }
-TEST(RateStep, PhiTheoryY) { check("phi_theory", 1); }
-TEST(RateStep, PhiTheoryZ) { check("phi_theory", 2); }
+TEST(RateStep, LyuGlobalX) {
+  check("lyu_global", 0);
+}
+TEST(RateStep, LyuGlobalY) {
+  check("lyu_global", 1);
+}
+TEST(RateStep, LyuGlobalZ) {
+  check("lyu_global", 2);
+}
+TEST(RateStep, MaBsplineX) {
+  check("ma_bspline", 0);
+}
+TEST(RateStep, MaBsplineY) {
+  check("ma_bspline", 1);
+}
+TEST(RateStep, MaBsplineZ) {
+  check("ma_bspline", 2);
+}
+TEST(RateStep, PhiTheoryX) {
+  check("phi_theory", 0);
+}
+TEST(RateStep, PhiTheoryY) {
+  check("phi_theory", 1);
+}
+TEST(RateStep, PhiTheoryZ) {
+  check("phi_theory", 2);
+}

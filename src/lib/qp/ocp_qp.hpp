@@ -1,7 +1,8 @@
 #pragma once
 // Optimal-control-structured QP (the problem the MPC hands to our interior-point solver).
 //
-//   minimise   sum_{k=0}^{N-1} [ 0.5 x_k' Q_k x_k + x_k' S_k' u_k + 0.5 u_k' R_k u_k + q_k' x_k + r_k' u_k ]
+//   minimise   sum_{k=0}^{N-1} [ 0.5 x_k' Q_k x_k + x_k' S_k' u_k + 0.5 u_k' R_k u_k + q_k' x_k +
+//   r_k' u_k ]
 //            + 0.5 x_N' Q_N x_N + q_N' x_N
 //            + sum_k  slack penalties (below)
 //   subject to x_0 = x0                                  (given: the current state estimate)
@@ -52,7 +53,7 @@ struct OcpQp {
   std::array<VecU, NMAX> ubu{};
   std::array<VecX, NMAX + 1> lbx{};
   std::array<VecX, NMAX + 1> ubx{};
-  std::array<MaskX, NMAX + 1> soft_x{};  // true: that state bound is softened with slacks
+  std::array<MaskX, NMAX + 1> soft_x{};   // true: that state bound is softened with slacks
   std::array<VecX, NMAX + 1> zl{}, zu{};  // L1 slack weights (>= 0)
   std::array<VecX, NMAX + 1> Zl{}, Zu{};  // L2 slack weights (> 0 where soft)
 
@@ -96,11 +97,11 @@ struct OcpQpSolution {
 
 enum class QpStatus : uint8_t {
   kSuccess = 0,
-  kMaxIterations = 1,  // best iterate returned, finite, but tolerances not met
-  kInfeasible = 2,     // hard bounds cannot be met (detected by the IPM)
+  kMaxIterations = 1,     // best iterate returned, finite, but tolerances not met
+  kInfeasible = 2,        // hard bounds cannot be met (detected by the IPM)
   kNumericalFailure = 3,  // factorisation failed or a non-finite value appeared; solution untouched
-  kTimeBudget = 4,     // stopped by the optional time budget; best finite iterate returned
-  kInvalidInput = 5,   // non-finite data or inconsistent bounds (lb > ub) in the problem
+  kTimeBudget = 4,        // stopped by the optional time budget; best finite iterate returned
+  kInvalidInput = 5,      // non-finite data or inconsistent bounds (lb > ub) in the problem
 };
 
 inline const char* to_string(QpStatus s) {
