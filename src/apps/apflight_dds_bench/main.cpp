@@ -70,15 +70,38 @@ class LoopItem final : public wq::WorkItem {
   bus::Publication<msg::VehicleState> pub_{0};
 };
 
-pid_t spawn_self(const std::vector<std::string>& args) {
+// Starts this program again with args. stdout_read: if given, the child's stdout goes into a
+// pipe whose read end is returned here (-1 on failure).
+pid_t spawn_self(const std::vector<std::string>& args, int* stdout_read = nullptr) {
   std::vector<std::string> all = {"/proc/self/exe"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
+  int pipefd[2] = {-1, -1};
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (stdout_read != nullptr) {
+    *stdout_read = -1;
+    if (pipe(pipefd) != 0) {
+      posix_spawn_file_actions_destroy(&fa);
+      return -1;
+    }
+    posix_spawn_file_actions_adddup2(&fa, pipefd[1], STDOUT_FILENO);
+    posix_spawn_file_actions_addclose(&fa, pipefd[0]);
+  }
   pid_t pid = -1;
-  if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
+  const bool ok = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ) == 0;
+  posix_spawn_file_actions_destroy(&fa);
+  if (stdout_read != nullptr) {
+    close(pipefd[1]);
+    if (ok) {
+      *stdout_read = pipefd[0];
+    } else {
+      close(pipefd[0]);
+    }
+  }
+  return ok ? pid : -1;
 }
 
 bool start_bridge() {
@@ -129,20 +152,11 @@ struct ReceiverResult {
 
 int latency(int samples) {
   if (!start_bridge()) return 1;
-  int pipefd[2];
-  if (pipe(pipefd) != 0) return 1;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, pipefd[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&fa, pipefd[0]);
-  std::vector<std::string> args = {"receiver", "--samples", std::to_string(samples), "--duration",
-                                   std::to_string(samples / 50.0 + 30.0)};
-  std::vector<char*> argv = {const_cast<char*>("/proc/self/exe")};
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ) != 0) return 1;
-  close(pipefd[1]);
+  int child_out = -1;
+  const pid_t pid = spawn_self({"receiver", "--samples", std::to_string(samples), "--duration",
+                                std::to_string(samples / 50.0 + 30.0)},
+                               &child_out);
+  if (pid < 0) return 1;
   // Publish at 400 Hz like the estimator until the receiver is done.
   bus::Publication<msg::VehicleState> pub{0};
   auto next = std::chrono::steady_clock::now();
@@ -157,8 +171,8 @@ int latency(int samples) {
     std::this_thread::sleep_until(next);
   }
   char buf[256] = {};
-  const ssize_t n = read(pipefd[0], buf, sizeof(buf) - 1);
-  close(pipefd[0]);
+  const ssize_t n = read(child_out, buf, sizeof(buf) - 1);
+  close(child_out);
   ReceiverResult r;
   if (n <= 0 || std::sscanf(buf, "%zu %lf %lf %lf", &r.count, &r.p50, &r.p99, &r.max) != 4) {
     std::fprintf(stderr, "latency: no result from the receiver\n");
@@ -278,28 +292,19 @@ int flood(double rate_hz, double seconds) {
   opt.realtime = true;
   auto& mgr = wq::WorkQueueManager::instance();
   const wq::StartResult started = mgr.start_threads(opt);
-  int pipefd[2];
-  if (pipe(pipefd) != 0) return 1;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, pipefd[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&fa, pipefd[0]);
-  std::vector<std::string> args = {"flooder", "--rate", std::to_string(rate_hz), "--seconds",
-                                   std::to_string(seconds)};
-  std::vector<char*> argv = {const_cast<char*>("/proc/self/exe")};
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ) != 0) return 1;
-  close(pipefd[1]);
+  int child_out = -1;
+  const pid_t pid = spawn_self(
+      {"flooder", "--rate", std::to_string(rate_hz), "--seconds", std::to_string(seconds)},
+      &child_out);
+  if (pid < 0) return 1;
   item.ScheduleOnInterval(2500);
   int status = 0;
   waitpid(pid, &status, 0);
   item.ScheduleClear();
   const wq::RunStats& during = item.stats();
   char buf[512] = {};
-  const ssize_t n = read(pipefd[0], buf, sizeof(buf) - 1);
-  close(pipefd[0]);
+  const ssize_t n = read(child_out, buf, sizeof(buf) - 1);
+  close(child_out);
   unsigned long long sent = 0, failed = 0, acks = 0;
   unsigned in = 0, accepted = 0, rejected = 0, dropped = 0, overflows = 0, overruns = 0;
   if (n <= 0 || std::sscanf(buf, "%llu %llu %llu %u %u %u %u %u %u", &sent, &failed, &acks, &in,
