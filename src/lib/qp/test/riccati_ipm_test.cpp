@@ -168,6 +168,20 @@ struct Fixture {
   }
 };
 
+// Double integrator over 6 stages, |u| <= 1, identity costs (the small hard-bounded problem of
+// several tests below).
+void make_double_integrator(OcpQp<2, 1, 6>& p) {
+  p.clear(6);
+  for (int k = 0; k < 6; ++k) {
+    p.A[k] << 1, 1, 0, 1;
+    p.B[k] << 0.5, 1;
+    p.R[k].setIdentity();
+    p.lbu[k].setConstant(-1);
+    p.ubu[k].setConstant(1);
+  }
+  for (int k = 0; k <= 6; ++k) p.Q[k].setIdentity();
+}
+
 template <typename F>
 void check_unconstrained(F& f, int N, unsigned seed) {
   random_problem(*f.qp, N, seed);
@@ -256,15 +270,7 @@ TEST(RiccatiIpm, InfeasibleHardBoundsReported) {
   static Fixture<2, 1, 6> f;
   auto& p = *f.qp;
   // Double integrator, |u| <= 1, but x_2 >= 5 from rest is unreachable (x_2 <= 0.5 * 1).
-  p.clear(6);
-  for (int k = 0; k < 6; ++k) {
-    p.A[k] << 1, 1, 0, 1;
-    p.B[k] << 0.5, 1;
-    p.R[k].setIdentity();
-    p.lbu[k].setConstant(-1);
-    p.ubu[k].setConstant(1);
-  }
-  for (int k = 0; k <= 6; ++k) p.Q[k].setIdentity();
+  make_double_integrator(p);
   p.lbx[1](0) = 5.0;
   const auto before = *f.sol;
   EXPECT_EQ(f.solve(), QpStatus::kInfeasible);
@@ -473,15 +479,7 @@ TEST(RiccatiIpm, DualWarmStartAlongASequenceMatchesReferenceInFewerIterations) {
 TEST(RiccatiIpm, DualWarmStartOnlyWithMatchingLayoutAndAfterSuccess) {
   static Fixture<2, 1, 6> f;
   auto& p = *f.qp;
-  p.clear(6);
-  for (int k = 0; k < 6; ++k) {
-    p.A[k] << 1, 1, 0, 1;
-    p.B[k] << 0.5, 1;
-    p.R[k].setIdentity();
-    p.lbu[k].setConstant(-1);
-    p.ubu[k].setConstant(1);
-  }
-  for (int k = 0; k <= 6; ++k) p.Q[k].setIdentity();
+  make_double_integrator(p);
   p.x0 << 3.0, -1.0;
   IpmSettings warm;
   warm.warm_start_dual_mu = 1e-2;
