@@ -485,7 +485,7 @@ void RiccatiIpm<NX, NU, NMAX>::initialize(const Problem& qp, const Solution& sol
 
 template <int NX, int NU, int NMAX>
 bool RiccatiIpm<NX, NU, NMAX>::dual_warm_start_matches() const {
-  if (ws_m_ != m_ || ws_begin_[n_ + 1] != begin_[n_ + 1]) return false;
+  if (ws_m_ != m_) return false;
   for (int k = 0; k <= n_ + 1; ++k) {
     if (ws_begin_[k] != begin_[k]) return false;
   }
