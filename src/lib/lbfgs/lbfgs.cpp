@@ -19,8 +19,9 @@ const char* to_string(Status s) {
 }
 
 bool is_valid(const Params& p) {
-  const double reals[] = {p.g_epsilon,   p.delta,        p.min_step,        p.max_step,
-                          p.f_dec_coeff, p.s_curv_coeff, p.cautious_factor, p.machine_prec};
+  const double reals[] = {p.g_epsilon,       p.delta,        p.min_step,
+                          p.max_step,        p.f_dec_coeff,  p.s_curv_coeff,
+                          p.cautious_factor, p.machine_prec, p.f_roundoff_rel};
   for (double r : reals) {
     if (!std::isfinite(r)) return false;
   }
@@ -28,7 +29,7 @@ bool is_valid(const Params& p) {
          p.max_iterations >= 1 && p.max_linesearch >= 1 && p.min_step > 0.0 &&
          p.max_step > p.min_step && p.f_dec_coeff > 0.0 && p.s_curv_coeff > p.f_dec_coeff &&
          p.s_curv_coeff < 1.0 && p.cautious_factor >= 0.0 && p.machine_prec > 0.0 &&
-         p.machine_prec < 1.0;
+         p.machine_prec < 1.0 && p.f_roundoff_rel >= 0.0 && p.f_roundoff_rel < 1.0;
 }
 
 namespace {
@@ -62,9 +63,16 @@ SearchOutcome weak_wolfe(Eigen::VectorXd& x, double& f, Eigen::VectorXd& g,
     ++evaluations;
     const bool finite = finite_eval(f, g);
     any_finite = any_finite || (finite && x != x0);
-    if (!finite || f > f0 + p.f_dec_coeff * t * dg0) {
+    const double dg = g.dot(d);
+    // Near a minimiser the decrease c1 t g'd sinks below the round-off in f and Armijo can no
+    // longer be judged on values: then the approximate Wolfe test of Hager & Zhang (2005)
+    // judges it on the slope, g(x + t d)'d <= (2 c1 - 1) g'd (equivalent on a quadratic).
+    const bool armijo =
+        f <= f0 + p.f_dec_coeff * t * dg0 ||
+        (f <= f0 + p.f_roundoff_rel * std::abs(f0) && dg <= (2.0 * p.f_dec_coeff - 1.0) * dg0);
+    if (!finite || !armijo) {
       hi = t;
-    } else if (g.dot(d) < p.s_curv_coeff * dg0) {
+    } else if (dg < p.s_curv_coeff * dg0) {
       lo = t;
     } else {
       step = t;

@@ -10,6 +10,8 @@
 // - Line search (Lewis & Overton 2013): find t with
 //       Armijo    f(x + t d) <= f(x) + c1 t g'd       (c1 = f_dec_coeff)
 //       curvature g(x + t d)'d >= c2 g'd              (c2 = s_curv_coeff, weak Wolfe)
+//   Armijo within round-off (f(x + t d) <= f(x) + f_roundoff_rel |f(x)|) is judged on the slope
+//   instead, g(x + t d)'d <= (2 c1 - 1) g'd (Hager & Zhang's approximate Wolfe condition).
 //   Armijo failure -> upper bound; curvature failure -> lower bound; bisect once bracketed,
 //   double while no upper bound. A non-finite f or gradient counts as an Armijo failure
 //   ("step too long"). First trial step 1 (1/|d| on the first iteration or after a reset).
@@ -41,6 +43,7 @@ struct Params {
   double s_curv_coeff = 0.9;      // c2, c2 < 1
   double cautious_factor = 1e-6;  // >= 0
   double machine_prec = 1e-16;    // relative bracket width that ends a line search, in (0, 1)
+  double f_roundoff_rel = 1e-12;  // relative error of f below which Armijo uses slopes, [0, 1)
 };
 
 enum class Status {

@@ -303,6 +303,33 @@ TEST(Lbfgs, StopCriteria) {
   EXPECT_EQ(r.evaluations, 1);
 }
 
+// A cost whose value carries round-off-sized noise (relative 1e-13, a deterministic function of
+// x) and an exact gradient, like a long sum evaluated in another order: near the minimiser the
+// decrease the Armijo test asks for is smaller than the noise. The approximate Wolfe test must
+// still reach the tolerance; with it disabled (f_roundoff_rel = 0) the line search fails first.
+TEST(Lbfgs, ConvergesWhenTheCostValueIsOnlyAccurateToRoundOff) {
+  const int n = 20;
+  VectorXd scale(n);
+  for (int i = 0; i < n; ++i) scale(i) = std::pow(10.0, 3.0 * i / (n - 1));
+  const CostFunction noisy = [&](const VectorXd& x, VectorXd& g) {
+    g = scale.cwiseProduct(x - VectorXd::Ones(n));
+    const double f = 10.0 + 0.5 * (x - VectorXd::Ones(n)).dot(g);
+    const double h = std::sin(1e7 * x.sum()) * 1e-13;  // in [-1e-13, 1e-13], fixed per x
+    return f * (1.0 + h);
+  };
+  Params p;
+  p.g_epsilon = 1e-9;
+  p.past = 0;
+  VectorXd x = VectorXd::Zero(n);
+  const Result r = minimize(x, noisy, p);
+  EXPECT_EQ(r.status, Status::kConverged) << apflight::lbfgs::to_string(r.status);
+  EXPECT_LT((x - VectorXd::Ones(n)).lpNorm<Eigen::Infinity>(), 1e-8);
+
+  p.f_roundoff_rel = 0.0;
+  x = VectorXd::Zero(n);
+  EXPECT_EQ(minimize(x, noisy, p).status, Status::kLineSearchFailed);
+}
+
 TEST(Lbfgs, InvalidParameters) {
   auto check = [](const Params& p) {
     VectorXd x = VectorXd::Constant(2, 0.5);
@@ -327,6 +354,9 @@ TEST(Lbfgs, InvalidParameters) {
   check(p);
   p = Params{};
   p.delta = std::nan("");
+  check(p);
+  p = Params{};
+  p.f_roundoff_rel = 1.0;
   check(p);
   p = Params{};
   p.max_iterations = 0;
