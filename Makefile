@@ -79,12 +79,10 @@ clean:
 # Warnings are errors for GCC (make test); clang's extra warnings are reported, not fatal.
 SANITIZE_DIR ?= build/sanitize
 FUZZ_SECONDS ?= 30
-# Excluded under the sanitizers (besides zero_alloc, NO_SANITIZE: it replaces malloc);
-# Lbfgs.QuadraticMatchesLinearSolve ends in kLineSearchFailed instead of kConverged with clang's
-# floating point (passes with GCC; no sanitizer report); the integration tests, by name
-# (apflight_test does not apply its LABELS): one 50 s SITL flight takes ~120 s CPU in this
-# tree and they fly ~30. Run one by hand: build/sanitize/bin/apflight-sitl --no-plots.
-SANITIZE_CTEST_ARGS ?= -E '^(Lbfgs[.]QuadraticMatchesLinearSolve|(SitlFlight|BaselineFlight|RateStep|DdsFlight|DdsSecurity|DdsInterop)[.].*|fault_campaign)$$'
+# Excluded under the sanitizers (besides zero_alloc, NO_SANITIZE: it replaces malloc): the
+# integration tests (label integration: ~30 SITL flights, each ~120 s of CPU in this tree); the
+# sanitized tree flies one whole circle instead (test sitl_flight_sanitized).
+SANITIZE_CTEST_ARGS ?= -LE integration
 configure-sanitize: setup
 	@CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) \
 	  -DAPFLIGHT_WERROR=OFF -DAPFLIGHT_SANITIZE=ON -DAPFLIGHT_BUILD_BENCHMARKS=OFF $(CMAKE_ARGS) >/dev/null

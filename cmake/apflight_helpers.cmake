@@ -47,8 +47,10 @@ function(apflight_module)
 endfunction()
 
 function(apflight_test)
-  cmake_parse_arguments(A "NO_SANITIZE" "NAME;TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "NO_SANITIZE;SERIAL" "NAME;TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
   # NO_SANITIZE: the test cannot run under ASan (e.g. it replaces malloc); not built there.
+  # SERIAL: the test measures timing across processes (telemetry continuity); ctest runs it
+  # alone so that the rest of the suite cannot starve it.
   if(NOT APFLIGHT_BUILD_TESTS OR (A_NO_SANITIZE AND APFLIGHT_SANITIZE))
     return()
   endif()
@@ -62,9 +64,15 @@ function(apflight_test)
     # ASan + UBSan: Eigen-heavy tests run 10-30x slower; qemu-user ~10x slower
     math(EXPR A_TIMEOUT "${A_TIMEOUT} * 5")
   endif()
+  # One label per test (gtest_discover_tests splits a list-valued property): the given one
+  # (e.g. integration), else the test's name.
+  set(label ${A_NAME})
+  if(A_LABELS)
+    list(GET A_LABELS 0 label)
+  endif()
   gtest_discover_tests(${tgt} DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-    PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS ${A_NAME}
+    PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS ${label} RUN_SERIAL ${A_SERIAL}
     ENVIRONMENT APFLIGHT_SOURCE_DIR=${CMAKE_SOURCE_DIR})
 endfunction()
 

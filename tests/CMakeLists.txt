@@ -5,6 +5,12 @@ add_library(apflight_test_support STATIC support/allocation_counter.cpp support/
 target_link_libraries(apflight_test_support PUBLIC apflight_build_flags nlohmann_json::nlohmann_json)
 if(TARGET apflight_sitl)
   apflight_test(NAME rate_step SOURCES sitl/rate_step_test.cpp DEPENDS apflight_modules apflight::sitl_vehicle LABELS integration)
+  if(NOT CMAKE_CROSSCOMPILING)
+    apflight_test(NAME sitl_invariants SOURCES sitl/invariants_test.cpp
+      ${CMAKE_SOURCE_DIR}/src/apps/apflight_sitl/invariants.cpp
+      DEPENDS apflight_core apflight::dshot nlohmann_json::nlohmann_json)
+    target_include_directories(test_sitl_invariants PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
+  endif()
   if(CMAKE_CROSSCOMPILING)
     # Cross-compiled boards: one short hover flight under the emulator (the flight suite, which
     # starts the SITL binary from the test process, runs natively).
@@ -15,15 +21,21 @@ if(TARGET apflight_sitl)
               -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:apflight_sitl>
               --scenario hover --airframe lyu_global --quiet --no-plots)
     set_tests_properties(sitl_hover_emulated PROPERTIES TIMEOUT 900 LABELS integration)
+  elseif(APFLIGHT_SANITIZE)
+    # The whole stack under ASan + UBSan: one full-envelope circle flight (take-off, forward
+    # transition, level flight, backward transition, landing) in the sanitized tree, where the
+    # integration suite is too slow to run.
+    add_test(NAME sitl_flight_sanitized
+      COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sitl/check_flight.py
+              ${CMAKE_BINARY_DIR}/test_runs/circle_sanitized
+              --max rmse_m=0.35 --max maxae_m=1.0 --max mpc_failures=0
+              -- $<TARGET_FILE:apflight_sitl> --scenario circle --speed 12 --quiet --no-plots)
+    set_tests_properties(sitl_flight_sanitized PROPERTIES TIMEOUT 1800 LABELS sanitized_flight)
   else()
     apflight_test(NAME sitl_flight SOURCES sitl/sitl_flight_test.cpp DEPENDS nlohmann_json::nlohmann_json apflight_test_support TIMEOUT 600 LABELS integration)
     add_dependencies(test_sitl_flight apflight_sitl apflight_ulog_tool)
     apflight_test(NAME baseline_flight SOURCES sitl/baseline_flight_test.cpp DEPENDS apflight_test_support TIMEOUT 300 LABELS integration)
     add_dependencies(test_baseline_flight apflight_sitl)
-    apflight_test(NAME sitl_invariants SOURCES sitl/invariants_test.cpp
-      ${CMAKE_SOURCE_DIR}/src/apps/apflight_sitl/invariants.cpp
-      DEPENDS apflight_core apflight::dshot nlohmann_json::nlohmann_json)
-    target_include_directories(test_sitl_invariants PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
     # Every fault of the README's Reliability table, flown and checked (tools/fault_table.py).
     add_test(NAME fault_campaign COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/fault_table.py
       --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/test_runs/faults --jobs 1)
@@ -33,7 +45,7 @@ endif()
 if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
   apflight_test(NAME dds_flight SOURCES dds/dds_flight_test.cpp
     DEPENDS apflight_gcs_lib apflight::offboard_validation nlohmann_json::nlohmann_json apflight_test_support
-    TIMEOUT 300 LABELS integration)
+    TIMEOUT 300 LABELS integration SERIAL)
   add_dependencies(test_dds_flight apflight_sitl apflight_gcs)
   apflight_test(NAME dds_security SOURCES dds/dds_security_test.cpp
     DEPENDS apflight_gcs_lib apflight_test_support TIMEOUT 120 LABELS integration)

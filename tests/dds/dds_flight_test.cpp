@@ -118,8 +118,10 @@ TEST(DdsFlight, GcsPlansAndFliesTheVehicleOverDds) {
   EXPECT_TRUE(s["ok"].get<bool>()) << out;
   EXPECT_TRUE(s["mission_complete"].get<bool>()) << out;
   // Telemetry: best-effort at 50 Hz on loopback, nothing missing.
+  // On a gap, the bridge's counters say where it was lost: tap_overflows on the vehicle,
+  // otherwise between the writer and this process.
   const auto& vs = s["vehicle_state"];
-  EXPECT_EQ(vs["gaps"].get<int>(), 0) << vs.dump();
+  EXPECT_EQ(vs["gaps"].get<int>(), 0) << vs.dump() << " bridge " << s["bridge"].dump();
   EXPECT_NEAR(vs["rate_hz"].get<double>(), 50.0, 0.5) << vs.dump();
   EXPECT_LE(vs["max_gap_ms"].get<double>(), 30.0) << vs.dump();
   EXPECT_GT(vs["samples"].get<int>(), 1500) << vs.dump();

@@ -63,7 +63,9 @@ static_assert(sizeof(msg::DdsBridgeStatus{}.rejected_by_reason) / sizeof(uint32_
 // configured rate (vehicle time) in a single-producer single-consumer ring for the bridge.
 class RateTap final : public bus::PublishListener {
  public:
-  static constexpr int kSlots = 16;
+  // 1.28 s of vehicle_state at 50 Hz: a bridge thread starved by a busy machine catches up
+  // instead of dropping (320 ms of wall time at --time-factor 4).
+  static constexpr int kSlots = 64;
   static constexpr std::size_t kMaxSample = 512;
 
   void configure(bus::TopicBufferBase* buffer, uint64_t period_us) {
