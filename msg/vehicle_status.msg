@@ -6,6 +6,7 @@ uint64 mission_start_us     # trajectory time zero of the active mission [us]
 float64[3] hold_position_m  # NED position held in NAV_HOLD (MPC hover reference) [m]
 float32 vertical_speed_down_mps  # CONTROL_HOVER with VERTICAL_SPEED: commanded descent rate (+ down) [m/s]
 float32 takeoff_target_down_m    # NED down coordinate the take-off climbs to [m]
+float32 home_down_m              # NED down coordinate of the take-off point (latched at arming) [m]
 uint32 transition_count
 uint32 trajectory_id        # id of the trajectory the mission flies
 uint8 nav_state             # NAV_* below

@@ -23,6 +23,11 @@ bool HoverController::configure(const HoverControlConfig& c) {
                             c.max_descent_speed_mps,
                             c.max_vertical_accel_mps2,
                             c.horizontal_damping_per_s,
+                            c.horizontal_position_gain_per_s,
+                            c.horizontal_speed_ki_per_s2,
+                            c.horizontal_integrator_limit_mps2,
+                            c.max_horizontal_speed_mps,
+                            c.position_latch_speed_mps,
                             c.max_tilt_rad,
                             c.min_tilt_cos,
                             c.min_thrust_accel_mps2,
@@ -44,7 +49,9 @@ bool HoverController::configure(const HoverControlConfig& c) {
 
 void HoverController::reset(const Eigen::Quaterniond& attitude, double position_down_m) {
   vertical_integrator_mps2_ = 0.0;
-  thrust_clamped_high_ = thrust_clamped_low_ = false;
+  horizontal_integrator_mps2_.setZero();
+  hold_ne_latched_ = false;
+  thrust_clamped_high_ = thrust_clamped_low_ = tilt_saturated_ = false;
   if (std::isfinite(position_down_m)) hold_down_m_ = position_down_m;
   if (!attitude_usable(attitude)) return;  // keep the previous heading
   const Eigen::Matrix3d r = attitude.normalized().toRotationMatrix();
@@ -54,14 +61,43 @@ void HoverController::reset(const Eigen::Quaterniond& attitude, double position_
   if (h.norm() > 1e-3) heading_ned_ = h.normalized();
 }
 
+Eigen::Vector2d HoverController::horizontal_demand(const HoverInput& in, double dt) {
+  const HoverControlConfig& c = config_;
+  const Eigen::Vector2d v = in.velocity_ned_mps.head<2>();
+  if (!in.position_ne_m.allFinite()) {
+    hold_ne_latched_ = false;
+    horizontal_integrator_mps2_.setZero();
+    return -c.horizontal_damping_per_s * v;
+  }
+  if (!hold_ne_latched_ && v.norm() <= c.position_latch_speed_mps) {
+    hold_ne_m_ = in.position_ne_m;
+    hold_ne_latched_ = true;
+  }
+  if (!hold_ne_latched_) return -c.horizontal_damping_per_s * v;
+  if (in.near_ground) return horizontal_integrator_mps2_ - c.horizontal_damping_per_s * v;
+  Eigen::Vector2d v_sp = c.horizontal_position_gain_per_s * (hold_ne_m_ - in.position_ne_m);
+  if (v_sp.norm() > c.max_horizontal_speed_mps) v_sp *= c.max_horizontal_speed_mps / v_sp.norm();
+  const Eigen::Vector2d error = v_sp - v;
+  if (!tilt_saturated_) {
+    horizontal_integrator_mps2_ += c.horizontal_speed_ki_per_s2 * dt * error;
+    const double n = horizontal_integrator_mps2_.norm();
+    if (n > c.horizontal_integrator_limit_mps2)
+      horizontal_integrator_mps2_ *= c.horizontal_integrator_limit_mps2 / n;
+  }
+  return c.horizontal_damping_per_s * error + horizontal_integrator_mps2_;
+}
+
 HoverOutput HoverController::update(const HoverInput& in) {
   HoverOutput out;
   const HoverControlConfig& c = config_;
   const double dt = 1.0 / c.sample_rate_hz;
 
-  if (in.mode == VerticalMode::kHoldAltitude && last_mode_ != VerticalMode::kHoldAltitude &&
-      std::isfinite(in.position_down_m)) {
-    hold_down_m_ = in.position_down_m;
+  if (in.mode != last_mode_) {
+    // A new vertical task (climb done, descent begun): its own integrator; the horizontal hold
+    // and its wind estimate carry on.
+    vertical_integrator_mps2_ = 0.0;
+    if (in.mode == VerticalMode::kHoldAltitude && std::isfinite(in.position_down_m))
+      hold_down_m_ = in.position_down_m;
   }
   last_mode_ = in.mode;
 
@@ -87,7 +123,7 @@ HoverOutput HoverController::update(const HoverInput& in) {
     }
     accel_down = std::clamp(c.vertical_speed_gain_per_s * error + vertical_integrator_mps2_,
                             -c.max_vertical_accel_mps2, c.max_vertical_accel_mps2);
-    accel_horizontal = -c.horizontal_damping_per_s * in.velocity_ned_mps.head<2>();
+    accel_horizontal = horizontal_demand(in, dt);
   } else {
     out.vertical_invalid = true;
   }
@@ -96,7 +132,8 @@ HoverOutput HoverController::update(const HoverInput& in) {
   const double up_force = std::max(c.gravity_mps2 - accel_down, c.min_thrust_accel_mps2);
   const double max_horizontal = std::tan(c.max_tilt_rad) * up_force;
   const double horizontal_norm = accel_horizontal.norm();
-  if (horizontal_norm > max_horizontal) accel_horizontal *= max_horizontal / horizontal_norm;
+  tilt_saturated_ = horizontal_norm > max_horizontal;
+  if (tilt_saturated_) accel_horizontal *= max_horizontal / horizontal_norm;
   const Eigen::Vector3d x_des =
       Eigen::Vector3d(accel_horizontal.x(), accel_horizontal.y(), -up_force).normalized();
   const Eigen::Vector3d z_des = (heading_ned_ - heading_ned_.dot(x_des) * x_des).normalized();

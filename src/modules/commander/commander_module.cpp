@@ -243,6 +243,7 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
                           : msg::VehicleStatus::VERTICAL_HOLD_ALTITUDE;
     v.vertical_speed_down_mps = static_cast<float>(r.vertical_speed_down_mps);
     v.takeoff_target_down_m = static_cast<float>(commander_.takeoff_target_down_m());
+    v.home_down_m = static_cast<float>(home_down_m_);
     v.armed = commander_.state() != State::kDisarmed;
     v.trajectory_loaded = trajectory_.piece_count > 0;
     v.mission_complete =

@@ -35,11 +35,46 @@ parameters:
     description: Thrust-axis specific-force integral gain (rejects the axial aerodynamic force c_x).
   RC_HOV_DAMP:
     type: float
-    default: 0.6
+    default: 1.2
     min: 0.0
     max: 5.0
     unit: 1/s
-    description: Hover fallback horizontal velocity damping (0 = pure nose-up).
+    description: Hover controller (take-off, landing, fallback) horizontal speed-loop gain (0 = pure nose-up).
+  RC_HOV_POS:
+    type: float
+    default: 0.8
+    min: 0.0
+    max: 5.0
+    unit: 1/s
+    description: Hover controller horizontal position gain (speed setpoint per metre of error from the latched hold point; 0 = no position hold).
+  RC_HOV_VI:
+    type: float
+    default: 0.4
+    min: 0.0
+    max: 5.0
+    unit: 1/s^2
+    description: Hover controller horizontal speed integral gain; learns the steady force of a wind (0 = off).
+  RC_HOV_VMAX:
+    type: float
+    default: 1.5
+    min: 0.1
+    max: 5.0
+    unit: m/s
+    description: Hover controller largest horizontal speed used to return to the hold point.
+  RC_HOV_GND_H:
+    type: float
+    default: 1.0
+    min: 0.0
+    max: 10.0
+    unit: m
+    description: Landing height above the take-off point below which the hover controller stops holding position (speed damping and the learnt wind force only).
+  RC_HOV_TILT:
+    type: float
+    default: 0.35
+    min: 0.05
+    max: 1.1
+    unit: rad
+    description: Hover controller largest tilt of the thrust axis from vertical.
   RC_I_LIM:
     type: float
     default: 150.0

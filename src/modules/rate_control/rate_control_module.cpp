@@ -42,6 +42,11 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     tc.max_thrust_n = 4.0 * vehicle::motor_curve().max_thrust_n;
     rate_control::HoverControlConfig hc;
     hc.horizontal_damping_per_s = param::get(param::Id::RC_HOV_DAMP);
+    hc.horizontal_position_gain_per_s = param::get(param::Id::RC_HOV_POS);
+    hc.horizontal_speed_ki_per_s2 = param::get(param::Id::RC_HOV_VI);
+    hc.max_horizontal_speed_mps = param::get(param::Id::RC_HOV_VMAX);
+    hc.max_tilt_rad = param::get(param::Id::RC_HOV_TILT);
+    near_ground_height_m_ = param::get(param::Id::RC_HOV_GND_H);
     mixer::MixerConfig mc;
     mc.d_y_m = vehicle::arm_y_m();
     mc.d_z_m = vehicle::arm_z_m();
@@ -97,18 +102,20 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     Eigen::Vector3d rate_sp = Eigen::Vector3d::Zero();
     double thrust_acc_sp = 0.0;
     if (mode == Mode::kHover) {
-      if (last_mode_ != Mode::kHover || status_.vertical_mode != last_vertical_mode_) {
-        hover_.reset(q.normalized(), s.position_m[2]);
-      }
+      if (last_mode_ != Mode::kHover) hover_.reset(q.normalized(), s.position_m[2]);
       rate_control::HoverInput hi;
       hi.attitude = q;
       hi.velocity_ned_mps =
           Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
       hi.position_down_m = s.position_m[2];
+      if (s.position_valid) hi.position_ne_m = Eigen::Vector2d(s.position_m[0], s.position_m[1]);
       hi.mode = status_.vertical_mode == VehicleStatus::VERTICAL_SPEED
                     ? rate_control::VerticalMode::kVerticalSpeed
                     : rate_control::VerticalMode::kHoldAltitude;
       hi.vertical_speed_down_sp_mps = status_.vertical_speed_down_mps;
+      hi.near_ground =
+          status_.nav_state == VehicleStatus::NAV_LAND &&
+          static_cast<double>(status_.home_down_m) - s.position_m[2] < near_ground_height_m_;
       const rate_control::HoverOutput ho = hover_.update(hi);
       rate_sp = ho.rate_sp_rad_s;
       thrust_acc_sp = ho.thrust_accel_sp_mps2;
@@ -121,7 +128,6 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       thrust_acc_sp = cmd_.thrust_acc_mps2;
       source = msg::RateSetpoint::SOURCE_MPC;
     }
-    last_vertical_mode_ = status_.vertical_mode;
 
     mixer::MixerOutput out{};
     Eigen::Vector3d moment = Eigen::Vector3d::Zero();
@@ -184,12 +190,12 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
   rate_control::RateController rate_;
   rate_control::ThrustController thrust_;
   rate_control::HoverController hover_;
+  double near_ground_height_m_ = 1.0;
   mixer::Mixer mixer_;
   mixer::MixerConfig mixer_cfg_;
   mixer::SaturationFlags saturation_{};
   uint64_t mpc_timeout_us_ = 60000;
   Mode last_mode_ = Mode::kOff;
-  uint8_t last_vertical_mode_ = 255;
   uint64_t fallback_cycles_ = 0;
   uint64_t invalid_inputs_ = 0;
   msg::VehicleStatus status_{};

@@ -21,18 +21,21 @@ struct Kinematic {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  double accel_bias_down = 0.0;  // unmodelled vertical acceleration
+  double accel_bias_down = 0.0;                             // unmodelled vertical acceleration
+  Eigen::Vector2d wind_accel_ne = Eigen::Vector2d::Zero();  // steady horizontal force / mass
   void step(const HoverOutput& u, double dt) {
     const Eigen::Vector3d w = u.rate_sp_rad_s * dt;
     if (w.norm() > 0.0)
       q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized()))).normalized();
-    const Eigen::Vector3d a = q * Eigen::Vector3d(u.thrust_accel_sp_mps2, 0.0, 0.0) +
-                              Eigen::Vector3d(0, 0, kG + accel_bias_down);
+    const Eigen::Vector3d a =
+        q * Eigen::Vector3d(u.thrust_accel_sp_mps2, 0.0, 0.0) +
+        Eigen::Vector3d(wind_accel_ne.x(), wind_accel_ne.y(), kG + accel_bias_down);
     p += dt * v + 0.5 * dt * dt * a;
     v += dt * a;
   }
-  HoverInput input(VerticalMode mode, double vz_sp = 0.0) const {
+  HoverInput input(VerticalMode mode, double vz_sp = 0.0, bool with_position = false) const {
     HoverInput in;
+    if (with_position) in.position_ne_m = p.head<2>();
     in.attitude = q;
     in.velocity_ned_mps = v;
     in.position_down_m = p.z();
@@ -185,4 +188,62 @@ TEST(HoverController, BadInputsGiveSafeOutput) {
   const auto ok = hc.update(in);
   EXPECT_FALSE(ok.attitude_invalid);
   EXPECT_LT(ok.rate_sp_rad_s.norm(), 1e-9);
+}
+
+// A steady wind force (1.5 m/s^2, about what 4 m/s of wind does to a hovering tail-sitter's
+// wing): with position the vehicle returns to where it was when the controller took over and
+// stays there (the integrator holds the wind); without, it only damps and drifts downwind.
+TEST(HoverController, PositionHoldRejectsASteadyWindForce) {
+  const double dt = 1.0 / 400.0;
+  for (bool with_position : {true, false}) {
+    HoverController hc;
+    Kinematic k;
+    k.q = hover_attitude(0.3);
+    k.p = {2.0, -1.0, -5.0};
+    k.wind_accel_ne = {1.5, -0.6};
+    hc.reset(k.q, k.p.z());
+    double max_error = 0.0;
+    for (int i = 0; i < 400 * 40; ++i) {
+      k.step(hc.update(k.input(VerticalMode::kHoldAltitude, 0.0, with_position)), dt);
+      max_error = std::max(max_error, (k.p.head<2>() - Eigen::Vector2d(2.0, -1.0)).norm());
+    }
+    const double error = (k.p.head<2>() - Eigen::Vector2d(2.0, -1.0)).norm();
+    if (with_position) {
+      EXPECT_TRUE(hc.holds_position());
+      EXPECT_LT(error, 0.02);
+      EXPECT_LT(max_error, 2.0);
+      EXPECT_LT(k.v.norm(), 0.01);
+      EXPECT_NEAR(hc.horizontal_integrator_mps2().x(), -1.5, 0.02);
+      EXPECT_NEAR(hc.horizontal_integrator_mps2().y(), 0.6, 0.02);
+    } else {
+      EXPECT_FALSE(hc.holds_position());
+      EXPECT_GT(error, 20.0);  // drifting at force / damping gain, about 1.3 m/s
+    }
+    EXPECT_NEAR(k.p.z(), -5.0, 0.05);
+  }
+}
+
+// Entered at speed (the fallback out of fast flight), the controller slows the vehicle first
+// and holds where it became slow, never flying back to where the fallback began.
+TEST(HoverController, FastEntryLatchesTheHoldPointOnceSlow) {
+  HoverController hc;
+  Kinematic k;
+  k.q = hover_attitude(0.0);
+  k.v = {8.0, 0.0, 0.0};
+  hc.reset(k.q, 0.0);
+  const double dt = 1.0 / 400.0;
+  double min_north = 0.0;
+  bool latched_slow = false;
+  for (int i = 0; i < 400 * 40; ++i) {
+    const bool before = hc.holds_position();
+    k.step(hc.update(k.input(VerticalMode::kHoldAltitude, 0.0, true)), dt);
+    if (!before && hc.holds_position()) {
+      latched_slow = k.v.head<2>().norm() <= hc.config().position_latch_speed_mps + 0.05;
+      EXPECT_GT(hc.hold_position_ne_m().x(), 10.0);
+    }
+    if (hc.holds_position()) min_north = std::min(min_north, k.p.x() - hc.hold_position_ne_m().x());
+  }
+  EXPECT_TRUE(latched_slow);
+  EXPECT_GT(min_north, -1.0);  // overshoots back past the latch point by less than 1 m
+  EXPECT_LT((k.p.head<2>() - hc.hold_position_ne_m()).norm(), 0.02);
 }
