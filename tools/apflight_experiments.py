@@ -380,8 +380,8 @@ def transition_report(a, results):
         lines.append(f"| {c} | {lvl} | {amax:g} / {amin:g} | {f('fwd_s', '%.2f')} | {f('fwd_height_maxae_m', '%.2f')} | "
                      f"{f('back_s', '%.2f')} | {f('back_height_maxae_m', '%.2f')} | "
                      f"{m.get('maxae_m', math.nan):.2f} | {res} |")
-    write(os.path.join(a.results, "transition.md"), "\n".join(lines) + "\n")
-    write(os.path.join(a.results, "transition.json"), json.dumps({"command": command_line(), "runs": summary},
+    write(os.path.join(a.results, f"transition_{a.airframe}.md"), "\n".join(lines) + "\n")
+    write(os.path.join(a.results, f"transition_{a.airframe}.json"), json.dumps({"command": command_line(), "runs": summary},
                                                                  indent=1) + "\n")
     fig, ax = plt.subplots(2, 3, figsize=(13, 7))
     for (c, lvl), tr in sorted(traces.items()):
@@ -401,7 +401,7 @@ def transition_report(a, results):
             ax[row][k].grid(True, alpha=0.3)
     ax[0][0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(a.results, "transition.png"), dpi=110)
+    fig.savefig(os.path.join(a.results, f"transition_{a.airframe}.png"), dpi=110)
     plt.close(fig)
     print("\n".join(lines))
 

@@ -15,4 +15,4 @@ planner:
   a_min_mps2: 6.5
   omega_max_radps: [1.5, 2.5, 1.5]
   piece_duration_s: 0.8
-  time_weight: 1000.0            # strong time pressure: transitions ride the a_t bounds
+  time_weight: 3000.0            # strong time pressure: the transitions ride the a_t bounds (1000 left them at ~7 m/s^2 whatever the bound)
