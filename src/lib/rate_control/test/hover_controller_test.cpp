@@ -247,3 +247,27 @@ TEST(HoverController, FastEntryLatchesTheHoldPointOnceSlow) {
   EXPECT_GT(min_north, -1.0);  // overshoots back past the latch point by less than 1 m
   EXPECT_LT((k.p.head<2>() - hc.hold_position_ne_m()).norm(), 0.02);
 }
+
+// Near the ground while landing, a hold point left behind (an estimate that jumped at
+// touchdown) must not tilt the vehicle: only speed damping and the learnt wind force act.
+TEST(HoverController, NearTheGroundThePositionLoopStops) {
+  for (bool near_ground : {false, true}) {
+    HoverController hc;
+    Kinematic k;
+    k.q = hover_attitude(0.0);
+    hc.reset(k.q, 0.0);
+    HoverInput in = k.input(VerticalMode::kVerticalSpeed, 0.5, true);
+    hc.update(in);  // latches the hold point here
+    ASSERT_TRUE(hc.holds_position());
+    in.position_ne_m = Eigen::Vector2d(2.0, -1.0);  // now 2.2 m away, at rest
+    in.near_ground = near_ground;
+    const HoverOutput out = hc.update(in);
+    const Eigen::Vector3d xd = out.attitude_sp * Eigen::Vector3d::UnitX();
+    const double tilt = std::acos(std::clamp(-xd.z(), -1.0, 1.0));
+    if (near_ground) {
+      EXPECT_LT(tilt, 1e-9);
+    } else {
+      EXPECT_GT(tilt, 0.1);  // leaning back towards the hold point
+    }
+  }
+}
