@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plant/continuous_aero.hpp"
 #include "plant/thrust_mixing.hpp"
 
 namespace apflight::sitl {
@@ -38,7 +39,9 @@ bool TailsitterDynamics::derivative(const double* x, const Eigen::Vector4d& f, c
 
   const Eigen::Vector3d v_air_b = rot.transpose() * (v - u.wind_ned_mps);
   aero::AeroWrench aero;
-  if (aero_ != nullptr) aero = aero_->wrench(v_air_b);
+  if (aero_ != nullptr) {
+    aero = continuous_wrench(*aero_, v_air_b, params_.aero_span_cone_half_angle_rad);
+  }
 
   const Eigen::Vector4d thrust_wrench = mixing_ * f;  // [F_x, M_x, M_y, M_z]
   Eigen::Vector3d force_b = aero.force_b_n;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <numbers>
 
 #include "motor/motor_curve.hpp"
 
@@ -71,6 +72,11 @@ struct PlantParams {
   RotorGyroParams rotor_gyro;
   GroundParams ground;
   IntegratorParams integrator;
+  // Half-angle of the cone about the span axis (pure sideslip) inside which the aerodynamic
+  // wrench is blended towards its alpha-independent value on the axis (see continuous_aero.hpp):
+  // without it lyu_global is discontinuous there and CVODE fails in a crosswind hover.
+  // 0: the model as it is.
+  double aero_span_cone_half_angle_rad = 5.0 * std::numbers::pi / 180.0;
 };
 
 // nullptr if the parameters are usable, otherwise a static description of the first problem.

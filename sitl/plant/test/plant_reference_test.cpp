@@ -93,6 +93,9 @@ TEST_P(PlantVsRk4, ManoeuvreWithVaryingInputs) {
   p.rotor_gyro.enabled = GetParam().rotor_gyro;
   p.integrator.relative_tolerance = GetParam().relative_tolerance;
   p.integrator.absolute_tolerance = 0.01 * GetParam().relative_tolerance;
+  // The reference evaluates the aero model as it is; PhiTestAero is continuous on the span axis,
+  // so the plant's blend there (continuous_aero.hpp) is off for this comparison.
+  p.aero_span_cone_half_angle_rad = 0.0;
   test::PhiTestAero aero;
   Plant plant(p, &aero);
 
