@@ -166,6 +166,7 @@ bool Plant::reset(const PlantState& s) {
   update_thrust_targets();
   outputs_ = PlantOutputs{};
   ground_contact_ = false;
+  ground_stick_ = false;
   decide_contact();
   needs_reinit_ = true;
   store_state();
@@ -238,6 +239,7 @@ void Plant::touchdown() {
 
 void Plant::decide_contact() {
   const bool was = ground_contact_;
+  const bool stick_was = ground_stick_;
   ground_contact_ = false;
   normal_accel_mps2_ = 0.0;
   if (at_ground_level()) {
@@ -251,10 +253,23 @@ void Plant::decide_contact() {
       const double az = detail.free_acceleration_ned_mps2.z();
       ground_contact_ = az >= 0.0;  // net force presses the vehicle onto the ground
       normal_accel_mps2_ = ground_contact_ ? az : 0.0;
+      // Static friction: at rest (horizontally), it holds while the horizontal force is within
+      // mu N. Otherwise the vehicle slides and kinetic friction acts between the steps.
+      const double speed_h = std::hypot(x_[si::kVelocity], x_[si::kVelocity + 1]);
+      ground_stick_ = ground_contact_ && speed_h <= kStickSpeedMps &&
+                      detail.free_acceleration_ned_mps2.head<2>().norm() <=
+                          params().ground.friction_coefficient * az;
+      if (ground_stick_ && speed_h > 0.0) {
+        x_[si::kVelocity] = 0.0;
+        x_[si::kVelocity + 1] = 0.0;
+        needs_reinit_ = true;
+      }
     }
   }
+  if (!ground_contact_) ground_stick_ = false;
   inputs_.ground_contact = ground_contact_;
-  if (was != ground_contact_) needs_reinit_ = true;
+  if (was != ground_contact_ || stick_was != ground_stick_) needs_reinit_ = true;
+  inputs_.ground_stick = ground_stick_;
 }
 
 void Plant::end_of_step_constraints(double dt_s) {
@@ -294,6 +309,7 @@ bool Plant::step(double dt_s) {
   error_[0] = '\0';
   std::copy(x_, x_ + si::kSize, x_saved_.begin());
   const bool contact_saved = ground_contact_;
+  const bool stick_saved = ground_stick_;
   const double normal_saved = normal_accel_mps2_;
   const PlantOutputs outputs_saved = outputs_;
   const Eigen::Vector4d thrust_saved = thrust_n_;
@@ -302,6 +318,8 @@ bool Plant::step(double dt_s) {
     ground_contact_ = contact_saved;
     normal_accel_mps2_ = normal_saved;
     inputs_.ground_contact = contact_saved;
+    ground_stick_ = stick_saved;
+    inputs_.ground_stick = stick_saved;
     outputs_ = outputs_saved;
     thrust_n_ = thrust_saved;
     reinit(time_s_);

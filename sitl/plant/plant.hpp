@@ -9,8 +9,10 @@
 //
 // Ground: plane z = 0 (NED). Touchdown is located by CVODE root finding (no penetration), is
 // perfectly inelastic (no bounce) with Coulomb friction; while resting, the ground reaction
-// cancels any downward acceleration, friction stops horizontal motion between steps and the
-// ground holds the attitude (body rates decay). Lift-off happens once net force points up.
+// cancels any downward acceleration, static friction holds the vehicle (and the accelerometer
+// reads -g) while the horizontal force is within mu N, kinetic friction stops a sliding vehicle
+// between steps, and the ground holds the attitude (body rates decay). Lift-off happens once net
+// force points up.
 //
 // Physics rate: the accuracy depends on the step (CVODE's history is kept across the step
 // boundaries, see IntegratorParams). Against an RK4 reference over a 3 s manoeuvre with 400 Hz
@@ -119,6 +121,9 @@ class Plant {
   std::array<double, kNumMotors> efficiency_{1.0, 1.0, 1.0, 1.0};
   double normal_accel_mps2_ = 0.0;  // ground reaction per unit mass at the step start
   bool ground_contact_ = false;
+  bool ground_stick_ = false;  // resting, held by static friction (see HeldInputs)
+  // Horizontal speed below which a resting vehicle can stick (friction zeroes the residue).
+  static constexpr double kStickSpeedMps = 1e-6;
   bool needs_reinit_ = true;
 
   double time_s_ = 0.0;

@@ -67,7 +67,8 @@ bool TailsitterDynamics::derivative(const double* x, const Eigen::Vector4d& f, c
   Eigen::Map<Eigen::Vector3d> w_dot(x_dot + si::kBodyRate);
   p_dot = v;
   if (u.ground_contact) {
-    accel.z() = std::min(accel.z(), 0.0);  // the normal force only pushes up
+    accel.z() = std::min(accel.z(), 0.0);           // the normal force only pushes up
+    if (u.ground_stick) accel.head<2>().setZero();  // static friction
     w_dot = -inv_rate_hold_tau_ * w;
   } else {
     const Eigen::Matrix3d& inertia = params_.inertia_kgm2;

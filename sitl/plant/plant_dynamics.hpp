@@ -27,6 +27,9 @@ struct HeldInputs {
   // Resting on the ground: the normal force cancels downward acceleration and the ground holds
   // the attitude (body rates decay with GroundParams::rate_hold_time_constant_s).
   bool ground_contact = false;
+  // Resting without sliding (static friction holds): the ground reaction also cancels the
+  // horizontal acceleration, so the accelerometer of a vehicle at rest in wind reads exactly -g.
+  bool ground_stick = false;
 };
 
 // By-products of one derivative evaluation, for the outputs and the contact logic.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "plant/plant.hpp"
+#include "test_aero_models.hpp"
 
 namespace apflight::sitl {
 namespace {
@@ -74,6 +75,40 @@ TEST(PlantContact, CoulombFrictionStopsSliding) {
   // Constant deceleration mu g: stops after v^2 / (2 mu g).
   EXPECT_NEAR(plant.state().position_ned_m.x(), 2.0 * 2.0 / (2.0 * mu_g), 2e-3);
   EXPECT_EQ(plant.state().velocity_ned_mps.norm(), 0.0);
+}
+
+// Resting in a 5.7 m/s wind on the belly (aero force 4.7 m/s^2 < mu g): static friction holds the
+// vehicle, and the accelerometer reads exactly the ground reaction, -g rotated into the body.
+// Without static friction it read |f| = 10.9 m/s^2 and tilted by 25 deg: the EKF never aligned.
+TEST(PlantContact, StaticFrictionHoldsTheVehicleInWind) {
+  PlantParams p;
+  test::PhiTestAero aero;
+  Plant plant(p, &aero);
+  PlantState s0;  // upright, heading north: belly (z_B) points north
+  ASSERT_TRUE(plant.reset(s0));
+  ASSERT_TRUE(plant.set_wind_ned(Eigen::Vector3d(-5.7, 0.0, 0.0)));
+  for (int k = 0; k < 2000; ++k) ASSERT_TRUE(plant.step(kDt));
+  ASSERT_TRUE(plant.ground_contact());
+  const PlantOutputs& o = plant.outputs();
+  EXPECT_GT(o.aero_wrench.force_b_n.norm() / p.mass_kg, 4.0);
+  EXPECT_EQ(plant.state().position_ned_m, s0.position_ned_m);
+  EXPECT_EQ(plant.state().velocity_ned_mps.norm(), 0.0);
+  const Eigen::Vector3d reaction_b =
+      plant.state().attitude_b_to_ned.conjugate() * Eigen::Vector3d(0.0, 0.0, -kG);
+  EXPECT_LT((o.specific_force_b_mps2 - reaction_b).norm(), 1e-9);
+}
+
+// Beyond mu N (12 m/s on the belly: 21 m/s^2 of aero force) the vehicle slides downwind.
+TEST(PlantContact, WindAboveTheFrictionLimitSlidesTheVehicle) {
+  PlantParams p;
+  test::PhiTestAero aero;
+  Plant plant(p, &aero);
+  ASSERT_TRUE(plant.reset(PlantState{}));
+  ASSERT_TRUE(plant.set_wind_ned(Eigen::Vector3d(-12.0, 0.0, 0.0)));
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(plant.step(kDt));
+  ASSERT_TRUE(plant.ground_contact());
+  EXPECT_LT(plant.state().velocity_ned_mps.x(), -0.5);
+  EXPECT_LT(plant.state().position_ned_m.x(), -0.05);
 }
 
 TEST(PlantContact, GroundHoldsAttitudeAndDampsRates) {
