@@ -303,6 +303,37 @@ void Plant::store_state() {
   outputs_valid_ = false;
 }
 
+const char* Plant::integrate(double t_end) {
+  void* mem = cvode_->mem;
+  cvode_failed_ = false;
+  if (CVodeSetStopTime(mem, t_end) != CV_SUCCESS) return "CVodeSetStopTime failed";
+  for (int events = 0;; ++events) {
+    long nst_before = 0;
+    long nst_after = 0;
+    CVodeGetNumSteps(mem, &nst_before);
+    realtype t_reached = time_s_;
+    const int flag = CVode(mem, t_end, cvode_->y, &t_reached, CV_NORMAL);
+    CVodeGetNumSteps(mem, &nst_after);
+    stats_.internal_steps += nst_after - nst_before;
+    if (flag == CV_ROOT_RETURN && events < 8) {
+      touchdown();
+      decide_contact();
+      if (!reinit(t_reached)) return "CVodeReInit failed";
+      if (CVodeSetStopTime(mem, t_end) != CV_SUCCESS) return "CVodeSetStopTime failed";
+      continue;
+    }
+    if (flag < 0) {
+      cvode_failed_ = true;
+      return "CVode failed";
+    }
+    if (flag == CV_ROOT_RETURN ||
+        std::abs(t_reached - t_end) > 1e-9 * std::max(1.0, std::abs(t_end))) {
+      return "CVode stopped before the end of the step";
+    }
+    return nullptr;
+  }
+}
+
 bool Plant::step(double dt_s) {
   if (!ok_) return false;
   if (!(dt_s > 0.0 && dt_s <= 1.0)) return fail("step: dt_s must be in (0, 1] s");
@@ -313,7 +344,7 @@ bool Plant::step(double dt_s) {
   const double normal_saved = normal_accel_mps2_;
   const PlantOutputs outputs_saved = outputs_;
   const Eigen::Vector4d thrust_saved = thrust_n_;
-  auto restore = [&](const char* why) {
+  auto restore_saved = [&]() {
     std::copy(x_saved_.begin(), x_saved_.end(), x_);
     ground_contact_ = contact_saved;
     normal_accel_mps2_ = normal_saved;
@@ -322,13 +353,15 @@ bool Plant::step(double dt_s) {
     inputs_.ground_stick = stick_saved;
     outputs_ = outputs_saved;
     thrust_n_ = thrust_saved;
+  };
+  auto restore = [&](const char* why) {
+    restore_saved();
     reinit(time_s_);
     if (error_[0] == '\0') fail(why);
     store_state();
     return false;
   };
 
-  void* mem = cvode_->mem;
   const double t_end = time_s_ + dt_s;
   thrust_start_n_ = thrust_n_;
   thrust_t0_s_ = time_s_;
@@ -342,29 +375,22 @@ bool Plant::step(double dt_s) {
   if (needs_reinit_ || params().integrator.reinit_every_step) {
     if (!reinit(time_s_)) return restore("CVodeReInit failed");
   }
-  if (CVodeSetStopTime(mem, t_end) != CV_SUCCESS) return restore("CVodeSetStopTime failed");
-  for (int events = 0;; ++events) {
-    long nst_before = 0;
-    long nst_after = 0;
-    CVodeGetNumSteps(mem, &nst_before);
-    realtype t_reached = time_s_;
-    const int flag = CVode(mem, t_end, cvode_->y, &t_reached, CV_NORMAL);
-    CVodeGetNumSteps(mem, &nst_after);
-    stats_.internal_steps += nst_after - nst_before;
-    if (flag == CV_ROOT_RETURN && events < 8) {
-      touchdown();
-      decide_contact();
-      if (!reinit(t_reached)) return restore("CVodeReInit failed");
-      if (CVodeSetStopTime(mem, t_end) != CV_SUCCESS) return restore("CVodeSetStopTime failed");
-      continue;
-    }
-    if (flag < 0) return restore("CVode failed");
-    if (flag == CV_ROOT_RETURN ||
-        std::abs(t_reached - t_end) > 1e-9 * std::max(1.0, std::abs(t_end))) {
-      return restore("CVode stopped before the end of the step");
-    }
-    break;
+  const char* why = integrate(t_end);
+  if (why != nullptr && cvode_failed_) {
+    // The solver itself gave up (error test, mxstep, a transient right-hand-side error): one
+    // more attempt over the same step from the saved state, with the multistep history dropped
+    // and a small first step. The physics is unchanged, so a success is as valid as a first-try
+    // one; a second failure ends the step as before.
+    ++stats_.recoveries;
+    restore_saved();
+    error_[0] = '\0';
+    if (!reinit(time_s_)) return restore("CVodeReInit failed");
+    CVodeSetInitStep(cvode_->mem, dt_s * params().integrator.retry_initial_step_fraction);
+    why = integrate(t_end);
+    CVodeSetInitStep(cvode_->mem, 0.0);  // back to CVODE's own estimate at the next restart
+    if (why == nullptr) ++stats_.recovered;
   }
+  if (why != nullptr) return restore(why);
   end_of_step_constraints(dt_s);
   for (int i = 0; i < si::kSize; ++i) {
     if (!std::isfinite(x_[i])) return restore("non-finite state after the step");

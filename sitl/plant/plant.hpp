@@ -37,6 +37,8 @@ struct PlantStats {
   long reinits = 0;           // CVodeReInit calls
   long renormalizations = 0;  // quaternion renormalisations
   long touchdowns = 0;
+  long recoveries = 0;  // steps retried after a CVODE failure (see step())
+  long recovered = 0;   // of which the retry succeeded
 };
 
 class Plant {
@@ -68,8 +70,9 @@ class Plant {
   // Thrust efficiency per motor for fault injection, clamped to [0, 1]; non-finite -> rejected.
   bool set_motor_efficiency(const std::array<double, kNumMotors>& efficiency_0_1);
 
-  // Advances by dt_s (0 < dt_s <= 1 s). Returns false on bad dt or CVODE failure: the state is
-  // then left as it was before the call (finite) and error() describes the failure.
+  // Advances by dt_s (0 < dt_s <= 1 s). A CVODE failure is retried once from the step's start
+  // (history dropped, small first step). Returns false on bad dt or if that fails too: the
+  // state is then left as it was before the call (finite) and error() describes the failure.
   bool step(double dt_s);
 
   const PlantState& state() const { return state_; }
@@ -91,6 +94,9 @@ class Plant {
   void record_cvode_error(const char* function, const char* msg);
   bool fail(const char* message);
   bool reinit(double t);
+  // CVODE from time_s_ to t_end, handling touchdowns: nullptr, or why it failed (and
+  // cvode_failed_ says whether CVode itself gave up).
+  const char* integrate(double t_end);
   bool at_ground_level() const;
   void decide_contact();
   void touchdown();
@@ -125,6 +131,7 @@ class Plant {
   // Horizontal speed below which a resting vehicle can stick (friction zeroes the residue).
   static constexpr double kStickSpeedMps = 1e-6;
   bool needs_reinit_ = true;
+  bool cvode_failed_ = false;
 
   double time_s_ = 0.0;
   PlantState state_;

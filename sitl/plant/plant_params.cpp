@@ -54,6 +54,9 @@ const char* plant_params_error(const PlantParams& p) {
   if (!non_negative(in.quaternion_renormalization_threshold)) {
     return "integrator.quaternion_renormalization_threshold must be >= 0";
   }
+  if (!(in.retry_initial_step_fraction > 0.0 && in.retry_initial_step_fraction <= 1.0)) {
+    return "integrator.retry_initial_step_fraction must be in (0, 1]";
+  }
   if (!(p.aero_span_cone_half_angle_rad >= 0.0 && p.aero_span_cone_half_angle_rad < 1.5)) {
     return "aero_span_cone_half_angle_rad must be in [0, 1.5) rad";
   }

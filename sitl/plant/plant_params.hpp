@@ -57,6 +57,8 @@ struct IntegratorParams {
   // A wind change larger than this between two steps (a gust step) restarts CVODE; smaller
   // changes (a turbulence model updated every step) are continuous enough for the history.
   double wind_step_restart_threshold_mps = 0.5;
+  // First internal step of the retry after a CVODE failure, as a fraction of the physics step.
+  double retry_initial_step_fraction = 1.0e-3;
   // Restart CVODE at every step (for comparison only: slower and less accurate).
   bool reinit_every_step = false;
 };

@@ -122,6 +122,45 @@ TEST(PlantRobustness, AeroNanFailsTheStepAndKeepsTheState) {
   EXPECT_TRUE(plant.step(0.0005)) << plant.error();
 }
 
+// A failure CVODE cannot get past by itself (the right-hand side fails at the first evaluation
+// after a restart: CV_FIRST_RHSFUNC_ERR) is retried once from the step's start; the retried
+// step is the same physics as an undisturbed one.
+TEST(PlantRobustness, CvodeFailureIsRetriedOnce) {
+  test::TransientNanAero flaky;
+  test::PhiTestAero clean;
+  Plant plant(PlantParams{}, &flaky);
+  Plant reference(PlantParams{}, &clean);
+  PlantState s0;
+  s0.position_ned_m.z() = -50.0;
+  s0.velocity_ned_mps = Eigen::Vector3d(6.0, -2.0, 1.0);
+  s0.body_rate_radps = Eigen::Vector3d(0.2, -0.3, 0.1);
+  for (Plant* p : {&plant, &reference}) {
+    ASSERT_TRUE(p->reset(s0));
+    p->set_motor_throttle({0.6, 0.55, 0.6, 0.65});
+    ASSERT_TRUE(p->set_wind_ned(Eigen::Vector3d(2.0, 1.0, 0.0)));
+  }
+  flaky.fail_next(1);  // the reset restarts CVODE: its first evaluation fails
+  ASSERT_TRUE(plant.step(0.00125)) << plant.error();
+  ASSERT_TRUE(reference.step(0.00125)) << reference.error();
+  EXPECT_EQ(plant.stats().recoveries, 1);
+  EXPECT_EQ(plant.stats().recovered, 1);
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_TRUE(plant.step(0.00125)) << plant.error();
+    ASSERT_TRUE(reference.step(0.00125)) << reference.error();
+  }
+  EXPECT_LT((plant.state().position_ned_m - reference.state().position_ned_m).norm(), 1e-5);
+  EXPECT_LT(plant.state().attitude_b_to_ned.angularDistance(reference.state().attitude_b_to_ned),
+            1e-5);
+  // A persistent failure still ends the step, with the state kept.
+  const PlantState before = plant.state();
+  flaky.fail_next(1000000);
+  EXPECT_FALSE(plant.step(0.00125));
+  EXPECT_EQ(plant.stats().recoveries, 2);
+  EXPECT_EQ(plant.stats().recovered, 1);
+  EXPECT_EQ(plant.state().position_ned_m, before.position_ned_m);
+  EXPECT_GT(std::string(plant.error()).size(), 0u);
+}
+
 TEST(PlantRobustness, StepDoesNotAllocate) {
   test::PhiTestAero aero;
   PlantParams p;

@@ -49,4 +49,24 @@ class NanAboveSpeedAero final : public aero::AeroModel {
   double speed_mps_;
 };
 
+// PhiTestAero that returns NaN for its next `count` evaluations after fail_next(count): a
+// transient fault, to test the plant's retry after a CVODE failure.
+class TransientNanAero final : public aero::AeroModel {
+ public:
+  void fail_next(int count) { failures_left_ = count; }
+  aero::AeroWrench wrench(const Eigen::Vector3d& v) const override {
+    aero::AeroWrench w = phi_.wrench(v);
+    if (failures_left_ > 0) {
+      --failures_left_;
+      w.force_b_n.x() = std::numeric_limits<double>::quiet_NaN();
+    }
+    return w;
+  }
+  const char* name() const override { return "transient_nan"; }
+
+ private:
+  PhiTestAero phi_;
+  mutable int failures_left_ = 0;
+};
+
 }  // namespace apflight::sitl::test
