@@ -14,6 +14,9 @@
 // between steps, and the ground holds the attitude (body rates decay). Lift-off happens once net
 // force points up.
 //
+// Aerodynamics: the airframe model's wrench, made continuous on the span axis where alpha is
+// undefined (continuous_aero.hpp, PlantParams::aero_span_cone_half_angle_rad).
+//
 // Physics rate: the accuracy depends on the step (CVODE's history is kept across the step
 // boundaries, see IntegratorParams). Against an RK4 reference over a 3 s manoeuvre with 400 Hz
 // commands and wind: 2 kHz (0.5 ms) 3e-5 m, 800 Hz (1.25 ms) 1e-4 m, 400 Hz 6e-4 m. 800 Hz keeps
