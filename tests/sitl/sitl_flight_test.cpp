@@ -49,6 +49,18 @@ TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
   EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.05) << r.output;
 }
 
+// 5.7 m/s of steady wind from the start: on the ground static friction holds the vehicle, so
+// the accelerometer reads -g and the EKF aligns (before, it read the unbalanced aero force and
+// the estimate never became valid); then the hover holds its position in the wind.
+TEST(SitlFlight, HoverInSteadyWind) {
+  const FlightRun r = fly("hover_wind", "--scenario hover --airframe lyu_global --wind 4,4,0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(r.metrics["crashed"].get<bool>()) << r.output;
+  EXPECT_LE(r.metrics["maxae_m"].get<double>(), 1.0) << r.output;
+  EXPECT_GT(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.0) << r.output;
+  EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.1) << r.output;
+}
+
 TEST(SitlFlight, Circle8LyuGlobal) {
   expect_circle_targets(fly("circle8_lyu", "--speed 8 --airframe lyu_global"));
 }
