@@ -9,8 +9,13 @@
 //
 // Ground: plane z = 0 (NED). Touchdown is located by CVODE root finding (no penetration), is
 // perfectly inelastic (no bounce) with Coulomb friction; while resting, the ground reaction
-// cancels any downward acceleration, friction stops horizontal motion between steps and the
-// ground holds the attitude (body rates decay). Lift-off happens once net force points up.
+// cancels any downward acceleration, static friction holds the vehicle (and the accelerometer
+// reads -g) while the horizontal force is within mu N, kinetic friction stops a sliding vehicle
+// between steps, and the ground holds the attitude (body rates decay). Lift-off happens once net
+// force points up.
+//
+// Aerodynamics: the airframe model's wrench, made continuous on the span axis where alpha is
+// undefined (continuous_aero.hpp, PlantParams::aero_span_cone_half_angle_rad).
 //
 // Physics rate: the accuracy depends on the step (CVODE's history is kept across the step
 // boundaries, see IntegratorParams). Against an RK4 reference over a 3 s manoeuvre with 400 Hz
@@ -35,6 +40,8 @@ struct PlantStats {
   long reinits = 0;           // CVodeReInit calls
   long renormalizations = 0;  // quaternion renormalisations
   long touchdowns = 0;
+  long recoveries = 0;  // steps retried after a CVODE failure (see step())
+  long recovered = 0;   // of which the retry succeeded
 };
 
 class Plant {
@@ -66,8 +73,9 @@ class Plant {
   // Thrust efficiency per motor for fault injection, clamped to [0, 1]; non-finite -> rejected.
   bool set_motor_efficiency(const std::array<double, kNumMotors>& efficiency_0_1);
 
-  // Advances by dt_s (0 < dt_s <= 1 s). Returns false on bad dt or CVODE failure: the state is
-  // then left as it was before the call (finite) and error() describes the failure.
+  // Advances by dt_s (0 < dt_s <= 1 s). A CVODE failure is retried once from the step's start
+  // (history dropped, small first step). Returns false on bad dt or if that fails too: the
+  // state is then left as it was before the call (finite) and error() describes the failure.
   bool step(double dt_s);
 
   const PlantState& state() const { return state_; }
@@ -89,6 +97,9 @@ class Plant {
   void record_cvode_error(const char* function, const char* msg);
   bool fail(const char* message);
   bool reinit(double t);
+  // CVODE from time_s_ to t_end, handling touchdowns: nullptr, or why it failed (and
+  // cvode_failed_ says whether CVode itself gave up).
+  const char* integrate(double t_end);
   bool at_ground_level() const;
   void decide_contact();
   void touchdown();
@@ -119,7 +130,11 @@ class Plant {
   std::array<double, kNumMotors> efficiency_{1.0, 1.0, 1.0, 1.0};
   double normal_accel_mps2_ = 0.0;  // ground reaction per unit mass at the step start
   bool ground_contact_ = false;
+  bool ground_stick_ = false;  // resting, held by static friction (see HeldInputs)
+  // Horizontal speed below which a resting vehicle can stick (friction zeroes the residue).
+  static constexpr double kStickSpeedMps = 1e-6;
   bool needs_reinit_ = true;
+  bool cvode_failed_ = false;
 
   double time_s_ = 0.0;
   PlantState state_;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <numbers>
 
 #include "motor/motor_curve.hpp"
 
@@ -56,6 +57,8 @@ struct IntegratorParams {
   // A wind change larger than this between two steps (a gust step) restarts CVODE; smaller
   // changes (a turbulence model updated every step) are continuous enough for the history.
   double wind_step_restart_threshold_mps = 0.5;
+  // First internal step of the retry after a CVODE failure, as a fraction of the physics step.
+  double retry_initial_step_fraction = 1.0e-3;
   // Restart CVODE at every step (for comparison only: slower and less accurate).
   bool reinit_every_step = false;
 };
@@ -71,6 +74,11 @@ struct PlantParams {
   RotorGyroParams rotor_gyro;
   GroundParams ground;
   IntegratorParams integrator;
+  // Half-angle of the cone about the span axis (pure sideslip) inside which the aerodynamic
+  // wrench is blended towards its alpha-independent value on the axis (see continuous_aero.hpp):
+  // without it lyu_global is discontinuous there and CVODE fails in a crosswind hover.
+  // 0: the model as it is.
+  double aero_span_cone_half_angle_rad = 5.0 * std::numbers::pi / 180.0;
 };
 
 // nullptr if the parameters are usable, otherwise a static description of the first problem.
