@@ -15,4 +15,6 @@ planner:
   a_min_mps2: 6.5
   omega_max_radps: [1.5, 2.5, 1.5]
   piece_duration_s: 0.8
-  time_weight: 3000.0            # strong time pressure: the transitions ride the a_t bounds (1000 left them at ~7 m/s^2 whatever the bound)
+  time_weight: 3000.0             # strong time pressure: the transitions ride the a_t bounds
+  weight_tangential_acc: 30000.0  # penalties scaled with it (at 2000 the bound was exceeded by 13 %)
+  weight_speed: 30000.0
