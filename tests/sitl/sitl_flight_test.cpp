@@ -57,6 +57,9 @@ TEST(SitlFlight, HoverInSteadyWind) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(r.metrics["crashed"].get<bool>()) << r.output;
   EXPECT_LE(r.metrics["maxae_m"].get<double>(), 1.0) << r.output;
+  // The hold against the wind: 0.48 m RMSE without the MPC's low-speed disturbance estimate
+  // (MPC_DIST_GAIN = 0), 0.04 m with it.
+  EXPECT_LE(r.metrics["rmse_m"].get<double>(), 0.15) << r.output;
   EXPECT_GT(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.0) << r.output;
   EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.1) << r.output;
 }

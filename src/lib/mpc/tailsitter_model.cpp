@@ -117,7 +117,8 @@ void TailsitterModel::evaluate(const StateVec& s, const InputVec& u, const Sensi
   const double den = v2 + p_.alpha_dot_speed_reg_mps * p_.alpha_dot_speed_reg_mps;
 
   f->segment<3>(sidx::kPos) = v;
-  f->segment<3>(sidx::kVel) = Eigen::Vector3d(0.0, 0.0, g) + a_t * ax.xb + cz * v2 * ax.zb;
+  f->segment<3>(sidx::kVel) =
+      Eigen::Vector3d(0.0, 0.0, g) + a_t * ax.xb + cz * v2 * ax.zb + external_accel_mps2_;
   f->segment<4>(sidx::kQuat) = 0.5 * om_mat * q;
   f->segment<3>(sidx::kRate) = inertia_inv_.cwiseProduct(moment_matrix_ * fc - om.cross(j_om));
   (*f)(sidx::kCz) = kappa * (om.y() + num / den);
@@ -172,6 +173,11 @@ void TailsitterModel::evaluate(const StateVec& s, const InputVec& u, const Sensi
   // f_c-dot = u
   fS->middleRows<4>(sidx::kThrust).setZero();
   fS->block<4, 4>(sidx::kThrust, kNe).setIdentity();
+}
+
+void TailsitterModel::set_external_acceleration(const Eigen::Vector3d& accel_ned_mps2) {
+  for (int i = 0; i < 3; ++i)
+    external_accel_mps2_[i] = std::isfinite(accel_ned_mps2[i]) ? accel_ned_mps2[i] : 0.0;
 }
 
 StateVec TailsitterModel::derivative(const StateVec& s, const InputVec& u) const {

@@ -18,6 +18,11 @@
 // unit sphere exactly; the RK4 result is renormalised (its drift is O(h^5) per step).
 //
 // Deliberately absent (paper eq. nmpc-aerodynamics): aerodynamic moment, c_x and c_y.
+// An optional acceleration d (world NED, constant over the horizon) may be added:
+// a_p = a_T x_b + c_z V^2 z_b + d. It carries what c_z V^2 cannot at low ground speed: in
+// hover or hold in a steady wind, the wind's force on the wing (V is the ground speed: the
+// model knows no wind). The aerodynamic term of alpha-dot leaves d out: d is meant for low
+// speed, where that term is regularised towards zero anyway.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -84,6 +89,10 @@ class TailsitterModel {
 
   const MpcModelParams& params() const { return p_; }
 
+  // d in world NED [m/s^2]; a non-finite component counts as zero.
+  void set_external_acceleration(const Eigen::Vector3d& accel_ned_mps2);
+  const Eigen::Vector3d& external_acceleration() const { return external_accel_mps2_; }
+
   // ds/dt = f_MPC(s, u).
   StateVec derivative(const StateVec& s, const InputVec& u) const;
 
@@ -111,6 +120,7 @@ class TailsitterModel {
   MpcModelParams p_;
   Eigen::Vector3d inertia_inv_;
   Eigen::Matrix<double, 3, 4> moment_matrix_;  // M_T = moment_matrix_ * f_c (eq. thrust-model)
+  Eigen::Vector3d external_accel_mps2_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace apflight::mpc

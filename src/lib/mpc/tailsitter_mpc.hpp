@@ -167,6 +167,11 @@ class TailsitterMpc {
   }
   bool initialized() const { return initialized_; }
 
+  // The model's external acceleration d (tailsitter_model.hpp), used from the next prepare().
+  void set_external_acceleration(const Eigen::Vector3d& accel_ned_mps2) {
+    model_.set_external_acceleration(accel_ned_mps2);
+  }
+
   // Preparation phase: shift (if a feedback happened since the last prepare), linearise, build
   // the QP. Call between control steps; feedback() calls it itself if it was not called.
   MpcStatus prepare();

@@ -113,6 +113,40 @@ parameters:
     min: 0.0
     max: 1.0
     description: Dual warm start of the QP from the previous cycle's multipliers, each complementarity product lifted to at least this (0 = cold start every cycle).
+  MPC_DIST_GAIN:
+    type: float
+    default: 1.0
+    min: 0.0
+    max: 1.0
+    description: Share of the low-speed disturbance estimate (specific force the model does not explain, e.g. a steady wind's force in hover) given to the prediction model (0 = off, the paper's model).
+  MPC_DIST_TAU:
+    type: float
+    default: 0.5
+    min: 0.05
+    max: 10.0
+    unit: s
+    description: Time constant of the low-pass on that disturbance.
+  MPC_DIST_V1:
+    type: float
+    default: 3.0
+    min: 0.0
+    max: 20.0
+    unit: m/s
+    description: Ground speed up to which the disturbance estimate is used in full.
+  MPC_DIST_V2:
+    type: float
+    default: 6.0
+    min: 0.0
+    max: 30.0
+    unit: m/s
+    description: Ground speed from which it is not used (linear fade from MPC_DIST_V1).
+  MPC_DIST_MAX:
+    type: float
+    default: 4.0
+    min: 0.0
+    max: 20.0
+    unit: m/s^2
+    description: Bound on the magnitude of the disturbance acceleration.
   MPC_PHI33:
     type: float
     default: -0.0941

@@ -253,6 +253,27 @@ TEST(TailsitterModel, SensitivitiesMatchFiniteDifferences) {
                       0.05, 1);
 }
 
+// The external acceleration d adds to v-dot and nothing else; a non-finite component is
+// dropped; the sensitivities stay exact with it (it does not depend on the state).
+TEST(TailsitterModel, ExternalAccelerationEntersTheTranslationOnly) {
+  const MpcModelParams p;
+  TailsitterModel m(p);
+  std::mt19937 rng(5);
+  const StateVec s = transition_state(&rng);
+  const InputVec u(1, -2, 3, 0.5);
+  const StateVec f0 = m.derivative(s, u);
+  const Eigen::Vector3d d(0.7, -1.2, 0.4);
+  m.set_external_acceleration(d);
+  const StateVec f1 = m.derivative(s, u);
+  StateVec expected = f0;
+  expected.segment<3>(sidx::kVel) += d;
+  EXPECT_LT((f1 - expected).norm(), 1e-12);
+  check_sensitivities(m, s, u, m.step(s, u, 0.05, 1), 0.05, 1);
+  m.set_external_acceleration(Eigen::Vector3d(std::nan(""), 2.0, INFINITY));
+  EXPECT_EQ(m.external_acceleration(), Eigen::Vector3d(0.0, 2.0, 0.0));
+  EXPECT_TRUE(m.derivative(s, u).allFinite());
+}
+
 TEST(TailsitterModel, ParameterValidation) {
   MpcModelParams p;
   EXPECT_TRUE(valid(p));
