@@ -10,6 +10,10 @@ if(TARGET apflight_sitl)
       ${CMAKE_SOURCE_DIR}/src/apps/apflight_sitl/invariants.cpp
       DEPENDS apflight_core apflight::dshot nlohmann_json::nlohmann_json)
     target_include_directories(test_sitl_invariants PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
+    apflight_test(NAME flight_operator SOURCES sitl/flight_operator_test.cpp
+      ${CMAKE_SOURCE_DIR}/src/apps/apflight_sitl/flight_operator.cpp
+      DEPENDS apflight_core apflight::trajectory apflight::trajectory_msg apflight::commander)
+    target_include_directories(test_flight_operator PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
   endif()
   if(CMAKE_CROSSCOMPILING)
     # Cross-compiled boards: one short hover flight under the emulator (the flight suite, which

@@ -93,15 +93,21 @@ bool FlightOperator::wait_ack(uint64_t now_us) {
   while (ack_sub_.update(&a)) {
     if (a.sequence != pending_seq_) continue;
     if (a.result == msg::VehicleCommandAck::RESULT_ACCEPTED) {
+      // A refusal before this acceptance (e.g. arming while the estimate settled) is history,
+      // not a failure of the flight.
       pending_seq_ = 0;
+      retries_ = 0;
+      last_refusal_.clear();
       return true;
     }
-    failure_ = std::string("command ") + std::to_string(a.command) + " refused: " + a.reason_text;
+    last_refusal_ =
+        std::string("command ") + std::to_string(a.command) + " refused: " + a.reason_text;
     sent_us_ = now_us;  // retry after the back-off below
   }
   if (pending_seq_ != 0 && now_us - sent_us_ > kAckTimeoutUs * 2) {
     if (++retries_ > kMaxRetries) {
-      if (failure_.empty()) failure_ = "no answer to command " + std::to_string(pending_cmd_);
+      failure_ = last_refusal_.empty() ? "no answer to command " + std::to_string(pending_cmd_)
+                                       : last_refusal_;
       phase_ = OperatorPhase::kFailed;
       return false;
     }

@@ -59,13 +59,14 @@ class FlightOperator {
   uint32_t pending_seq_ = 0;
   uint16_t pending_cmd_ = 0;
   uint64_t sent_us_ = 0;
-  int retries_ = 0;
+  int retries_ = 0;  // of the pending command
   uint64_t mission_start_us_ = 0;
   bool mission_done_ = false;
   bool landed_and_disarmed_ = false;
   bool link_up_ = true;
   uint64_t last_heartbeat_us_ = 0;
   std::string failure_;
+  std::string last_refusal_;  // of the pending command; a failure once the retries run out
   msg::VehicleStatus status_{};
   bus::Subscription<msg::VehicleStatus> status_sub_{0};
   bus::Subscription<msg::VehicleState> state_sub_{0};
