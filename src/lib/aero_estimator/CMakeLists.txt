@@ -1,3 +1,5 @@
-# Online estimate of the MPC's aerodynamic parameter c_z from the accelerometer (paper Sec. IV-C).
-apflight_library(NAME aero_estimator SOURCES cz_estimator.cpp)
-apflight_test(NAME aero_estimator SOURCES test/cz_estimator_test.cpp DEPENDS apflight::aero_estimator)
+# Online estimate of the MPC's aerodynamic parameter c_z from the accelerometer (paper Sec. IV-C),
+# and the low-speed disturbance the c_z V^2 model cannot carry (hover in wind).
+apflight_library(NAME aero_estimator SOURCES cz_estimator.cpp low_speed_disturbance.cpp DEPENDS Eigen3::Eigen)
+apflight_test(NAME aero_estimator SOURCES test/cz_estimator_test.cpp test/low_speed_disturbance_test.cpp
+  DEPENDS apflight::aero_estimator)

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aero_estimator/low_speed_disturbance.hpp"
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
 #include "flatness/flatness.hpp"
@@ -82,11 +83,18 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     const int32_t controller = param::get_int(param::Id::CTL_CONTROLLER);
     if (controller != 0 && controller != 1) return true;
     cz_from_phi_model_ = controller == 1;
-    dist_gain_ = param::get(param::Id::MPC_DIST_GAIN);
-    dist_tau_s_ = param::get(param::Id::MPC_DIST_TAU);
-    dist_speed_lo_mps_ = param::get(param::Id::MPC_DIST_V1);
-    dist_speed_hi_mps_ = param::get(param::Id::MPC_DIST_V2);
-    dist_max_mps2_ = param::get(param::Id::MPC_DIST_MAX);
+    aero_estimator::LowSpeedDisturbanceParams dp;
+    dp.sample_period_s = 1.0 / param::get(param::Id::MPC_RATE_HZ);
+    dp.time_constant_s = param::get(param::Id::MPC_DIST_TAU);
+    dp.gain = param::get(param::Id::MPC_DIST_GAIN);
+    dp.full_speed_mps = param::get(param::Id::MPC_DIST_V1);
+    dp.zero_speed_mps = param::get(param::Id::MPC_DIST_V2);
+    dp.max_accel_mps2 = param::get(param::Id::MPC_DIST_MAX);
+    disturbance_ = aero_estimator::LowSpeedDisturbance(dp);
+    if (!disturbance_.params_valid()) {
+      std::fprintf(stderr, "mpc: invalid MPC_DIST_* parameters\n");
+      return false;
+    }
     // Parameters may have changed since static construction (board file, overrides).
     new (&mpc_) mpc::TailsitterMpc(params_from_board());
     if (!mpc_.params_valid()) {
@@ -121,7 +129,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
                         status_.nav_state == VehicleStatus::NAV_LAND;
     if (!flying || !have_state) {
       mpc_.reset();
-      dist_filtered_.setZero();
+      disturbance_.reset();
       prepared_for_us_ = 0;
       publish_status(now, have_state ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_NO_STATE,
                      nullptr);
@@ -138,7 +146,10 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     msg::AeroEstimate ae{};
     ms.cz_per_m = aero_sub_.copy(&ae) && ae.valid ? ae.c_z : 0.0;
     if (cz_from_phi_model_) ms.cz_per_m = phi_model_cz(ms);
-    mpc_.set_external_acceleration(low_speed_disturbance(s, ms));
+    mpc_.set_external_acceleration(
+        disturbance_.update(Eigen::Vector3d(s.specific_force_mps2[0], s.specific_force_mps2[1],
+                                            s.specific_force_mps2[2]),
+                            ms.attitude, ms.velocity_mps, ms.cz_per_m));
 
     const uint64_t t0 = time::wall_ns();
     // f_c is not measured: while the MPC flies, it comes from its own previous solution (the
@@ -191,31 +202,6 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     tm.feedback_us = static_cast<float>(static_cast<double>(t2 - t1) * 1e-3);
     tm.total_us = static_cast<float>(static_cast<double>(t3 - t0) * 1e-3);
     timing_pub_.publish(tm);
-  }
-
-  // The part of the measured specific force the model's a_T x_b + c_z V^2 z_b does not explain
-  // (lateral, and normal beyond c_z V^2), low-passed and in world axes, faded in below
-  // MPC_DIST_V1 and out above MPC_DIST_V2 of ground speed: in hover and hold in wind it is the
-  // wind's force, which the model cannot see through V = ground speed. (The thrust-axis part
-  // is the low-level loop's: it tracks the specific force along x_b.)
-  Eigen::Vector3d low_speed_disturbance(const msg::VehicleState& s, const mpc::MpcState& ms) {
-    const double speed = ms.velocity_mps.norm();
-    const double fade =
-        dist_gain_ <= 0.0 ? 0.0
-                          : std::clamp((dist_speed_hi_mps_ - speed) /
-                                           std::max(dist_speed_hi_mps_ - dist_speed_lo_mps_, 1e-3),
-                                       0.0, 1.0);
-    const Eigen::Vector3d residual_b(0.0, s.specific_force_mps2[1],
-                                     s.specific_force_mps2[2] - ms.cz_per_m * speed * speed);
-    const Eigen::Vector3d residual = ms.attitude * residual_b;
-    if (residual.allFinite()) {
-      const double k = std::clamp(static_cast<double>(period_us_) * 1e-6 / dist_tau_s_, 0.0, 1.0);
-      dist_filtered_ += k * (residual - dist_filtered_);
-    }
-    Eigen::Vector3d d = dist_gain_ * fade * dist_filtered_;
-    const double n = d.norm();
-    if (n > dist_max_mps2_) d *= dist_max_mps2_ / n;
-    return d;
   }
 
   void take_failure_injection() {
@@ -366,12 +352,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   trajectory::FlightPhaseTimes phases_;
   uint32_t trajectory_id_ = 0;
   bool cz_from_phi_model_ = false;
-  double dist_gain_ = 1.0;
-  double dist_tau_s_ = 0.5;
-  double dist_speed_lo_mps_ = 3.0;
-  double dist_speed_hi_mps_ = 6.0;
-  double dist_max_mps2_ = 4.0;
-  Eigen::Vector3d dist_filtered_ = Eigen::Vector3d::Zero();
+  aero_estimator::LowSpeedDisturbance disturbance_;  // MPC_DIST_*: hover / hold in wind
   uint64_t period_us_ = 20000;
   uint64_t prepared_for_us_ = 0;
   uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;
