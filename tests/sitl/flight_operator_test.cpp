@@ -74,12 +74,18 @@ bool next_command(FlightOperator& op, CommanderStandIn& cmdr, uint64_t* t_us,
 
 }  // namespace
 
-TEST(FlightOperator, ARefusalRetriedAndThenAcceptedIsNoFailure) {
-  apflight::time::enable_lockstep(0);
-  const auto traj = hover_trajectory();
-  FlightOperator op(traj, 5.0);
+// An operator on a hover trajectory at lockstep time 0, and the stand-in commander.
+class FlightOperatorTest : public ::testing::Test {
+ protected:
+  // First member: the clock is in lockstep before the operator exists.
+  const bool lockstep_ = (apflight::time::enable_lockstep(0), true);
+  const apflight::trajectory::PolyTrajectory traj = hover_trajectory();
+  FlightOperator op{traj, 5.0};
   CommanderStandIn cmdr;
   uint64_t t = 0;
+};
+
+TEST_F(FlightOperatorTest, ARefusalRetriedAndThenAcceptedIsNoFailure) {
   msg::VehicleCommand c{};
   ASSERT_TRUE(next_command(op, cmdr, &t, &c));
   ASSERT_EQ(c.command, msg::VehicleCommand::CMD_ARM);
@@ -96,12 +102,7 @@ TEST(FlightOperator, ARefusalRetriedAndThenAcceptedIsNoFailure) {
   EXPECT_TRUE(op.failure().empty()) << op.failure();
 }
 
-TEST(FlightOperator, RefusalsUntilTheRetriesRunOutFailWithTheReason) {
-  apflight::time::enable_lockstep(0);
-  const auto traj = hover_trajectory();
-  FlightOperator op(traj, 5.0);
-  CommanderStandIn cmdr;
-  uint64_t t = 0;
+TEST_F(FlightOperatorTest, RefusalsUntilTheRetriesRunOutFailWithTheReason) {
   msg::VehicleCommand c{};
   int refused = 0;
   while (op.phase() != OperatorPhase::kFailed && next_command(op, cmdr, &t, &c)) {
