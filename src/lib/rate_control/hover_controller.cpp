@@ -6,6 +6,12 @@
 namespace apflight::rate_control {
 namespace {
 
+// v scaled down to norm max_norm when longer.
+Eigen::Vector2d clamp_norm(const Eigen::Vector2d& v, double max_norm) {
+  const double n = v.norm();
+  return n > max_norm ? Eigen::Vector2d(v * (max_norm / n)) : v;
+}
+
 bool attitude_usable(const Eigen::Quaterniond& q) {
   return q.coeffs().allFinite() && q.norm() > 0.5 && q.norm() < 2.0;
 }
@@ -75,14 +81,14 @@ Eigen::Vector2d HoverController::horizontal_demand(const HoverInput& in, double 
   }
   if (!hold_ne_latched_) return -c.horizontal_damping_per_s * v;
   if (in.near_ground) return horizontal_integrator_mps2_ - c.horizontal_damping_per_s * v;
-  Eigen::Vector2d v_sp = c.horizontal_position_gain_per_s * (hold_ne_m_ - in.position_ne_m);
-  if (v_sp.norm() > c.max_horizontal_speed_mps) v_sp *= c.max_horizontal_speed_mps / v_sp.norm();
+  const Eigen::Vector2d v_sp =
+      clamp_norm(c.horizontal_position_gain_per_s * (hold_ne_m_ - in.position_ne_m),
+                 c.max_horizontal_speed_mps);
   const Eigen::Vector2d error = v_sp - v;
   if (!tilt_saturated_) {
-    horizontal_integrator_mps2_ += c.horizontal_speed_ki_per_s2 * dt * error;
-    const double n = horizontal_integrator_mps2_.norm();
-    if (n > c.horizontal_integrator_limit_mps2)
-      horizontal_integrator_mps2_ *= c.horizontal_integrator_limit_mps2 / n;
+    horizontal_integrator_mps2_ =
+        clamp_norm(horizontal_integrator_mps2_ + c.horizontal_speed_ki_per_s2 * dt * error,
+                   c.horizontal_integrator_limit_mps2);
   }
   return c.horizontal_damping_per_s * error + horizontal_integrator_mps2_;
 }
@@ -131,9 +137,8 @@ HoverOutput HoverController::update(const HoverInput& in) {
   // Desired thrust direction: specific force a - g, horizontal part limited to max_tilt.
   const double up_force = std::max(c.gravity_mps2 - accel_down, c.min_thrust_accel_mps2);
   const double max_horizontal = std::tan(c.max_tilt_rad) * up_force;
-  const double horizontal_norm = accel_horizontal.norm();
-  tilt_saturated_ = horizontal_norm > max_horizontal;
-  if (tilt_saturated_) accel_horizontal *= max_horizontal / horizontal_norm;
+  tilt_saturated_ = accel_horizontal.norm() > max_horizontal;
+  accel_horizontal = clamp_norm(accel_horizontal, max_horizontal);
   const Eigen::Vector3d x_des =
       Eigen::Vector3d(accel_horizontal.x(), accel_horizontal.y(), -up_force).normalized();
   const Eigen::Vector3d z_des = (heading_ned_ - heading_ned_.dot(x_des) * x_des).normalized();
