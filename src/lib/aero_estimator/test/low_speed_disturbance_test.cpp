@@ -34,8 +34,9 @@ TEST(LowSpeedDisturbance, HoverInWindConvergesToTheUnexplainedForce) {
   Eigen::Vector3d d = Eigen::Vector3d::Zero();
   const int n_tau = static_cast<int>(p.time_constant_s / p.sample_period_s);
   for (int i = 0; i < n_tau; ++i) d = est.update(f_b, hover_north(), Eigen::Vector3d::Zero(), -0.1);
-  // one time constant: 1 - (1 - dt/tau)^(tau/dt) ~ 1 - 1/e
-  EXPECT_NEAR(d.norm() / expected.norm(), 1.0 - std::pow(1.0 - 0.04, 25), 1e-9);
+  // one time constant of the discrete first-order filter: 1 - (1 - dt/tau)^(tau/dt) ~ 1 - 1/e
+  const double k = p.sample_period_s / p.time_constant_s;
+  EXPECT_NEAR(d.norm() / expected.norm(), 1.0 - std::pow(1.0 - k, n_tau), 1e-9);
   for (int i = 0; i < 20 * n_tau; ++i)
     d = est.update(f_b, hover_north(), Eigen::Vector3d::Zero(), -0.1);
   EXPECT_LT((d - expected).norm(), 1e-6);
