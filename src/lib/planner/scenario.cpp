@@ -196,6 +196,12 @@ Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
   require_positive(s.path.laps, "path.laps");
   require_positive(s.path.length_m, "path.length_m");
   require_positive(s.path.hover_s, "path.hover_s");
+  // The path is sampled every 0.1 m; bound it before sampling so a typo cannot ask for 10^12
+  // points (or overflow the point count).
+  if (s.path.type != PathType::kHover && !(path_length_m(s.path) <= kMaxPathLength_m)) {
+    throw ScenarioError("path is " + std::to_string(path_length_m(s.path)) +
+                        " m long; at most " + std::to_string(kMaxPathLength_m) + " m");
+  }
   if (s.path.hover_s > trajectory::kMaxPieceDuration_s)
     throw ScenarioError("path.hover_s above 3600 s");
   for (int i = 0; i < 3; ++i)
@@ -249,6 +255,23 @@ std::string scenario_path(const std::string& dir, const std::string& name) {
   return is_path ? name : dir + "/" + name + ".yaml";
 }
 
+namespace {
+// Whole laps (the figure-8 is flown as whole laps); capped before rounding so it stays an int.
+int figure8_laps(const PathSpec& p) {
+  return std::max(1, static_cast<int>(std::lround(std::min(p.laps, 1000.0))));
+}
+}  // namespace
+
+double path_length_m(const PathSpec& p) {
+  switch (p.type) {
+    case PathType::kHover: return 0.0;
+    case PathType::kLine: return p.length_m;
+    case PathType::kCircle: return 2.0 * M_PI * p.radius_m * p.laps;
+    case PathType::kFigure8: return 4.0 * M_PI * p.radius_m * figure8_laps(p);
+  }
+  return 0.0;
+}
+
 std::vector<Eigen::Vector3d> path_polyline(const Scenario& s) {
   const double psi = s.path.heading_deg * M_PI / 180.0;
   const Eigen::Vector3d h(std::cos(psi), std::sin(psi), 0.0);
@@ -277,7 +300,7 @@ std::vector<Eigen::Vector3d> path_polyline(const Scenario& s) {
       // Two tangent circles through the start point: first a full turn to `side`, then a full
       // turn to the other side, both leaving the crossing along h (bank reversal at the crossing).
       const double r = s.path.radius_m;
-      const int laps = std::max(1, static_cast<int>(std::lround(s.path.laps)));
+      const int laps = figure8_laps(s.path);
       const int n = static_cast<int>(std::ceil(2.0 * M_PI * r / 0.1));
       pts.push_back(p0);
       for (int lap = 0; lap < laps; ++lap) {

@@ -45,6 +45,12 @@ struct PathSpec {
   double hover_s = 10.0;
 };
 
+// Longest path a scenario may describe (about 25 min at 13 m/s); longer is a typo.
+inline constexpr double kMaxPathLength_m = 20000.0;
+
+// Length of the path as flown (figure-8 laps rounded to whole laps, as path_polyline does).
+double path_length_m(const PathSpec& p);
+
 struct Scenario {
   std::string name;
   std::string description;

@@ -114,6 +114,21 @@ TEST(Scenario, RejectsBadFiles) {
   expect_error(base + "planner: {omega_max_radps: [1, 0, 1]}\n", "omega_max_radps");
   expect_error(base + "planner: {lbfgs: {max_iterations: 0}}\n", "max_iterations");
   expect_error("name: [unclosed\n", "YAML");
+  // Paths longer than kMaxPathLength_m are rejected before they are sampled (a fuzz find: a
+  // 2.5e10 m figure-8 radius overflowed the int point count).
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: figure8, radius_m: 2.5e10}\n",
+               "m long");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: figure8, radius_m: 20, "
+               "laps: 1e300}\n",
+               "m long");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: circle, radius_m: 100, "
+               "laps: 40}\n",
+               "m long");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: line, length_m: 3e4}\n",
+               "m long");
+  EXPECT_TRUE(parse_scenario_yaml("name: t\nstart_ned_m: [0,0,-10]\npath: {type: line, "
+                                  "length_m: 1.9e4}\n")
+                  .ok);
   EXPECT_FALSE(load_scenario_file("/nonexistent/x.yaml").ok);
   // A flight volume that contains the start but cuts the path: rejected when building.
   const auto r = parse_scenario_yaml(base + "corridor: {flight_volume: {A: [[1,0,0]], b: [20]}}\n");
