@@ -2,6 +2,7 @@
 uint64 timestamp            # [us]
 float32[3] angular_velocity_radps   # rate setpoint [rad/s]
 float32[3] moment_nm        # moment demand [N m]
+float32[3] external_moment_nm  # external-moment observer estimate, subtracted from the demand [N m]
 float32 thrust_n            # collective thrust demand [N]
 float32 thrust_acc_mps2     # thrust-axis acceleration setpoint [m/s^2]
 uint8 source                # SOURCE_* below

@@ -126,6 +126,13 @@ RateControlOutput RateController::update(const RateControlInput& in) {
   const Eigen::Vector3d& j = config_.inertia_kg_m2;
   Eigen::Vector3d moment = j.cwiseProduct(alpha_sp);
   if (config_.gyroscopic_feedforward) moment += rate.cross(j.cwiseProduct(rate));
+  for (int i = 0; i < 3; ++i) {
+    if (std::isfinite(in.external_moment_nm[i])) {
+      moment[i] -= in.external_moment_nm[i];
+    } else {
+      out.input_invalid = true;
+    }
+  }
   if (!moment.allFinite() || !alpha_sp.allFinite()) {
     // Unreachable with finite configuration; kept so that no NaN can ever leave the loop.
     reset();

@@ -1,7 +1,8 @@
 #pragma once
 // Body-rate loop (the 400 Hz inner loop under the MPC, paper Sec. II "low-level controller"):
 //   alpha_sp = LPF( PID(Omega_sp - Omega) + alpha_ff )           (rad/s^2, per body axis)
-//   M        = J alpha_sp + Omega x (J Omega)                     (N m, frame B)
+//   M        = J alpha_sp + Omega x (J Omega) - d_hat             (N m, frame B)
+// with d_hat the external-moment estimate (moment_observer.hpp; zero when it is off).
 // The gyroscopic term makes the loop see the decoupled plant d(Omega)/dt = alpha. Gains are
 // therefore in acceleration units and independent of the inertia. Anti-windup: per axis, the
 // integrator freezes in the direction the mixer reports as saturated (SaturationFlags of the
@@ -53,6 +54,9 @@ struct RateControlInput {
   Eigen::Vector3d rate_sp_rad_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();  // gyro, frame B
   Eigen::Vector3d angular_accel_ff_rad_s2 = Eigen::Vector3d::Zero();
+  // Estimated moment on the airframe from anything but the motors (MomentObserver), N m;
+  // subtracted from the demand. Non-finite components count as 0.
+  Eigen::Vector3d external_moment_nm = Eigen::Vector3d::Zero();
   mixer::SaturationFlags saturation{};  // from the previous mixer call
 };
 

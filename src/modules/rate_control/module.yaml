@@ -89,3 +89,17 @@ parameters:
     max: 5000.0
     unit: rad/s^2
     description: Clamp of the angular acceleration demand of the rate loop.
+  RC_DOB_HZ:
+    type: float
+    default: 0.0
+    min: 0.0
+    max: 100.0
+    unit: Hz
+    description: Cutoff of the external-moment observer (rate loop; J dOmega/dt + Omega x J Omega - motor moment, low-passed, subtracted from the moment demand). 0 turns it off (the integrator alone then holds aerodynamic moments).
+  RC_DOB_LIM:
+    type: float
+    default: 3.0
+    min: 0.0
+    max: 20.0
+    unit: N m
+    description: Clamp of the external-moment estimate per axis.

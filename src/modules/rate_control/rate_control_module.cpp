@@ -10,6 +10,7 @@
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "rate_control/hover_controller.hpp"
+#include "rate_control/moment_observer.hpp"
 #include "rate_control/rate_controller.hpp"
 #include "rate_control/thrust_controller.hpp"
 #include "time/clock.hpp"
@@ -47,6 +48,12 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     hc.max_horizontal_speed_mps = param::get(param::Id::RC_HOV_VMAX);
     hc.max_tilt_rad = param::get(param::Id::RC_HOV_TILT);
     near_ground_height_m_ = param::get(param::Id::RC_HOV_GND_H);
+    rate_control::MomentObserverConfig oc;
+    oc.cutoff_hz = param::get(param::Id::RC_DOB_HZ);
+    oc.limit_nm.setConstant(param::get(param::Id::RC_DOB_LIM));
+    oc.inertia_kg_m2 = rc.inertia_kg_m2;
+    oc.motor_time_constant_s = rc.motor_time_constant_s;
+    oc.sample_rate_hz = rc.sample_rate_hz;
     mixer::MixerConfig mc;
     mc.d_y_m = vehicle::arm_y_m();
     mc.d_z_m = vehicle::arm_z_m();
@@ -56,7 +63,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     mixer_cfg_ = mc;
     mpc_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_MPC_TOUT) * 1e6);
     if (!rate_.configure(rc) || !thrust_.configure(tc) || !hover_.configure(hc) ||
-        !mixer_.configure(mc)) {
+        !mixer_.configure(mc) || !observer_.configure(oc)) {
       std::fprintf(stderr, "rate_control: invalid configuration\n");
       return false;
     }
@@ -132,15 +139,18 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     mixer::MixerOutput out{};
     Eigen::Vector3d moment = Eigen::Vector3d::Zero();
     double thrust_n = 0.0;
-    if (mode == Mode::kHover || mode == Mode::kMpc) {
+    const bool active = mode == Mode::kHover || mode == Mode::kMpc;
+    if (active) {
       if (last_mode_ != Mode::kHover && last_mode_ != Mode::kMpc) {
         rate_.reset();
+        observer_.reset();
         thrust_.reset(s.specific_force_mps2[0]);
       }
       rate_control::RateControlInput ri;
       ri.rate_sp_rad_s = rate_sp;
       ri.rate_rad_s = rate;
       ri.saturation = saturation_;
+      ri.external_moment_nm = observer_.update(rate, motor_moment_nm_);
       const rate_control::RateControlOutput ro = rate_.update(ri);
       rate_control::ThrustControlInput ti;
       ti.thrust_accel_sp_mps2 = thrust_acc_sp;
@@ -159,6 +169,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       out.achieved = mixer_.effectiveness() * out.thrust_n;
     }
     last_mode_ = mode;
+    motor_moment_nm_ = out.achieved.tail<3>();
 
     msg::ActuatorMotors am{};
     am.timestamp = now;
@@ -180,6 +191,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     for (int i = 0; i < 3; ++i) {
       rs.angular_velocity_radps[i] = static_cast<float>(rate_sp[i]);
       rs.moment_nm[i] = static_cast<float>(moment[i]);
+      rs.external_moment_nm[i] = static_cast<float>(active ? observer_.estimate()[i] : 0.0);
     }
     rs.thrust_n = static_cast<float>(thrust_n);
     rs.thrust_acc_mps2 = static_cast<float>(thrust_acc_sp);
@@ -194,6 +206,8 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
   mixer::Mixer mixer_;
   mixer::MixerConfig mixer_cfg_;
   mixer::SaturationFlags saturation_{};
+  rate_control::MomentObserver observer_;
+  Eigen::Vector3d motor_moment_nm_ = Eigen::Vector3d::Zero();  // achieved by the last mix
   uint64_t mpc_timeout_us_ = 60000;
   Mode last_mode_ = Mode::kOff;
   uint64_t fallback_cycles_ = 0;

@@ -1,6 +1,7 @@
 #include <benchmark/benchmark.h>
 
 #include "rate_control/hover_controller.hpp"
+#include "rate_control/moment_observer.hpp"
 #include "rate_control/rate_controller.hpp"
 #include "rate_control/thrust_controller.hpp"
 
@@ -35,5 +36,20 @@ void BM_HoverControllerStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HoverControllerStep);
+
+// One 400 Hz update of the external-moment observer (RC_DOB_HZ > 0).
+void BM_MomentObserverStep(benchmark::State& state) {
+  apflight::rate_control::MomentObserver obs;
+  apflight::rate_control::MomentObserverConfig c;
+  c.cutoff_hz = 10.0;
+  obs.configure(c);
+  Eigen::Vector3d rate(0.1, 0.2, -0.1);
+  const Eigen::Vector3d motor(0.01, 0.5, -0.2);
+  for (auto _ : state) {
+    rate.y() += 1e-5;
+    benchmark::DoNotOptimize(obs.update(rate, motor));
+  }
+}
+BENCHMARK(BM_MomentObserverStep);
 
 }  // namespace
