@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "tests/support/run_command.hpp"
+#include "ulog/ulog_reader.hpp"
 #include "tests/support/sitl_flight.hpp"
 
 namespace fs = std::filesystem;
@@ -39,6 +42,43 @@ void expect_circle_targets(const FlightRun& r) {
   EXPECT_EQ(r.metrics["deadline_misses"]["rate_ctrl"].get<long>(), 0) << r.output;
 }
 
+// Largest |rate_setpoint.external_moment_nm| while the plant is on the ground and while it is
+// airborne, from the flight's ULog (ground contact from sim_ground_truth, matched by time).
+struct ObserverOnGround {
+  double on_ground_nm = 0.0;
+  double airborne_nm = 0.0;
+  int on_ground_samples = 0;
+};
+ObserverOnGround observer_moment_by_contact(const std::string& ulog_path) {
+  const std::vector<char> bytes = read_bytes(ulog_path);
+  apflight::ulog::Reader reader;
+  std::string error;
+  ObserverOnGround r;
+  if (!reader.parse(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), &error)) {
+    ADD_FAILURE() << error;
+    return r;
+  }
+  bool contact = true;  // the flight starts on the ground
+  for (const auto& rec : reader.data()) {
+    const auto& sub = reader.subscriptions().at(rec.msg_id);
+    const auto& fmt = *sub.format;
+    if (sub.message_name == "sim_ground_truth") {
+      contact = reader.value(rec, fmt.fields[fmt.field_index("ground_contact")]) != 0.0;
+    } else if (sub.message_name == "rate_setpoint") {
+      const auto& f = fmt.fields[fmt.field_index("external_moment_nm")];
+      double m = 0.0;
+      for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(reader.value(rec, f, k)));
+      if (contact) {
+        r.on_ground_nm = std::max(r.on_ground_nm, m);
+        ++r.on_ground_samples;
+      } else {
+        r.airborne_nm = std::max(r.airborne_nm, m);
+      }
+    }
+  }
+  return r;
+}
+
 }  // namespace
 
 TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
@@ -47,6 +87,12 @@ TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
   EXPECT_FALSE(r.metrics["crashed"].get<bool>());
   EXPECT_LE(r.metrics["maxae_m"].get<double>(), 0.3) << r.output;
   EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.05) << r.output;
+  // The rate loop's moment observer runs in the air and is held at zero on the ground (it
+  // learnt -1.5 N m of ground reaction after touchdown before; RC_DOB_HZ).
+  const ObserverOnGround obs = observer_moment_by_contact(r.out_dir + "/flight_000.ulg");
+  EXPECT_GT(obs.on_ground_samples, 100);
+  EXPECT_EQ(obs.on_ground_nm, 0.0);
+  EXPECT_GT(obs.airborne_nm, 1e-3);
 }
 
 // 5.7 m/s of steady wind from the start: on the ground static friction holds the vehicle, so

@@ -95,7 +95,7 @@ parameters:
     min: 0.0
     max: 100.0
     unit: Hz
-    description: "Cutoff of the external-moment observer (rate loop; J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed, subtracted from the moment demand). The integrator alone (pole 2.6 rad/s) follows the aerodynamic pitching moment of a pitch-up far too slowly: with 10 Hz the lyu_global fast backward transition MaxAE falls 0.93 -> 0.41 m (README). 0 turns it off."
+    description: "Cutoff of the external-moment observer (rate loop; J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed, subtracted from the moment demand; held at zero within RC_HOV_GND_H of the ground in take-off and landing). The integrator alone (pole 2.6 rad/s) follows the aerodynamic pitching moment of a pitch-up far too slowly: with 10 Hz the lyu_global fast backward transition MaxAE falls 0.93 -> 0.41 m (README). 0 turns it off."
   RC_DOB_LIM:
     type: float
     default: 3.0

@@ -120,9 +120,8 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
                     ? rate_control::VerticalMode::kVerticalSpeed
                     : rate_control::VerticalMode::kHoldAltitude;
       hi.vertical_speed_down_sp_mps = status_.vertical_speed_down_mps;
-      hi.near_ground =
-          status_.nav_state == VehicleStatus::NAV_LAND &&
-          static_cast<double>(status_.home_down_m) - s.position_m[2] < near_ground_height_m_;
+      hi.near_ground = status_.nav_state == VehicleStatus::NAV_LAND &&
+                       height_above_home_m(s) < near_ground_height_m_;
       const rate_control::HoverOutput ho = hover_.update(hi);
       rate_sp = ho.rate_sp_rad_s;
       thrust_acc_sp = ho.thrust_accel_sp_mps2;
@@ -150,7 +149,15 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       ri.rate_sp_rad_s = rate_sp;
       ri.rate_rad_s = rate;
       ri.saturation = saturation_;
-      ri.external_moment_nm = observer_.update(rate, motor_moment_nm_);
+      // Near the ground in take-off and landing the observer is held at zero: a vehicle resting
+      // on its tail does not turn, so the moment it would learn is the ground's reaction, which
+      // disappears at lift-off (measured: -1.5 N m after a touchdown).
+      const bool near_ground = (status_.nav_state == VehicleStatus::NAV_TAKEOFF ||
+                                status_.nav_state == VehicleStatus::NAV_LAND) &&
+                               height_above_home_m(s) < near_ground_height_m_;
+      if (near_ground) observer_.reset();
+      ri.external_moment_nm =
+          near_ground ? Eigen::Vector3d::Zero() : observer_.update(rate, motor_moment_nm_);
       const rate_control::RateControlOutput ro = rate_.update(ri);
       rate_control::ThrustControlInput ti;
       ti.thrust_accel_sp_mps2 = thrust_acc_sp;
@@ -197,6 +204,10 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     rs.thrust_acc_mps2 = static_cast<float>(thrust_acc_sp);
     rs.source = source;
     setpoint_pub_.publish(rs);
+  }
+
+  double height_above_home_m(const msg::VehicleState& s) const {
+    return static_cast<double>(status_.home_down_m) - s.position_m[2];
   }
 
   rate_control::RateController rate_;
