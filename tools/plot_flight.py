@@ -11,6 +11,7 @@ Writes into RUN_DIR:
   sideslip.png        sideslip angle vs time
   body_rates.png      body rates (flown, MPC command)
   cz.png              online c_z estimate
+  external_moment.png the rate loop's external-moment estimate (aerodynamic moment, RC_DOB_HZ)
 """
 import csv
 import math
@@ -191,6 +192,18 @@ def main():
         ax.set_ylabel("c_z [1/m]")
         ax.set_title("Online aerodynamic estimate c_z")
         save(fig, run, "cz.png")
+
+    rs = load(run, "rate_setpoint")
+    if rs is not None and "external_moment_nm[0]" in rs:
+        fig, ax = plt.subplots(figsize=(9, 4))
+        shade_phases(ax, ref)
+        for k, name in enumerate("xyz"):
+            ax.plot(rs["t_s"], rs[f"external_moment_nm[{k}]"], f"C{k}", lw=0.8, label=f"M_{name}")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("moment [N m] (frame B)")
+        ax.set_title("External-moment estimate of the rate loop (held at 0 near the ground)")
+        ax.legend(fontsize=8)
+        save(fig, run, "external_moment.png")
     return 0
 
 

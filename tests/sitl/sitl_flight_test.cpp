@@ -87,8 +87,17 @@ TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
   EXPECT_FALSE(r.metrics["crashed"].get<bool>());
   EXPECT_LE(r.metrics["maxae_m"].get<double>(), 0.3) << r.output;
   EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.05) << r.output;
-  // The rate loop's moment observer runs in the air and is held at zero on the ground (it
-  // learnt -1.5 N m of ground reaction after touchdown before; RC_DOB_HZ).
+}
+
+// The rate loop's moment observer (off by default, RC_DOB_HZ) runs in the air and is held at
+// zero on the ground: there it learnt the ground reaction (-1.5 N m after touchdown) and would
+// have released it at the next lift-off.
+TEST(SitlFlight, MomentObserverIsHeldAtZeroOnTheGround) {
+  const FlightRun r =
+      fly("hover_observer", "--scenario hover --airframe lyu_global --param RC_DOB_HZ=10");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(r.metrics["crashed"].get<bool>());
+  EXPECT_LE(r.metrics["maxae_m"].get<double>(), 0.3) << r.output;
   const ObserverOnGround obs = observer_moment_by_contact(r.out_dir + "/flight_000.ulg");
   EXPECT_GT(obs.on_ground_samples, 100);
   EXPECT_EQ(obs.on_ground_nm, 0.0);
