@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "tests/support/run_command.hpp"
-#include "ulog/ulog_reader.hpp"
 #include "tests/support/sitl_flight.hpp"
+#include "ulog/ulog_reader.hpp"
 
 namespace fs = std::filesystem;
 using apflight::test_support::build_dir;

@@ -199,8 +199,8 @@ Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
   // The path is sampled every 0.1 m; bound it before sampling so a typo cannot ask for 10^12
   // points (or overflow the point count).
   if (s.path.type != PathType::kHover && !(path_length_m(s.path) <= kMaxPathLength_m)) {
-    throw ScenarioError("path is " + std::to_string(path_length_m(s.path)) +
-                        " m long; at most " + std::to_string(kMaxPathLength_m) + " m");
+    throw ScenarioError("path is " + std::to_string(path_length_m(s.path)) + " m long; at most " +
+                        std::to_string(kMaxPathLength_m) + " m");
   }
   if (s.path.hover_s > trajectory::kMaxPieceDuration_s)
     throw ScenarioError("path.hover_s above 3600 s");

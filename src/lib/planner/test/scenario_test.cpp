@@ -118,14 +118,15 @@ TEST(Scenario, RejectsBadFiles) {
   // 2.5e10 m figure-8 radius overflowed the int point count).
   expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: figure8, radius_m: 2.5e10}\n",
                "m long");
-  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: figure8, radius_m: 20, "
-               "laps: 1e300}\n",
-               "m long");
-  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: circle, radius_m: 100, "
-               "laps: 40}\n",
-               "m long");
-  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: line, length_m: 3e4}\n",
-               "m long");
+  expect_error(
+      "name: t\nstart_ned_m: [0,0,-10]\npath: {type: figure8, radius_m: 20, "
+      "laps: 1e300}\n",
+      "m long");
+  expect_error(
+      "name: t\nstart_ned_m: [0,0,-10]\npath: {type: circle, radius_m: 100, "
+      "laps: 40}\n",
+      "m long");
+  expect_error("name: t\nstart_ned_m: [0,0,-10]\npath: {type: line, length_m: 3e4}\n", "m long");
   EXPECT_TRUE(parse_scenario_yaml("name: t\nstart_ned_m: [0,0,-10]\npath: {type: line, "
                                   "length_m: 1.9e4}\n")
                   .ok);
