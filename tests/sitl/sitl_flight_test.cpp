@@ -37,6 +37,11 @@ void expect_circle_targets(const FlightRun& r) {
   EXPECT_LE(r.metrics["rmse_m"].get<double>(), 0.35) << r.output;
   EXPECT_LE(r.metrics["maxae_m"].get<double>(), 1.0) << r.output;
   EXPECT_LE(r.metrics["max_sideslip_deg"].get<double>(), 5.0) << r.output;
+  // No pitch oscillation hidden behind good position errors: the level-flight angle of attack
+  // spreads by ~2 deg on these circles (8.8 deg in the alpha oscillation the moment observer
+  // caused on lyu at 12 m/s).
+  EXPECT_LE(r.metrics["phases"]["level"]["alpha_deg"]["std"].get<double>(), 5.0) << r.output;
+  EXPECT_GT(r.metrics["phases"]["level"]["alpha_deg"]["mean"].get<double>(), 10.0) << r.output;
   EXPECT_GE(r.metrics["peak_speed_mps"].get<double>(), 7.5) << r.output;
   EXPECT_EQ(r.metrics["mpc_failures"].get<long>(), 0) << r.output;
   EXPECT_EQ(r.metrics["deadline_misses"]["rate_ctrl"].get<long>(), 0) << r.output;

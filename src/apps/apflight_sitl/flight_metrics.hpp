@@ -31,7 +31,7 @@ class FlightMetrics {
   void set_phases(const trajectory::FlightPhaseTimes& phases, double total_s);
 
   void add_tracking(double t_traj_s, const Eigen::Vector3d& p_true, const Eigen::Vector3d& p_ref,
-                    double beta_rad, double airspeed_mps, double speed_mps);
+                    double beta_rad, double alpha_rad, double airspeed_mps, double speed_mps);
   void add_estimator(const Eigen::Vector3d& p_est, const Eigen::Vector3d& p_true,
                      const Eigen::Vector3d& v_est, const Eigen::Vector3d& v_true,
                      const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q_true);
@@ -51,6 +51,13 @@ class FlightMetrics {
   ErrorAccumulator whole_;
   std::array<ErrorAccumulator, 3> phase_{};
   double max_sideslip_level_deg_ = 0.0;
+  // Angle of attack in level flight (airspeed > 3 m/s): its spread shows a pitch oscillation
+  // that the position errors can hide (an airframe whose normal force is flat in alpha).
+  long alpha_level_n_ = 0;
+  double alpha_level_sum_deg_ = 0.0;
+  double alpha_level_sum_sq_deg2_ = 0.0;
+  double alpha_level_min_deg_ = 0.0;
+  double alpha_level_max_deg_ = 0.0;
   double peak_speed_mps_ = 0.0;
   double last_error_m_ = 0.0;
   ErrorAccumulator est_pos_, est_vel_, est_att_deg_;

@@ -361,7 +361,7 @@ int main(int argc, char** argv) {
       const double tt = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
       if (tt <= traj.total_duration_s()) {
         metrics.add_tracking(tt, ps.position_ned_m, traj.position(tt), po.air.beta_rad,
-                             po.air.airspeed_mps, ps.velocity_ned_mps.norm());
+                             po.air.alpha_rad, po.air.airspeed_mps, ps.velocity_ned_mps.norm());
       }
     }
     msg::VehicleState vs{};
@@ -463,6 +463,10 @@ int main(int argc, char** argv) {
   }
   std::printf("  max sideslip (level) %.2f deg, peak speed %.2f m/s\n",
               j["max_sideslip_deg"].get<double>(), j["peak_speed_mps"].get<double>());
+  const auto& alpha = j["phases"]["level"]["alpha_deg"];
+  std::printf("  angle of attack (level) %.1f +- %.1f deg (%.1f .. %.1f)\n",
+              alpha["mean"].get<double>(), alpha["std"].get<double>(), alpha["min"].get<double>(),
+              alpha["max"].get<double>());
   std::printf("  MPC solve: median %.0f us, p99 %.0f us, max %.0f us; failures %ld\n",
               j["mpc_solve_us"]["median"].get<double>(), j["mpc_solve_us"]["p99"].get<double>(),
               j["mpc_solve_us"]["max"].get<double>(), j["mpc_failures"].get<long>());
