@@ -120,8 +120,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
                     ? rate_control::VerticalMode::kVerticalSpeed
                     : rate_control::VerticalMode::kHoldAltitude;
       hi.vertical_speed_down_sp_mps = status_.vertical_speed_down_mps;
-      hi.near_ground = status_.nav_state == VehicleStatus::NAV_LAND &&
-                       height_above_home_m(s) < near_ground_height_m_;
+      hi.near_ground = status_.nav_state == VehicleStatus::NAV_LAND && in_ground_band(s);
       const rate_control::HoverOutput ho = hover_.update(hi);
       rate_sp = ho.rate_sp_rad_s;
       thrust_acc_sp = ho.thrust_accel_sp_mps2;
@@ -154,7 +153,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       // disappears at lift-off (measured: -1.5 N m after a touchdown).
       const bool near_ground = (status_.nav_state == VehicleStatus::NAV_TAKEOFF ||
                                 status_.nav_state == VehicleStatus::NAV_LAND) &&
-                               height_above_home_m(s) < near_ground_height_m_;
+                               in_ground_band(s);
       if (near_ground) observer_.reset();
       ri.external_moment_nm =
           near_ground ? Eigen::Vector3d::Zero() : observer_.update(rate, motor_moment_nm_);
@@ -206,8 +205,10 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     setpoint_pub_.publish(rs);
   }
 
-  double height_above_home_m(const msg::VehicleState& s) const {
-    return static_cast<double>(status_.home_down_m) - s.position_m[2];
+  // Within RC_HOV_GND_H above the take-off point (the hover controller's landing flare and the
+  // moment observer's ground hold use the same band).
+  bool in_ground_band(const msg::VehicleState& s) const {
+    return static_cast<double>(status_.home_down_m) - s.position_m[2] < near_ground_height_m_;
   }
 
   rate_control::RateController rate_;
