@@ -26,13 +26,7 @@ void FlightMetrics::add_tracking(double t_traj_s, const Eigen::Vector3d& p_true,
   if (idx == 1 && airspeed_mps > 3.0) {
     max_sideslip_level_deg_ = std::max(max_sideslip_level_deg_, std::fabs(beta_rad) * 180.0 / M_PI);
     const double alpha_deg = alpha_rad * 180.0 / M_PI;
-    if (std::isfinite(alpha_deg)) {
-      alpha_level_min_deg_ = alpha_level_n_ ? std::min(alpha_level_min_deg_, alpha_deg) : alpha_deg;
-      alpha_level_max_deg_ = alpha_level_n_ ? std::max(alpha_level_max_deg_, alpha_deg) : alpha_deg;
-      alpha_level_sum_deg_ += alpha_deg;
-      alpha_level_sum_sq_deg2_ += alpha_deg * alpha_deg;
-      ++alpha_level_n_;
-    }
+    if (std::isfinite(alpha_deg)) alpha_level_deg_.add(alpha_deg);
   }
   peak_speed_mps_ = std::max(peak_speed_mps_, speed_mps);
 }
@@ -75,14 +69,10 @@ nlohmann::json FlightMetrics::to_json() const {
     j["phases"][names[i]] = {
         {"rmse_m", phase_[i].rms()}, {"maxae_m", phase_[i].max_abs}, {"samples", phase_[i].n}};
   }
-  const double n_alpha = static_cast<double>(std::max(alpha_level_n_, 1L));
-  const double alpha_mean = alpha_level_sum_deg_ / n_alpha;
-  j["phases"]["level"]["alpha_deg"] = {
-      {"mean", alpha_mean},
-      {"std",
-       std::sqrt(std::max(0.0, alpha_level_sum_sq_deg2_ / n_alpha - alpha_mean * alpha_mean))},
-      {"min", alpha_level_min_deg_},
-      {"max", alpha_level_max_deg_}};
+  j["phases"]["level"]["alpha_deg"] = {{"mean", alpha_level_deg_.mean()},
+                                       {"std", alpha_level_deg_.stddev()},
+                                       {"min", alpha_level_deg_.min},
+                                       {"max", alpha_level_deg_.max}};
   j["phases"]["forward_transition"]["end_s"] = phases_.forward_end_s;
   j["phases"]["backward_transition"]["start_s"] = phases_.backward_start_s;
   j["mpc_solve_us"] = {

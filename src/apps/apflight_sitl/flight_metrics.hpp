@@ -2,7 +2,9 @@
 // Tracking, estimation and computation metrics of one SITL flight (metrics.json).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -22,6 +24,26 @@ struct ErrorAccumulator {
     ++n;
   }
   double rms() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0; }
+};
+
+// Mean, spread and range of a signal.
+struct SampleStats {
+  long n = 0;
+  double sum = 0.0;
+  double sum_sq = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+  void add(double x) {
+    min = n ? std::min(min, x) : x;
+    max = n ? std::max(max, x) : x;
+    sum += x;
+    sum_sq += x * x;
+    ++n;
+  }
+  double mean() const { return n ? sum / static_cast<double>(n) : 0.0; }
+  double stddev() const {
+    return n ? std::sqrt(std::max(0.0, sum_sq / static_cast<double>(n) - mean() * mean())) : 0.0;
+  }
 };
 
 class FlightMetrics {
@@ -53,11 +75,7 @@ class FlightMetrics {
   double max_sideslip_level_deg_ = 0.0;
   // Angle of attack in level flight (airspeed > 3 m/s): its spread shows a pitch oscillation
   // that the position errors can hide (an airframe whose normal force is flat in alpha).
-  long alpha_level_n_ = 0;
-  double alpha_level_sum_deg_ = 0.0;
-  double alpha_level_sum_sq_deg2_ = 0.0;
-  double alpha_level_min_deg_ = 0.0;
-  double alpha_level_max_deg_ = 0.0;
+  SampleStats alpha_level_deg_;
   double peak_speed_mps_ = 0.0;
   double last_error_m_ = 0.0;
   ErrorAccumulator est_pos_, est_vel_, est_att_deg_;
