@@ -25,6 +25,7 @@
 // speed, where that term is regularised towards zero anyway.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace apflight::mpc {
 
@@ -92,6 +93,12 @@ class TailsitterModel {
   // d in world NED [m/s^2]; a non-finite component counts as zero.
   void set_external_acceleration(const Eigen::Vector3d& accel_ned_mps2);
   const Eigen::Vector3d& external_acceleration() const { return external_accel_mps2_; }
+
+  // kappa of dc_z/dt = kappa alpha_dot [1/(m rad)], e.g. from an online slope estimate; a
+  // non-finite value is ignored (the previous one is kept).
+  void set_cz_alpha_gain(double kappa_per_m_rad) {
+    if (std::isfinite(kappa_per_m_rad)) p_.cz_alpha_gain_per_m_rad = kappa_per_m_rad;
+  }
 
   // ds/dt = f_MPC(s, u).
   StateVec derivative(const StateVec& s, const InputVec& u) const;

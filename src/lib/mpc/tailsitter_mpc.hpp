@@ -171,6 +171,9 @@ class TailsitterMpc {
   void set_external_acceleration(const Eigen::Vector3d& accel_ned_mps2) {
     model_.set_external_acceleration(accel_ned_mps2);
   }
+  // The model's kappa (tailsitter_model.hpp), used from the next prepare().
+  void set_cz_alpha_gain(double kappa_per_m_rad) { model_.set_cz_alpha_gain(kappa_per_m_rad); }
+  double cz_alpha_gain() const { return model_.params().cz_alpha_gain_per_m_rad; }
 
   // Preparation phase: shift (if a feedback happened since the last prepare), linearise, build
   // the QP. Call between control steps; feedback() calls it itself if it was not called.

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "aero_estimator/angle_of_attack.hpp"
 #include "aero_estimator/cz_estimator.hpp"
+#include "aero_estimator/cz_slope_estimator.hpp"
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
 #include "ekf/ekf.hpp"
@@ -59,6 +61,14 @@ class Estimator final : public module::Module, public wq::WorkItem {
     cz_ = aero_estimator::CzEstimator(cp);
     if (!cz_.params_valid()) {
       std::fprintf(stderr, "estimator: invalid c_z estimator parameters\n");
+      return false;
+    }
+    aero_estimator::CzSlopeEstimatorParams sp;
+    sp.sample_rate_hz = cp.sample_rate_hz;
+    sp.cutoff_hz = cp.cutoff_hz;
+    cz_slope_ = aero_estimator::CzSlopeEstimator(sp);
+    if (!cz_slope_.params_valid()) {
+      std::fprintf(stderr, "estimator: invalid c_z slope estimator parameters\n");
       return false;
     }
     set_nominal_interval_us(work_queue_status::inner_loop_period_us());  // one run per IMU sample
@@ -119,6 +129,23 @@ class Estimator final : public module::Module, public wq::WorkItem {
     a.airspeed_mps = speed;
     a.valid = !e.params_invalid && v.velocity_valid;
     a.clamped = e.clamped;
+    // The c_z(alpha) curve learns only from valid, unclamped estimates; its slope is taken at the
+    // filtered alpha, or at the raw one while the learning skips slow samples (the curve is a
+    // property of the airframe, not of the speed), so the MPC's kappa stays continuous.
+    const Eigen::Quaterniond q(v.q[0], v.q[1], v.q[2], v.q[3]);
+    const double alpha_raw = aero_estimator::angle_of_attack_rad(
+        q.normalized(), Eigen::Vector3d(v.velocity_mps[0], v.velocity_mps[1], v.velocity_mps[2]),
+        std::nan(""), 1.0);
+    const double alpha = a.valid && !e.clamped && v.attitude_valid
+                             ? cz_slope_.update(alpha_raw, e.cz_per_m, speed)
+                             : std::nan("");
+    const double alpha_q = std::isfinite(alpha) ? alpha : alpha_raw;
+    const aero_estimator::CzSlopeEstimate slope = cz_slope_.slope(alpha_q);
+    // Nothing non-finite on the bus: an undefined alpha is flagged instead.
+    a.alpha_valid = std::isfinite(alpha_q);
+    a.alpha_rad = a.alpha_valid ? alpha_q : 0.0;
+    a.cz_alpha_slope_valid = slope.valid && a.valid;
+    a.cz_alpha_slope_per_m_rad = slope.valid ? slope.slope_per_m_rad : 0.0;
     aero_pub_.publish(a);
   }
 
@@ -214,6 +241,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
   bool use_truth_ = false;
   ekf::Ekf ekf_;
   aero_estimator::CzEstimator cz_;
+  aero_estimator::CzSlopeEstimator cz_slope_;
   msg::VehicleState last_state_{};
   bus::Publication<msg::AeroEstimate> aero_pub_{0};
   bus::Subscription<msg::SensorImu> imu_sub_{0};

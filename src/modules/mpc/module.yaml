@@ -32,7 +32,31 @@ parameters:
     min: -2.0
     max: 2.0
     unit: 1/(m rad)
-    description: Gain kappa of the c_z model dc_z/dt = kappa * alpha_dot. -0.1 damps the pitch limit cycle seen with -0.03 and 0 on phi_theory (SITL sweep).
+    description: Gain kappa of the c_z model dc_z/dt = kappa * alpha_dot. With MPC_KAPPA_EST = 1 only the fallback while no slope is learnt around the current alpha (hover, the first transition). -0.1 damps the pitch limit cycle seen with -0.03 and 0 on phi_theory (SITL sweep).
+  MPC_KAPPA_EST:
+    type: bool
+    default: true
+    description: "kappa from the local slope dc_z/dalpha of the c_z(alpha) curve learnt in flight (estimator, aero_estimate.cz_alpha_slope_per_m_rad), scaled by MPC_KAPPA_SCL and clamped to [MPC_KAPPA_LO, MPC_KAPPA_HI]. false: the constant MPC_KAPPA (the paper's model)."
+  MPC_KAPPA_SCL:
+    type: float
+    default: 1.0
+    min: 0.1
+    max: 10.0
+    description: Factor on the learnt slope (1 = the slope itself; README, issue 10, for the sweep).
+  MPC_KAPPA_LO:
+    type: float
+    default: -0.3
+    min: -2.0
+    max: 0.0
+    unit: 1/(m rad)
+    description: Most negative kappa taken from the learnt slope.
+  MPC_KAPPA_HI:
+    type: float
+    default: -0.03
+    min: -2.0
+    max: 0.0
+    unit: 1/(m rad)
+    description: Least negative kappa taken from the learnt slope (on a post-stall plateau the slope is ~0 and alpha would no longer change the modelled force; kappa 0 flew 40 deg sideslip).
   MPC_QP_XY:
     type: float
     default: 15.0

@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aero_estimator/angle_of_attack.hpp"
+#include "aero_estimator/cz_slope_estimator.hpp"
 #include "aero_estimator/low_speed_disturbance.hpp"
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
@@ -95,6 +97,16 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       std::fprintf(stderr, "mpc: invalid MPC_DIST_* parameters\n");
       return false;
     }
+    // phi-mpc keeps the constant kappa: its c_z comes from the prior, not from the measurements.
+    kappa_from_slope_ = param::get_bool(param::Id::MPC_KAPPA_EST) && !cz_from_phi_model_;
+    kappa_schedule_.fallback_per_m_rad = param::get(param::Id::MPC_KAPPA);
+    kappa_schedule_.scale = param::get(param::Id::MPC_KAPPA_SCL);
+    kappa_schedule_.most_negative_per_m_rad = param::get(param::Id::MPC_KAPPA_LO);
+    kappa_schedule_.least_negative_per_m_rad = param::get(param::Id::MPC_KAPPA_HI);
+    if (!aero_estimator::valid(kappa_schedule_)) {
+      std::fprintf(stderr, "mpc: invalid MPC_KAPPA_* parameters (need LO <= HI)\n");
+      return false;
+    }
     // Parameters may have changed since static construction (board file, overrides).
     new (&mpc_) mpc::TailsitterMpc(params_from_board());
     if (!mpc_.params_valid()) {
@@ -144,8 +156,15 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     ms.body_rate_radps = Eigen::Vector3d(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
                                          s.angular_velocity_radps[2]);
     msg::AeroEstimate ae{};
-    ms.cz_per_m = aero_sub_.copy(&ae) && ae.valid ? ae.c_z : 0.0;
+    const bool have_aero = aero_sub_.copy(&ae) && ae.valid;
+    ms.cz_per_m = have_aero ? ae.c_z : 0.0;
     if (cz_from_phi_model_) ms.cz_per_m = phi_model_cz(ms);
+    if (kappa_from_slope_) {
+      aero_estimator::CzSlopeEstimate slope;
+      slope.valid = have_aero && ae.cz_alpha_slope_valid;
+      slope.slope_per_m_rad = ae.cz_alpha_slope_per_m_rad;
+      mpc_.set_cz_alpha_gain(aero_estimator::mpc_kappa(slope, kappa_schedule_));
+    }
     mpc_.set_external_acceleration(
         disturbance_.update(Eigen::Vector3d(s.specific_force_mps2[0], s.specific_force_mps2[1],
                                             s.specific_force_mps2[2]),
@@ -220,8 +239,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   // phi-mpc: c_z of the planner's phi-theory model at the measured angle of attack,
   // f_a,z / m = (phi31 cos(alpha) + phi33 sin(alpha)) V^2 (wind-free: airspeed = velocity).
   double phi_model_cz(const mpc::MpcState& ms) const {
-    const Eigen::Vector3d v_b = ms.attitude.conjugate() * ms.velocity_mps;
-    const double alpha = v_b.squaredNorm() > 1e-6 ? std::atan2(v_b.z(), v_b.x()) : M_PI / 2;
+    const double alpha =
+        aero_estimator::angle_of_attack_rad(ms.attitude, ms.velocity_mps, M_PI / 2);
     return flat_cfg_.phi.phi31 * std::cos(alpha) + flat_cfg_.phi.phi33 * std::sin(alpha);
   }
 
@@ -316,6 +335,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       m.qp_status = static_cast<uint8_t>(out->qp_status);
       m.qp_iterations = static_cast<uint16_t>(out->qp_iterations);
       m.c_z = out->predicted_state[0][mpc::sidx::kCz];
+      m.kappa_per_m_rad = mpc_.cz_alpha_gain();
     }
     consecutive_failures_ = status == msg::MpcStatus::STATUS_FAILED ? consecutive_failures_ + 1 : 0;
     m.failure_count = consecutive_failures_;
@@ -368,6 +388,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::VehicleStatus> status_sub_{0};
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::AeroEstimate> aero_sub_{0};
+  bool kappa_from_slope_ = false;
+  aero_estimator::KappaSchedule kappa_schedule_;
   bus::Subscription<msg::ActuatorMotors> motors_sub_{0};
   bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};

@@ -91,11 +91,11 @@ parameters:
     description: Clamp of the angular acceleration demand of the rate loop.
   RC_DOB_HZ:
     type: float
-    default: 0.0
+    default: 10.0
     min: 0.0
     max: 100.0
     unit: Hz
-    description: "Cutoff of the external-moment observer (rate loop; J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed, subtracted from the moment demand; held at zero within RC_HOV_GND_H of the ground in take-off and landing). 0 (default) turns it off. At 10 Hz lyu_global's fast backward transition MaxAE falls 0.93 -> 0.41 m, but its 12 m/s level flight falls into an alpha oscillation (13-44 deg instead of 21-31 deg): with the airframe's pitch stiffness cancelled, the MPC's c_z slope kappa (-0.1, lyu's is ~-0.02 at 15-45 deg) makes it swing alpha for lift it does not get (README)."
+    description: "Cutoff of the external-moment observer (rate loop; J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed, subtracted from the moment demand; held at zero within RC_HOV_GND_H of the ground in take-off and landing). 0 turns it off. It cancels the airframe's aerodynamic pitch stiffness, so it needs the MPC's kappa to fit the airframe (MPC_KAPPA_EST): with the constant kappa -0.1 lyu_global's 12 m/s level flight swung alpha 13-44 deg (README)."
   RC_DOB_LIM:
     type: float
     default: 3.0
