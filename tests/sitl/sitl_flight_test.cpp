@@ -39,7 +39,7 @@ void expect_circle_targets(const FlightRun& r) {
   EXPECT_LE(r.metrics["max_sideslip_deg"].get<double>(), 5.0) << r.output;
   // No pitch oscillation hidden behind good position errors: the level-flight angle of attack
   // spreads by ~2 deg on these circles (8.8 deg in the alpha oscillation the moment observer
-  // caused on lyu at 12 m/s).
+  // caused on lyu at 12 m/s with the constant kappa).
   EXPECT_LE(r.metrics["phases"]["level"]["alpha_deg"]["std"].get<double>(), 5.0) << r.output;
   EXPECT_GT(r.metrics["phases"]["level"]["alpha_deg"]["mean"].get<double>(), 10.0) << r.output;
   EXPECT_GE(r.metrics["peak_speed_mps"].get<double>(), 7.5) << r.output;
@@ -84,6 +84,40 @@ ObserverOnGround observer_moment_by_contact(const std::string& ulog_path) {
   return r;
 }
 
+// The MPC's kappa (mpc_status.kappa_per_m_rad) per flight phase of the reference, from the ULog.
+struct KappaByPhase {
+  std::vector<double> forward, level;
+};
+KappaByPhase kappa_by_phase(const std::string& ulog_path) {
+  const std::vector<char> bytes = read_bytes(ulog_path);
+  apflight::ulog::Reader reader;
+  std::string error;
+  KappaByPhase r;
+  if (!reader.parse(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), &error)) {
+    ADD_FAILURE() << error;
+    return r;
+  }
+  int phase = 0;  // of the newest trajectory_reference (published in the same MPC cycle)
+  for (const auto& rec : reader.data()) {
+    const auto& sub = reader.subscriptions().at(rec.msg_id);
+    const auto& fmt = *sub.format;
+    if (sub.message_name == "trajectory_reference") {
+      phase = static_cast<int>(reader.value(rec, fmt.fields[fmt.field_index("phase")]));
+    } else if (sub.message_name == "mpc_status") {
+      const double k = reader.value(rec, fmt.fields[fmt.field_index("kappa_per_m_rad")]);
+      if (phase == 1) r.forward.push_back(k);
+      if (phase == 2) r.level.push_back(k);
+    }
+  }
+  return r;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
 TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
@@ -94,12 +128,11 @@ TEST(SitlFlight, HoverTakesOffHoldsAndLands) {
   EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.05) << r.output;
 }
 
-// The rate loop's moment observer (off by default, RC_DOB_HZ) runs in the air and is held at
-// zero on the ground: there it learnt the ground reaction (-1.5 N m after touchdown) and would
-// have released it at the next lift-off.
+// The rate loop's moment observer (RC_DOB_HZ) runs in the air and is held at zero on the
+// ground: there it learnt the ground reaction (-1.5 N m after touchdown) and would have released
+// it at the next lift-off.
 TEST(SitlFlight, MomentObserverIsHeldAtZeroOnTheGround) {
-  const FlightRun r =
-      fly("hover_observer", "--scenario hover --airframe lyu_global --param RC_DOB_HZ=10");
+  const FlightRun r = fly("hover_observer", "--scenario hover --airframe lyu_global");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(r.metrics["crashed"].get<bool>());
   EXPECT_LE(r.metrics["maxae_m"].get<double>(), 0.3) << r.output;
@@ -132,6 +165,41 @@ TEST(SitlFlight, Circle8MaBspline) {
 }
 TEST(SitlFlight, Circle8PhiTheory) {
   expect_circle_targets(fly("circle8_phi", "--speed 8 --airframe phi_theory"));
+}
+
+// kappa follows the c_z slope the estimator learns, airframe by airframe: at 12 m/s lyu_global
+// flies on the post-stall plateau of its c_z(alpha) (slope ~ 0: kappa at its least-negative
+// bound, -0.03), phi_theory's flat plate has a slope of ~ -0.13 there. The first transition
+// starts on the fallback (MPC_KAPPA, nothing learnt yet); MPC_KAPPA_EST = 0 keeps it throughout.
+TEST(SitlFlight, MpcKappaFollowsTheLearntSlope) {
+  const FlightRun lyu = fly("kappa_lyu", "--speed 12 --airframe lyu_global");
+  const FlightRun phi = fly("kappa_phi", "--speed 12 --airframe phi_theory");
+  const FlightRun fixed =
+      fly("kappa_fixed", "--speed 12 --airframe lyu_global --param MPC_KAPPA_EST=0");
+  for (const FlightRun* r : {&lyu, &phi, &fixed}) {
+    ASSERT_EQ(r->exit_code, 0) << r->output;
+    EXPECT_FALSE(r->metrics["crashed"].get<bool>()) << r->output;
+  }
+  const KappaByPhase k_lyu = kappa_by_phase(lyu.out_dir + "/flight_000.ulg");
+  const KappaByPhase k_phi = kappa_by_phase(phi.out_dir + "/flight_000.ulg");
+  const KappaByPhase k_fixed = kappa_by_phase(fixed.out_dir + "/flight_000.ulg");
+  ASSERT_GT(k_lyu.level.size(), 100u);
+  ASSERT_GT(k_phi.level.size(), 100u);
+  ASSERT_GT(k_fixed.level.size(), 100u);
+  EXPECT_GT(median(k_lyu.level), -0.05);
+  EXPECT_LT(median(k_phi.level), -0.09);
+  EXPECT_GT(median(k_phi.level), -0.2);
+  for (const KappaByPhase* k : {&k_lyu, &k_phi}) {
+    ASSERT_FALSE(k->forward.empty());
+    EXPECT_EQ(k->forward.front(), -0.1);  // the fallback before anything is learnt
+    for (const double v : k->level) {
+      EXPECT_GE(v, -0.3);
+      EXPECT_LE(v, -0.03);
+    }
+  }
+  for (const double v : k_fixed.level) EXPECT_EQ(v, -0.1);
+  // the learnt kappa is the better one where the constant is far off (lyu's plateau)
+  EXPECT_LT(lyu.metrics["rmse_m"].get<double>(), fixed.metrics["rmse_m"].get<double>());
 }
 
 // Estimator targets in the loop (12 m/s circle, default noise): position / velocity /
