@@ -10,7 +10,7 @@ Writes into RUN_DIR:
   attitude.png        pitch of the thrust axis and tilt of the lateral axis (flown, reference)
   sideslip.png        sideslip angle vs time
   body_rates.png      body rates (flown, MPC command)
-  cz.png              online c_z estimate
+  cz.png              online c_z estimate, the learnt slope dc_z/dalpha and the MPC's kappa
   external_moment.png the rate loop's external-moment estimate (aerodynamic moment, RC_DOB_HZ)
 """
 import csv
@@ -185,12 +185,30 @@ def main():
 
     cz = load(run, "aero_estimate")
     if cz is not None:
-        fig, ax = plt.subplots(figsize=(9, 4))
+        ms = load(run, "mpc_status")
+        have_kappa = ms is not None and "kappa_per_m_rad" in ms
+        fig, axes = plt.subplots(2 if have_kappa else 1, 1, figsize=(9, 6.5 if have_kappa else 4),
+                                 sharex=True, squeeze=False)
+        ax = axes[0][0]
         shade_phases(ax, ref)
         ax.plot(cz["t_s"], cz["c_z"], "C4")
-        ax.set_xlabel("time [s]")
         ax.set_ylabel("c_z [1/m]")
-        ax.set_title("Online aerodynamic estimate c_z")
+        ax.set_title("Online aerodynamic estimate c_z and the MPC's slope kappa")
+        if have_kappa:
+            ax = axes[1][0]
+            shade_phases(ax, ref)
+            if "cz_alpha_slope_per_m_rad" in cz:
+                learnt = [(t, k) for t, k, ok in zip(cz["t_s"], cz["cz_alpha_slope_per_m_rad"],
+                                                     cz["cz_alpha_slope_valid"]) if ok > 0.5]
+                if learnt:
+                    ax.plot(*zip(*learnt), ".", ms=1, color="0.6", label="learnt slope dc_z/dalpha")
+            # kappa is only meaningful in the cycles the MPC solved (0 otherwise)
+            solved = [(t, k) for t, k in zip(ms["t_s"], ms["kappa_per_m_rad"]) if k != 0.0]
+            if solved:
+                ax.plot(*zip(*solved), "C3", label="kappa (MPC)")
+            ax.set_ylabel("[1/(m rad)]")
+            ax.legend(fontsize=8)
+        axes[-1][0].set_xlabel("time [s]")
         save(fig, run, "cz.png")
 
     rs = load(run, "rate_setpoint")
