@@ -4,3 +4,4 @@
 apflight_library(NAME aero_estimator SOURCES cz_estimator.cpp cz_slope_estimator.cpp low_speed_disturbance.cpp DEPENDS Eigen3::Eigen)
 apflight_test(NAME aero_estimator SOURCES test/cz_estimator_test.cpp test/cz_slope_estimator_test.cpp test/low_speed_disturbance_test.cpp
   DEPENDS apflight::aero_estimator)
+apflight_benchmark(SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/aero_estimator_bench.cpp DEPENDS apflight::aero_estimator)
