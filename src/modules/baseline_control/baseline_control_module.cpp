@@ -23,15 +23,12 @@
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
-#include "trajectory/flight_phases.hpp"
-#include "trajectory/poly_trajectory.hpp"
-#include "trajectory_msg/trajectory_msg.hpp"
+#include "trajectory_msg/controller_engagement.hpp"
+#include "trajectory_msg/mission_trajectory.hpp"
 #include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
 
 namespace apflight::baseline_control {
-
-using msg::VehicleStatus;
 
 namespace {
 
@@ -153,13 +150,8 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     status_sub_.copy(&status_);
     update_trajectory();
     msg::VehicleState s{};
-    const bool have_state = state_sub_.copy(&s) && now - s.timestamp < 50000 && s.attitude_valid &&
-                            s.velocity_valid && s.position_valid;
-    const bool flying = status_.nav_state == VehicleStatus::NAV_TAKEOFF ||
-                        status_.nav_state == VehicleStatus::NAV_HOLD ||
-                        status_.nav_state == VehicleStatus::NAV_MISSION ||
-                        status_.nav_state == VehicleStatus::NAV_LAND;
-    if (!flying || !have_state) {
+    const bool have_state = state_sub_.copy(&s) && trajectory_msg::state_usable(s, now);
+    if (!trajectory_msg::controller_engaged(status_) || !have_state) {
       initialized_ = false;
       publish_status(now, have_state ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_NO_STATE);
       publish_command(now, 0, false, Eigen::Vector3d::Zero(), 0.0);
@@ -175,7 +167,7 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
       if (pid_) pid_->reset();
       if (lt_) lt_->reset();
       if (hf_) hf_->reset();
-      if (!initialized_ && trajectory_.empty()) {
+      if (!initialized_ && mission_.empty()) {
         // Hover heading facing the current belly-out direction: y_b = down x heading.
         const Eigen::Vector3d yb = q * Eigen::Vector3d::UnitY();
         if (std::hypot(yb.x(), yb.y()) > 1e-3) set_heading(std::atan2(yb.y(), yb.x()) - M_PI / 2);
@@ -187,9 +179,8 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     bool ok = false;
     Eigen::Vector3d rate = Eigen::Vector3d::Zero();
     double thrust = 0.0;
-    if (lt_ && mission_active()) {
-      const double t =
-          static_cast<double>(static_cast<int64_t>(now - status_.mission_start_us)) * 1e-6;
+    if (lt_ && mission_.active(status_)) {
+      const double t = trajectory_msg::MissionTrajectory::mission_time_s(status_, now);
       const trajectory::TrajectorySample r = reference(now, 0.0, p, true);
       const linear_transition::LinearTransitionOutput out =
           lt_->update(schedule_, t, p, v, q, r.position_m.z(), r.velocity_mps.z(),
@@ -261,34 +252,25 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
 
   void update_trajectory() {
     msg::Trajectory m{};
-    if (!trajectory_sub_.update(&m)) return;
-    trajectory::PolyTrajectory t;
-    if (trajectory_msg::from_message(m, &t) != trajectory::TrajectoryError::kNone) return;
-    trajectory_ = t;
-    trajectory_id_ = m.trajectory_id;
-    phases_ = trajectory::flight_phase_times(trajectory_);
-    // Hover heading: the direction the trajectory departs in (as the mpc module).
-    const Eigen::Vector3d v1 = trajectory_.velocity(std::min(1.0, trajectory_.total_duration_s()));
-    if (Eigen::Vector2d(v1.x(), v1.y()).norm() > 1e-3) set_heading(std::atan2(v1.y(), v1.x()));
+    if (!trajectory_sub_.update(&m) || !mission_.take(m)) return;
+    double heading_rad = 0.0;  // hover heading: the direction the trajectory departs in
+    if (mission_.departure_heading_rad(&heading_rad)) set_heading(heading_rad);
+    const trajectory::PolyTrajectory& trajectory = mission_.trajectory();
+    const trajectory::FlightPhaseTimes& phases = mission_.phases();
     // linear-transition: the ramps span the planned transitions (moving above 0.5 m/s).
-    const double T = trajectory_.total_duration_s();
+    const double T = trajectory.total_duration_s();
     schedule_ = linear_transition::TransitionSchedule{};
     schedule_.forward_start_s = schedule_.backward_end_s = -1.0;
     for (double tt = 0.0; tt <= T; tt += 0.01) {
-      if (trajectory_.velocity(tt).norm() < 0.5) continue;
+      if (trajectory.velocity(tt).norm() < 0.5) continue;
       if (schedule_.forward_start_s < 0.0) schedule_.forward_start_s = tt;
       schedule_.backward_end_s = tt;
     }
-    schedule_.forward_end_s = phases_.forward_end_s;
-    schedule_.backward_start_s = phases_.backward_start_s;
+    schedule_.forward_end_s = phases.forward_end_s;
+    schedule_.backward_start_s = phases.backward_start_s;
     const Eigen::Vector3d v_level =
-        trajectory_.velocity(0.5 * (phases_.forward_end_s + phases_.backward_start_s));
+        trajectory.velocity(0.5 * (phases.forward_end_s + phases.backward_start_s));
     schedule_.heading_rad = std::atan2(v_level.y(), v_level.x());
-  }
-
-  bool mission_active() const {
-    return status_.nav_state == VehicleStatus::NAV_MISSION && !trajectory_.empty() &&
-           status_.trajectory_id == trajectory_id_ && status_.mission_start_us != 0;
   }
 
   // The reference dt_s after now: the trajectory in a mission (at rest after its end), else the
@@ -296,18 +278,14 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
   trajectory::TrajectorySample reference(uint64_t now, double dt_s, const Eigen::Vector3d& p,
                                          bool record) {
     trajectory::TrajectorySample r;
-    if (mission_active()) {
-      const double t =
-          static_cast<double>(static_cast<int64_t>(now - status_.mission_start_us)) * 1e-6 + dt_s;
-      const double T = trajectory_.total_duration_s();
-      r = trajectory_.sample(std::clamp(t, 0.0, T));
+    if (mission_.active(status_)) {
+      const double t = trajectory_msg::MissionTrajectory::mission_time_s(status_, now) + dt_s;
+      const double T = mission_.trajectory().total_duration_s();
+      r = mission_.trajectory().sample(std::clamp(t, 0.0, T));
       if (t > T) r.velocity_mps.setZero(), r.acceleration_mps2.setZero(), r.jerk_mps3.setZero();
       if (record) ref_t_ = t;
     } else {
-      r.position_m = status_.nav_state == VehicleStatus::NAV_HOLD
-                         ? Eigen::Vector3d(status_.hold_position_m[0], status_.hold_position_m[1],
-                                           status_.hold_position_m[2])
-                         : p;
+      r.position_m = trajectory_msg::hold_point_m(status_, p);
       if (record) ref_t_ = -1.0;
     }
     if (record) ref_ = r;
@@ -346,9 +324,7 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
       r.lateral_axis[i] = ref_yb_[i];
     }
     r.alpha_rad = ref_alpha_;
-    r.phase = ref_t_ < 0.0 ? msg::TrajectoryReference::PHASE_HOVER
-                           : static_cast<uint8_t>(trajectory::flight_phase_at(
-                                 phases_, trajectory_.total_duration_s(), ref_t_));
+    r.phase = mission_.phase_at(ref_t_);
     reference_pub_.publish(r);
   }
 
@@ -359,9 +335,7 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
   std::optional<linear_transition::LinearTransition> lt_;
   linear_transition::TransitionSchedule schedule_;
   flatness::FlatnessConfig flat_cfg_;
-  trajectory::PolyTrajectory trajectory_;
-  trajectory::FlightPhaseTimes phases_;
-  uint32_t trajectory_id_ = 0;
+  trajectory_msg::MissionTrajectory mission_;
   uint64_t period_us_ = 20000;
   uint64_t steps_ = 0, failures_ = 0;
   uint32_t consecutive_failures_ = 0;

@@ -25,15 +25,12 @@
 #include "mpc/trajectory_reference.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
-#include "trajectory/flight_phases.hpp"
-#include "trajectory/poly_trajectory.hpp"
-#include "trajectory_msg/trajectory_msg.hpp"
+#include "trajectory_msg/controller_engagement.hpp"
+#include "trajectory_msg/mission_trajectory.hpp"
 #include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
 
 namespace apflight::mpc_module {
-
-using msg::VehicleStatus;
 
 namespace {
 
@@ -133,13 +130,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     status_sub_.copy(&status_);
     update_trajectory();
     msg::VehicleState s{};
-    const bool have_state = state_sub_.copy(&s) && time::age_us(s.timestamp, now) < 50000 &&
-                            s.attitude_valid && s.velocity_valid && s.position_valid;
-    const bool flying = status_.nav_state == VehicleStatus::NAV_TAKEOFF ||
-                        status_.nav_state == VehicleStatus::NAV_HOLD ||
-                        status_.nav_state == VehicleStatus::NAV_MISSION ||
-                        status_.nav_state == VehicleStatus::NAV_LAND;
-    if (!flying || !have_state) {
+    const bool have_state = state_sub_.copy(&s) && trajectory_msg::state_usable(s, now);
+    if (!trajectory_msg::controller_engaged(status_) || !have_state) {
       mpc_.reset();
       disturbance_.reset();
       prepared_for_us_ = 0;
@@ -247,35 +239,22 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   void update_trajectory() {
     msg::Trajectory m{};
     if (!trajectory_sub_.update(&m)) return;
-    trajectory::PolyTrajectory t;
-    if (trajectory_msg::from_message(m, &t) != trajectory::TrajectoryError::kNone) {
+    if (!mission_.take(m)) {
       ++rejected_trajectories_;
       return;
     }
-    trajectory_ = t;
-    trajectory_id_ = m.trajectory_id;
-    phases_ = trajectory::flight_phase_times(trajectory_);
-    // Hover heading of the reference map: the direction the trajectory departs in, so the
-    // reference attitude at rest agrees with how the vehicle will leave.
-    const Eigen::Vector3d v1 = trajectory_.velocity(std::min(1.0, trajectory_.total_duration_s()));
-    if (Eigen::Vector2d(v1.x(), v1.y()).norm() > 1e-3)
-      flat_cfg_.hover_heading_rad = std::atan2(v1.y(), v1.x());
-  }
-
-  bool mission_active() const {
-    return status_.nav_state == VehicleStatus::NAV_MISSION && !trajectory_.empty() &&
-           status_.trajectory_id == trajectory_id_ && status_.mission_start_us != 0;
+    // Hover heading of the reference map: the direction the trajectory departs in.
+    mission_.departure_heading_rad(&flat_cfg_.hover_heading_rad);
   }
 
   // Reference of stage k at time t_us + k dt.
   void set_references(uint64_t t_us, const mpc::MpcState& ms) {
     const double dt = mpc_.stage_dt_s();
-    if (mission_active()) {
-      const double t0 =
-          static_cast<double>(static_cast<int64_t>(t_us - status_.mission_start_us)) * 1e-6;
+    if (mission_.active(status_)) {
+      const double t0 = trajectory_msg::MissionTrajectory::mission_time_s(status_, t_us);
       for (int k = 0; k <= mpc_.num_stages(); ++k) {
         const mpc::StageReference r =
-            mpc::sample_stage_reference(trajectory_, t0 + k * dt, flat_cfg_);
+            mpc::sample_stage_reference(mission_.trajectory(), t0 + k * dt, flat_cfg_);
         const Eigen::Vector3d yb = r.yb_valid ? r.yb : hold_yb_;
         mpc_.set_reference(k, r.position_m, r.velocity_mps, yb);
         if (k == 0) {
@@ -290,11 +269,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       hold_yb_ = horizontal_unit(ref_yb_, hold_yb_);
       return;
     }
-    Eigen::Vector3d p_hold = ms.position_m;
-    if (status_.nav_state == VehicleStatus::NAV_HOLD) {
-      p_hold = Eigen::Vector3d(status_.hold_position_m[0], status_.hold_position_m[1],
-                               status_.hold_position_m[2]);
-    }
+    const Eigen::Vector3d p_hold = trajectory_msg::hold_point_m(status_, ms.position_m);
     for (int k = 0; k <= mpc_.num_stages(); ++k)
       mpc_.set_reference(k, p_hold, Eigen::Vector3d::Zero(), hold_yb_);
     ref_p_ = p_hold;
@@ -360,17 +335,13 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       r.lateral_axis[i] = ref_yb_[i];
     }
     r.alpha_rad = ref_alpha_;
-    r.phase = ref_t_ < 0.0 ? msg::TrajectoryReference::PHASE_HOVER
-                           : static_cast<uint8_t>(trajectory::flight_phase_at(
-                                 phases_, trajectory_.total_duration_s(), ref_t_));
+    r.phase = mission_.phase_at(ref_t_);
     reference_pub_.publish(r);
   }
 
   mpc::TailsitterMpc mpc_;
   flatness::FlatnessConfig flat_cfg_;
-  trajectory::PolyTrajectory trajectory_;
-  trajectory::FlightPhaseTimes phases_;
-  uint32_t trajectory_id_ = 0;
+  trajectory_msg::MissionTrajectory mission_;
   bool cz_from_phi_model_ = false;
   aero_estimator::LowSpeedDisturbance disturbance_;  // MPC_DIST_*: hover / hold in wind
   uint64_t period_us_ = 20000;

@@ -1,0 +1,49 @@
+#include "trajectory_msg/mission_trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "apflight/msg/trajectory_reference.hpp"
+#include "trajectory_msg/trajectory_msg.hpp"
+
+namespace apflight::trajectory_msg {
+
+bool MissionTrajectory::take(const msg::Trajectory& m) {
+  trajectory::PolyTrajectory t;
+  if (from_message(m, &t) != trajectory::TrajectoryError::kNone) return false;
+  trajectory_ = t;
+  trajectory_id_ = m.trajectory_id;
+  phases_ = trajectory::flight_phase_times(trajectory_);
+  return true;
+}
+
+bool MissionTrajectory::active(const msg::VehicleStatus& status) const {
+  return status.nav_state == msg::VehicleStatus::NAV_MISSION && !trajectory_.empty() &&
+         status.trajectory_id == trajectory_id_ && status.mission_start_us != 0;
+}
+
+double MissionTrajectory::mission_time_s(const msg::VehicleStatus& status, uint64_t now_us) {
+  return static_cast<double>(static_cast<int64_t>(now_us - status.mission_start_us)) * 1e-6;
+}
+
+bool MissionTrajectory::departure_heading_rad(double* heading_rad) const {
+  if (trajectory_.empty()) return false;
+  const Eigen::Vector3d v1 = trajectory_.velocity(std::min(1.0, trajectory_.total_duration_s()));
+  if (!(Eigen::Vector2d(v1.x(), v1.y()).norm() > 1e-3)) return false;
+  *heading_rad = std::atan2(v1.y(), v1.x());
+  return true;
+}
+
+uint8_t MissionTrajectory::phase_at(double t_s) const {
+  if (t_s < 0.0) return msg::TrajectoryReference::PHASE_HOVER;
+  return static_cast<uint8_t>(
+      trajectory::flight_phase_at(phases_, trajectory_.total_duration_s(), t_s));
+}
+
+Eigen::Vector3d hold_point_m(const msg::VehicleStatus& status, const Eigen::Vector3d& current_m) {
+  if (status.nav_state != msg::VehicleStatus::NAV_HOLD) return current_m;
+  return Eigen::Vector3d(status.hold_position_m[0], status.hold_position_m[1],
+                         status.hold_position_m[2]);
+}
+
+}  // namespace apflight::trajectory_msg

@@ -1,0 +1,49 @@
+#pragma once
+// The trajectory a controller module flies, as it arrives on the `trajectory` topic, and when
+// it is the one to fly: shared by the mpc and baseline_control modules, so that "in a mission",
+// the mission clock, the flight phase of a reference time and the point to hold outside a
+// mission have one definition.
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "apflight/msg/trajectory.hpp"
+#include "apflight/msg/vehicle_status.hpp"
+#include "trajectory/flight_phases.hpp"
+#include "trajectory/poly_trajectory.hpp"
+
+namespace apflight::trajectory_msg {
+
+class MissionTrajectory {
+ public:
+  // Takes a trajectory message; false, and the previous trajectory kept, if it does not decode.
+  bool take(const msg::Trajectory& m);
+
+  const trajectory::PolyTrajectory& trajectory() const { return trajectory_; }
+  bool empty() const { return trajectory_.empty(); }
+
+  // The commander flies this trajectory now: a started mission with its id.
+  bool active(const msg::VehicleStatus& status) const;
+
+  // Seconds since the mission start at now_us (negative before it).
+  static double mission_time_s(const msg::VehicleStatus& status, uint64_t now_us);
+
+  // The direction the trajectory departs in (its first second), so that a hover reference
+  // agrees with how the vehicle will leave; false if it departs vertically or is empty.
+  bool departure_heading_rad(double* heading_rad) const;
+
+  // trajectory_reference's PHASE_* of reference time t_s (t_s < 0: outside a mission, hover).
+  uint8_t phase_at(double t_s) const;
+
+  const trajectory::FlightPhaseTimes& phases() const { return phases_; }
+
+ private:
+  trajectory::PolyTrajectory trajectory_;
+  trajectory::FlightPhaseTimes phases_;
+  uint32_t trajectory_id_ = 0;
+};
+
+// The point to hold outside a mission: the commander's hold point in NAV_HOLD, else (take-off,
+// landing) the current position.
+Eigen::Vector3d hold_point_m(const msg::VehicleStatus& status, const Eigen::Vector3d& current_m);
+
+}  // namespace apflight::trajectory_msg
