@@ -345,8 +345,14 @@ def transition_traces(d, cruise_mps):
     b_end = t[after[0]] if len(after) else math.nan
     fw = (t >= f_start) & (t <= f_end)
     bw = (t >= b_start) & (t <= (b_end if not math.isnan(b_end) else t[-1]))
+    # Tangential acceleration flown (speed derivative over a 0.1 s moving average): the level's
+    # bound is what the plan keeps; a controller that exceeds it is faster for that reason.
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
+    k = max(1, int(round(0.1 / dt)))
+    a_t = np.gradient(np.convolve(v, np.ones(k) / k, mode="same"), dt)
     return {"t": t, "v": v, "pitch": pitch, "dh": dh, "complete": not math.isnan(b_end),
             "fwd_s": f_end - f_start, "back_s": b_end - b_start, "f_start": f_start, "b_start": b_start,
+            "fwd_peak_accel_mps2": float(np.max(a_t[fw])), "back_peak_decel_mps2": float(np.max(-a_t[bw])),
             "fwd_height_maxae_m": float(np.max(np.abs(dh[fw]))), "back_height_maxae_m": float(np.max(np.abs(dh[bw])))}
 
 
@@ -354,10 +360,13 @@ def transition_report(a, results):
     lines = [f"# Fast transitions on {a.airframe} at {a.speed:g} m/s", "", f"Command: `{command_line()}`", "",
              "Levels: the planner's tangential-acceleration bounds a_max / a_min (m/s²) of scenario "
              "transition_fast. Transition times on the flown speed: forward from 0.5 m/s to 90 % of the "
-             "cruise speed, backward from the last 90 % to 0.5 m/s; height MaxAE against the reference over "
-             "each transition. Paper field figures: forward 2.0 s / 0.54 m, backward 1.8 s / 0.25 m.", "",
-             "| controller | level | a_max / a_min | fwd s | fwd height MaxAE m | back s | back height MaxAE m | "
-             "whole MaxAE m | result |", "|---|---|---|---|---|---|---|---|---|"]
+             "cruise speed, backward from the last 90 % to 0.5 m/s; peak tangential acceleration / deceleration "
+             "flown in each (speed derivative, 0.1 s average; the level's bound is a_max / a_min); height MaxAE "
+             "against the reference over each transition. Paper field figures: forward 2.0 s / 0.54 m, backward "
+             "1.8 s / 0.25 m.", "",
+             "| controller | level | a_max / a_min | fwd s | fwd peak a_t m/s² | fwd height MaxAE m | back s | "
+             "back peak decel m/s² | back height MaxAE m | whole MaxAE m | result |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     summary, traces = [], {}
     for j, rc, m in results:
         c, lvl = j.name.rsplit("_L", 1)
@@ -372,14 +381,15 @@ def transition_report(a, results):
         row = {"controller": c, "level": lvl, "a_max": amax, "a_min": amin, "ok": ok,
                "maxae_m": m.get("maxae_m"), "crash_reason": m.get("crash_reason")}
         if tr and tr.get("complete"):
-            row.update({k: float(tr[k]) for k in ("fwd_s", "back_s", "fwd_height_maxae_m", "back_height_maxae_m")})
+            row.update({k: float(tr[k]) for k in ("fwd_s", "back_s", "fwd_height_maxae_m", "back_height_maxae_m",
+                                                   "fwd_peak_accel_mps2", "back_peak_decel_mps2")})
             traces[(c, lvl)] = tr
         summary.append(row)
         res = "ok" if ok else "CRASH: " + str(m.get("crash_reason", m.get("failure", "failed")))
         f = lambda k, fmt: (fmt % row[k]) if k in row else "—"  # noqa: E731
-        lines.append(f"| {c} | {lvl} | {amax:g} / {amin:g} | {f('fwd_s', '%.2f')} | {f('fwd_height_maxae_m', '%.2f')} | "
-                     f"{f('back_s', '%.2f')} | {f('back_height_maxae_m', '%.2f')} | "
-                     f"{m.get('maxae_m', math.nan):.2f} | {res} |")
+        lines.append(f"| {c} | {lvl} | {amax:g} / {amin:g} | {f('fwd_s', '%.2f')} | {f('fwd_peak_accel_mps2', '%.1f')} | "
+                     f"{f('fwd_height_maxae_m', '%.2f')} | {f('back_s', '%.2f')} | {f('back_peak_decel_mps2', '%.1f')} | "
+                     f"{f('back_height_maxae_m', '%.2f')} | {m.get('maxae_m', math.nan):.2f} | {res} |")
     write(os.path.join(a.results, f"transition_{a.airframe}.md"), "\n".join(lines) + "\n")
     write(os.path.join(a.results, f"transition_{a.airframe}.json"), json.dumps({"command": command_line(), "runs": summary},
                                                                  indent=1) + "\n")
