@@ -77,7 +77,7 @@ clean:
 
 # ASan + UBSan + libFuzzer (clang): one tree for the sanitized test suite and the fuzz targets.
 # No benchmarks there; SANITIZE_CTEST_ARGS can exclude tests (see README, Reliability).
-# Warnings are errors for GCC (make test); clang's extra warnings are reported, not fatal.
+# Warnings are errors here as in the GCC trees (WERROR, default ON), clang's extra ones included.
 SANITIZE_DIR ?= build/sanitize
 FUZZ_SECONDS ?= 30
 # Excluded under the sanitizers (besides zero_alloc, NO_SANITIZE: it replaces malloc): the
@@ -86,7 +86,7 @@ FUZZ_SECONDS ?= 30
 SANITIZE_CTEST_ARGS ?= -LE integration
 configure-sanitize: setup
 	@CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) \
-	  -DAPFLIGHT_WERROR=OFF -DAPFLIGHT_SANITIZE=ON -DAPFLIGHT_BUILD_BENCHMARKS=OFF $(CMAKE_ARGS) >/dev/null
+	  -DAPFLIGHT_WERROR=$(WERROR) -DAPFLIGHT_SANITIZE=ON -DAPFLIGHT_BUILD_BENCHMARKS=OFF $(CMAKE_ARGS) >/dev/null
 
 test-sanitize: configure-sanitize
 	@cmake --build $(SANITIZE_DIR) -j $(JOBS)

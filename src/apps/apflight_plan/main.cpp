@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "planner/planner.hpp"
@@ -49,7 +50,8 @@ int run(int argc, char** argv) {
   CLI::App app{"apflight-plan: aerodynamic-prior-free tail-sitter trajectory planner"};
   std::string scenario_name, out_path;
   std::string scenario_dir = std::string(APFLIGHT_SOURCE_DIR) + "/sitl/scenarios";
-  double speed = NAN, radius = NAN;
+  double speed = std::numeric_limits<double>::quiet_NaN(),
+         radius = std::numeric_limits<double>::quiet_NaN();
   app.add_option("--scenario", scenario_name,
                  "scenario name (file in --scenario-dir) or .yaml path")
       ->required();

@@ -339,7 +339,7 @@ int main(int argc, char** argv) {
     op.step(t_us);
 
     msg::MpcTiming mt{};
-    while (timing_sub.update(&mt)) metrics.add_mpc_timing(mt.total_us);
+    while (timing_sub.update(&mt)) metrics.add_mpc_timing(static_cast<double>(mt.total_us));
     msg::MpcStatus ms{};
     int mpc_failed_now = 0;
     while (mpc_status_sub.update(&ms)) {

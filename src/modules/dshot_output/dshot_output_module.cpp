@@ -36,7 +36,7 @@ class DshotOutput final : public module::Module, public wq::WorkItem {
     msg::ActuatorMotors am{};
     if (!motors_sub_.update(&am)) return;
     std::array<double, dshot::kNumMotors> thrust{};
-    for (int i = 0; i < dshot::kNumMotors; ++i) thrust[i] = am.thrust_n[i];
+    for (int i = 0; i < dshot::kNumMotors; ++i) thrust[i] = static_cast<double>(am.thrust_n[i]);
     const dshot::MotorOutputReport r = output_.update(thrust, am.armed);
     clamped_ = r.nonfinite_count + r.out_of_range_count;
     msg::DshotFrames f{};

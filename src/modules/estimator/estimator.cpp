@@ -158,8 +158,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
       s.pos_ned_m = Eigen::Vector3d(g.position_m[0], g.position_m[1], g.position_m[2]);
       s.vel_ned_mps =
           Eigen::Vector3f(g.velocity_mps[0], g.velocity_mps[1], g.velocity_mps[2]).cast<double>();
-      s.pos_std_m.setConstant(g.position_std_m);
-      s.vel_std_mps.setConstant(g.velocity_std_mps);
+      s.pos_std_m.setConstant(static_cast<double>(g.position_std_m));
+      s.vel_std_mps.setConstant(static_cast<double>(g.velocity_std_mps));
       ekf_.pushGnss(s);
     }
     msg::SensorBaro b{};

@@ -174,7 +174,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       msg::ActuatorMotors am{};
       Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * 9.80665 / 4.0);
       if (motors_sub_.copy(&am) && am.armed)
-        f = Eigen::Vector4d(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3]);
+        f = Eigen::Vector4f(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3])
+                .cast<double>();
       if (!mpc_.initialized())
         hold_yb_ =
             horizontal_unit(ms.attitude * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY());

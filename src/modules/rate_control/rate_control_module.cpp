@@ -119,7 +119,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       hi.mode = status_.vertical_mode == VehicleStatus::VERTICAL_SPEED
                     ? rate_control::VerticalMode::kVerticalSpeed
                     : rate_control::VerticalMode::kHoldAltitude;
-      hi.vertical_speed_down_sp_mps = status_.vertical_speed_down_mps;
+      hi.vertical_speed_down_sp_mps = static_cast<double>(status_.vertical_speed_down_mps);
       hi.near_ground = status_.nav_state == VehicleStatus::NAV_LAND && in_ground_band(s);
       const rate_control::HoverOutput ho = hover_.update(hi);
       rate_sp = ho.rate_sp_rad_s;

@@ -1,6 +1,7 @@
 #include "cascaded_pid/cascaded_pid.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include "aero/airframe_loader.hpp"
 #include "model_flatness/model_flatness.hpp"
@@ -65,7 +66,7 @@ TEST(CascadedPid, RejectsBadParametersAndInput) {
   ASSERT_TRUE(model);
   CascadedPid pid(*model, CascadedPidParams{}, flatness::FlatnessConfig{});
   VehicleState st;
-  st.position_m.x() = NAN;
+  st.position_m.x() = std::numeric_limits<double>::quiet_NaN();
   const CascadedPidOutput o = pid.update(st, ReferenceSample{}, ReferenceSample{}, 0.02, 0.02);
   EXPECT_FALSE(o.valid);
   EXPECT_TRUE(o.body_rate_radps.allFinite());

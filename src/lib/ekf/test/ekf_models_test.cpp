@@ -3,6 +3,7 @@
 #include "ekf/ekf_models.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cmath>
 #include <random>
@@ -187,7 +188,8 @@ TEST(EkfModels, StaticAlignmentRecoversAttitude) {
   const Vector3d f_body(0, 0, -kG);  // level, field straight down -> no heading
   EXPECT_FALSE(alignAttitude(f_body, Vector3d(0, 0, 0.5), earth, est));
   EXPECT_FALSE(alignAttitude(Vector3d::Zero(), Vector3d(0.2, 0, 0.4), earth, est));
-  EXPECT_FALSE(alignAttitude(Vector3d(NAN, 0, 0), Vector3d(0.2, 0, 0.4), earth, est));
+  EXPECT_FALSE(alignAttitude(Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0),
+                             Vector3d(0.2, 0, 0.4), earth, est));
 }
 
 TEST(EkfModels, RingBufferFifoAndOverwrite) {
@@ -217,7 +219,7 @@ TEST(EkfModels, ConfigValidation) {
   c.fusion_delay_s = 1.0;  // longer than the IMU buffer at 400 Hz
   EXPECT_NE(validate(c), nullptr);
   c = EkfConfig{};
-  c.mag_gate = NAN;
+  c.mag_gate = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(validate(c), nullptr);
   const Ekf ekf(c);  // falls back to the defaults and says why
   EXPECT_NE(ekf.configError(), nullptr);

@@ -4,6 +4,7 @@
 #include "ekf/ekf.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -391,11 +392,11 @@ TEST(Ekf, CovarianceStaysSymmetricPositiveDefiniteAndBadSamplesAreRejected) {
       const std::uint64_t now = ekf.output().time_us;
       GnssSample g;
       g.time_us = now - 1000;
-      g.pos_ned_m = Vector3d(NAN, 0, 0);
-      g.vel_ned_mps = Vector3d(0, NAN, 0);
+      g.pos_ned_m = Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0);
+      g.vel_ned_mps = Vector3d(0, std::numeric_limits<double>::quiet_NaN(), 0);
       ekf.pushGnss(g);
-      ekf.pushBaro(BaroSample{now - 500, NAN});
-      ekf.pushMag(MagSample{now - 500, Vector3d(0, INFINITY, 0)});
+      ekf.pushBaro(BaroSample{now - 500, std::numeric_limits<double>::quiet_NaN()});
+      ekf.pushMag(MagSample{now - 500, Vector3d(0, std::numeric_limits<double>::infinity(), 0)});
     }
   }
   EXPECT_TRUE(symmetric);

@@ -2,6 +2,7 @@
 #include "hf_mpc/hf_mpc.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include "aero/airframe_loader.hpp"
 #include "model_flatness/model_flatness.hpp"
@@ -82,7 +83,7 @@ TEST(HfMpc, MissingReferenceOrNonFiniteStateIsRejected) {
   EXPECT_EQ(mpc.solve(HfMpcState{}, &out), HfMpcStatus::kInvalidInput);  // no reference yet
   set_constant_reference(&mpc, FlatSample{});
   HfMpcState st;
-  st.velocity_mps.x() = NAN;
+  st.velocity_mps.x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(mpc.solve(st, &out), HfMpcStatus::kInvalidInput);
   EXPECT_TRUE(out.body_rate_radps.allFinite());
   HfMpcParams bad;

@@ -1,6 +1,7 @@
 #include "linear_transition/linear_transition.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cmath>
 
@@ -58,9 +59,9 @@ TEST(LinearTransition, HoldsHeightWithThrustAndTracksThePitchRamp) {
 
 TEST(LinearTransition, NonFiniteInputGivesAnInvalidNeutralCommand) {
   LinearTransition lt(LinearTransitionParams{});
-  const LinearTransitionOutput o =
-      lt.update(TransitionSchedule{}, NAN, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                Eigen::Quaterniond::Identity(), 0.0, 0.0, 0.02);
+  const LinearTransitionOutput o = lt.update(
+      TransitionSchedule{}, std::numeric_limits<double>::quiet_NaN(), Eigen::Vector3d::Zero(),
+      Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), 0.0, 0.0, 0.02);
   EXPECT_FALSE(o.valid);
   EXPECT_TRUE(o.body_rate_radps.allFinite());
 }

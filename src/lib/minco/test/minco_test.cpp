@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -246,14 +247,14 @@ TEST(Minco, RejectsBadInput) {
   BoundaryPvaj b = BoundaryPvaj::Zero();
   EXPECT_FALSE(mc.setup(b, b, 0));
   BoundaryPvaj bad = b;
-  bad(1, 1) = NAN;
+  bad(1, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(mc.setup(bad, b, 2));
   ASSERT_TRUE(mc.setup(b, b, 2));
   Eigen::Matrix3Xd q = Eigen::Matrix3Xd::Ones(3, 1);
   EXPECT_FALSE(mc.generate(q, Eigen::Vector2d(1.0, 0.0)));
-  EXPECT_FALSE(mc.generate(q, Eigen::Vector2d(1.0, NAN)));
+  EXPECT_FALSE(mc.generate(q, Eigen::Vector2d(1.0, std::numeric_limits<double>::quiet_NaN())));
   EXPECT_FALSE(mc.generate(Eigen::Matrix3Xd::Ones(3, 2), Eigen::Vector2d(1.0, 1.0)));
-  q(0, 0) = INFINITY;
+  q(0, 0) = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(mc.generate(q, Eigen::Vector2d(1.0, 1.0)));
   q(0, 0) = 1.0;
   EXPECT_TRUE(mc.generate(q, Eigen::Vector2d(1.0, 1.0)));

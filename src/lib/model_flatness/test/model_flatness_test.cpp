@@ -3,6 +3,7 @@
 #include "model_flatness/model_flatness.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cmath>
 
@@ -75,7 +76,9 @@ TEST(ModelFlatness, NonFiniteInputKeepsTheGuess) {
   auto model = load("lyu_global");
   ASSERT_TRUE(model);
   bool found = true;
-  EXPECT_EQ(solve_alpha(*model, kMass, NAN, 1.0, -9.0, 0.5, &found), 0.5);
+  EXPECT_EQ(
+      solve_alpha(*model, kMass, std::numeric_limits<double>::quiet_NaN(), 1.0, -9.0, 0.5, &found),
+      0.5);
   EXPECT_FALSE(found);
 }
 

@@ -1,6 +1,7 @@
 #include "mpc/tailsitter_model.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <Eigen/SVD>
 
@@ -269,7 +270,8 @@ TEST(TailsitterModel, ExternalAccelerationEntersTheTranslationOnly) {
   expected.segment<3>(sidx::kVel) += d;
   EXPECT_LT((f1 - expected).norm(), 1e-12);
   check_sensitivities(m, s, u, m.step(s, u, 0.05, 1), 0.05, 1);
-  m.set_external_acceleration(Eigen::Vector3d(std::nan(""), 2.0, INFINITY));
+  m.set_external_acceleration(
+      Eigen::Vector3d(std::nan(""), 2.0, std::numeric_limits<double>::infinity()));
   EXPECT_EQ(m.external_acceleration(), Eigen::Vector3d(0.0, 2.0, 0.0));
   EXPECT_TRUE(m.derivative(s, u).allFinite());
 }

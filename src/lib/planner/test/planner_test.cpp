@@ -1,6 +1,7 @@
 #include "planner/planner.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cstdlib>
 
@@ -88,7 +89,7 @@ TEST(PlanningCost, GradientMatchesFiniteDifferences) {
   }
   EXPECT_GT(checked, 10);
   Eigen::VectorXd bad = x;
-  bad(0) = NAN;
+  bad(0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(std::isinf(cost(bad, scratch)));
   EXPECT_TRUE(scratch.allFinite());
 }
@@ -143,7 +144,7 @@ TEST(Planner, RejectsBadProblems) {
   bad.waypoints_ned_m[2] += Eigen::Vector3d(0, 0, 5);  // outside its box
   EXPECT_NE(plan(bad, sc.planner).error.find("outside its corridor"), std::string::npos);
   bad = p;
-  bad.start_ned_m.x() = NAN;
+  bad.start_ned_m.x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(plan(bad, sc.planner).ok);
   bad = p;
   bad.corridors.pop_back();
@@ -152,7 +153,7 @@ TEST(Planner, RejectsBadProblems) {
   bad.initial_durations_s[0] = -1.0;
   EXPECT_FALSE(plan(bad, sc.planner).ok);
   PlannerConfig cfg = sc.planner;
-  cfg.v_max_mps = NAN;
+  cfg.v_max_mps = std::numeric_limits<double>::quiet_NaN();
   const auto r = plan(p, cfg);
   EXPECT_FALSE(r.ok);
   EXPECT_TRUE(r.trajectory.empty());

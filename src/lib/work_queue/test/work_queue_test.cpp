@@ -149,7 +149,7 @@ TEST_F(LockstepTest, PublishWakesCallbackSubscriberBeforeTimeAdvances) {
 }
 
 TEST_F(LockstepTest, TwoRunsGiveTheSameTrace) {
-  auto run = [this](Trace* trace) {
+  auto run = [](Trace* trace) {
     Recorder a("a", QueueId::kRateCtrl, trace);
     Recorder b("b", QueueId::kEstimator, trace);
     Recorder c("c", QueueId::kMpc, trace);
