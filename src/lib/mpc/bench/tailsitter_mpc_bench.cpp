@@ -136,6 +136,16 @@ double thread_cpu_us() {
   return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
 }
 
+// Median, 99th percentile and worst of per-step times, as counters <prefix>_median_us etc.
+void report_step_percentiles(benchmark::State& state, const std::string& prefix,
+                             std::vector<double>* times_us) {
+  if (times_us->empty()) return;
+  std::sort(times_us->begin(), times_us->end());
+  state.counters[prefix + "_median_us"] = (*times_us)[times_us->size() / 2];
+  state.counters[prefix + "_p99_us"] = (*times_us)[times_us->size() * 99 / 100];
+  state.counters[prefix + "_max_us"] = times_us->back();
+}
+
 struct StepTimes {
   std::vector<double> cpu_us;
   int failures = 0;
@@ -143,12 +153,7 @@ struct StepTimes {
   double sq_error_m2 = 0.0;
   int steps = 0;
   void report(benchmark::State& state) {
-    std::sort(cpu_us.begin(), cpu_us.end());
-    if (!cpu_us.empty()) {
-      state.counters["cpu_median_us"] = cpu_us[cpu_us.size() / 2];
-      state.counters["cpu_p99_us"] = cpu_us[cpu_us.size() * 99 / 100];
-      state.counters["cpu_max_us"] = cpu_us.back();
-    }
+    report_step_percentiles(state, "cpu", &cpu_us);
     state.counters["qp_iterations"] = qp_iterations / std::max(1, steps);
     state.counters["failures"] = failures;
     state.counters["pos_rmse_m"] = std::sqrt(sq_error_m2 / std::max(1, steps));
@@ -358,15 +363,8 @@ void BM_MpcStepTransition(benchmark::State& state) {
     x = plant_step(plant, x, out.thrust_rate_nps, dt);
     ++i;
   }
-  std::sort(times_us.begin(), times_us.end());
-  std::sort(cpu_us.begin(), cpu_us.end());
-  if (!times_us.empty()) {
-    state.counters["wall_median_us"] = times_us[times_us.size() / 2];
-    state.counters["wall_max_us"] = times_us.back();
-    state.counters["cpu_median_us"] = cpu_us[cpu_us.size() / 2];
-    state.counters["cpu_p99_us"] = cpu_us[cpu_us.size() * 99 / 100];
-    state.counters["cpu_max_us"] = cpu_us.back();
-  }
+  report_step_percentiles(state, "wall", &times_us);
+  report_step_percentiles(state, "cpu", &cpu_us);
   state.counters["active_bound_steps"] = steps_with_active_bounds;
   state.counters["qp_iterations"] = qp_iterations / static_cast<double>(state.iterations());
   state.counters["failures"] = failures;
