@@ -61,13 +61,13 @@ nlohmann::json FlightMetrics::to_json() const {
   j["crashed"] = crashed_;
   if (crashed_) j["crash_reason"] = crash_reason_;
   j["rmse_m"] = whole_.rms();
-  j["maxae_m"] = whole_.max_abs;
+  j["maxae_m"] = whole_.max;
   j["max_sideslip_deg"] = max_sideslip_level_deg_;
   j["peak_speed_mps"] = peak_speed_mps_;
   const char* names[3] = {"forward_transition", "level", "backward_transition"};
   for (int i = 0; i < 3; ++i) {
     j["phases"][names[i]] = {
-        {"rmse_m", phase_[i].rms()}, {"maxae_m", phase_[i].max_abs}, {"samples", phase_[i].n}};
+        {"rmse_m", phase_[i].rms()}, {"maxae_m", phase_[i].max}, {"samples", phase_[i].n}};
   }
   j["phases"]["level"]["alpha_deg"] = {{"mean", alpha_level_deg_.mean()},
                                        {"std", alpha_level_deg_.stddev()},
@@ -91,7 +91,7 @@ nlohmann::json FlightMetrics::to_json() const {
   j["estimator"] = {{"pos_rms_m", est_pos_.rms()},
                     {"vel_rms_mps", est_vel_.rms()},
                     {"att_rms_deg", est_att_deg_.rms()},
-                    {"pos_max_m", est_pos_.max_abs}};
+                    {"pos_max_m", est_pos_.max}};
   return j;
 }
 

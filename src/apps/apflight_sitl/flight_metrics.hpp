@@ -14,19 +14,8 @@
 
 namespace apflight::sitl_app {
 
-struct ErrorAccumulator {
-  double sum_sq = 0.0;
-  double max_abs = 0.0;
-  long n = 0;
-  void add(double e) {
-    sum_sq += e * e;
-    if (e > max_abs) max_abs = e;
-    ++n;
-  }
-  double rms() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0; }
-};
-
-// Mean, spread and range of a signal.
+// Mean, spread, RMS and range of a signal (for an error norm: RMSE and MaxAE). All zero when
+// empty.
 struct SampleStats {
   long n = 0;
   double sum = 0.0;
@@ -41,6 +30,7 @@ struct SampleStats {
     ++n;
   }
   double mean() const { return n ? sum / static_cast<double>(n) : 0.0; }
+  double rms() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0; }
   double stddev() const {
     return n ? std::sqrt(std::max(0.0, sum_sq / static_cast<double>(n) - mean() * mean())) : 0.0;
   }
@@ -62,7 +52,7 @@ class FlightMetrics {
   void mark_crash(const std::string& reason);
   bool crashed() const { return crashed_; }
   const std::string& crash_reason() const { return crash_reason_; }
-  const ErrorAccumulator& whole() const { return whole_; }
+  const SampleStats& whole() const { return whole_; }
   double last_error_m() const { return last_error_m_; }
 
   nlohmann::json to_json() const;
@@ -70,15 +60,15 @@ class FlightMetrics {
  private:
   trajectory::FlightPhaseTimes phases_;
   double total_s_ = 0.0;
-  ErrorAccumulator whole_;
-  std::array<ErrorAccumulator, 3> phase_{};
+  SampleStats whole_;
+  std::array<SampleStats, 3> phase_{};
   double max_sideslip_level_deg_ = 0.0;
   // Angle of attack in level flight (airspeed > 3 m/s): its spread shows a pitch oscillation
   // that the position errors can hide (an airframe whose normal force is flat in alpha).
   SampleStats alpha_level_deg_;
   double peak_speed_mps_ = 0.0;
   double last_error_m_ = 0.0;
-  ErrorAccumulator est_pos_, est_vel_, est_att_deg_;
+  SampleStats est_pos_, est_vel_, est_att_deg_;
   std::vector<double> mpc_us_;
   std::map<int, long> mpc_status_;
   bool crashed_ = false;
