@@ -2,7 +2,7 @@
 uint64 timestamp            # [us]
 float64 cost
 float64 c_z                 # aerodynamic coefficient used in this solve [1/m]
-float64 kappa_per_m_rad     # c_z model gain kappa used in this solve [1/(m rad)]
+float64 kappa_per_m_rad     # c_z model gain kappa of the model (this solve's, or the next one's) [1/(m rad)]
 uint32 failure_count        # consecutive failed cycles
 uint16 qp_iterations
 uint8 status                # STATUS_* below

@@ -202,10 +202,7 @@ def main():
                                                      cz["cz_alpha_slope_valid"]) if ok > 0.5]
                 if learnt:
                     ax.plot(*zip(*learnt), ".", ms=1, color="0.6", label="learnt slope dc_z/dalpha")
-            # kappa is only meaningful in the cycles the MPC solved (0 otherwise)
-            solved = [(t, k) for t, k in zip(ms["t_s"], ms["kappa_per_m_rad"]) if k != 0.0]
-            if solved:
-                ax.plot(*zip(*solved), "C3", label="kappa (MPC)")
+            ax.plot(ms["t_s"], ms["kappa_per_m_rad"], "C3", label="kappa (MPC)")
             ax.set_ylabel("[1/(m rad)]")
             ax.legend(fontsize=8)
         axes[-1][0].set_xlabel("time [s]")

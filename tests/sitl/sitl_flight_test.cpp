@@ -47,32 +47,43 @@ void expect_circle_targets(const FlightRun& r) {
   EXPECT_EQ(r.metrics["deadline_misses"]["rate_ctrl"].get<long>(), 0) << r.output;
 }
 
+// Calls visit(topic, field) for every data record of the flight's ULog, in log order;
+// field(name, k) reads element k of that record's field `name`.
+template <typename Visit>
+void for_each_ulog_record(const std::string& ulog_path, Visit visit) {
+  const std::vector<char> bytes = read_bytes(ulog_path);
+  apflight::ulog::Reader reader;
+  std::string error;
+  if (!reader.parse(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), &error)) {
+    ADD_FAILURE() << error;
+    return;
+  }
+  for (const auto& rec : reader.data()) {
+    const auto& sub = reader.subscriptions().at(rec.msg_id);
+    const auto& fmt = *sub.format;
+    const auto field = [&](const char* name, int k = 0) {
+      return reader.value(rec, fmt.fields[fmt.field_index(name)], k);
+    };
+    visit(sub.message_name, field);
+  }
+}
+
 // Largest |rate_setpoint.external_moment_nm| while the plant is on the ground and while it is
-// airborne, from the flight's ULog (ground contact from sim_ground_truth, matched by time).
+// airborne (ground contact from sim_ground_truth, matched by log order).
 struct ObserverOnGround {
   double on_ground_nm = 0.0;
   double airborne_nm = 0.0;
   int on_ground_samples = 0;
 };
 ObserverOnGround observer_moment_by_contact(const std::string& ulog_path) {
-  const std::vector<char> bytes = read_bytes(ulog_path);
-  apflight::ulog::Reader reader;
-  std::string error;
   ObserverOnGround r;
-  if (!reader.parse(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), &error)) {
-    ADD_FAILURE() << error;
-    return r;
-  }
   bool contact = true;  // the flight starts on the ground
-  for (const auto& rec : reader.data()) {
-    const auto& sub = reader.subscriptions().at(rec.msg_id);
-    const auto& fmt = *sub.format;
-    if (sub.message_name == "sim_ground_truth") {
-      contact = reader.value(rec, fmt.fields[fmt.field_index("ground_contact")]) != 0.0;
-    } else if (sub.message_name == "rate_setpoint") {
-      const auto& f = fmt.fields[fmt.field_index("external_moment_nm")];
+  for_each_ulog_record(ulog_path, [&](const std::string& topic, const auto& field) {
+    if (topic == "sim_ground_truth") {
+      contact = field("ground_contact", 0) != 0.0;
+    } else if (topic == "rate_setpoint") {
       double m = 0.0;
-      for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(reader.value(rec, f, k)));
+      for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(field("external_moment_nm", k)));
       if (contact) {
         r.on_ground_nm = std::max(r.on_ground_nm, m);
         ++r.on_ground_samples;
@@ -80,35 +91,26 @@ ObserverOnGround observer_moment_by_contact(const std::string& ulog_path) {
         r.airborne_nm = std::max(r.airborne_nm, m);
       }
     }
-  }
+  });
   return r;
 }
 
-// The MPC's kappa (mpc_status.kappa_per_m_rad) per flight phase of the reference, from the ULog.
+// The MPC's kappa (mpc_status.kappa_per_m_rad) per flight phase of the reference.
 struct KappaByPhase {
   std::vector<double> forward, level;
 };
 KappaByPhase kappa_by_phase(const std::string& ulog_path) {
-  const std::vector<char> bytes = read_bytes(ulog_path);
-  apflight::ulog::Reader reader;
-  std::string error;
   KappaByPhase r;
-  if (!reader.parse(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), &error)) {
-    ADD_FAILURE() << error;
-    return r;
-  }
   int phase = 0;  // of the newest trajectory_reference (published in the same MPC cycle)
-  for (const auto& rec : reader.data()) {
-    const auto& sub = reader.subscriptions().at(rec.msg_id);
-    const auto& fmt = *sub.format;
-    if (sub.message_name == "trajectory_reference") {
-      phase = static_cast<int>(reader.value(rec, fmt.fields[fmt.field_index("phase")]));
-    } else if (sub.message_name == "mpc_status") {
-      const double k = reader.value(rec, fmt.fields[fmt.field_index("kappa_per_m_rad")]);
+  for_each_ulog_record(ulog_path, [&](const std::string& topic, const auto& field) {
+    if (topic == "trajectory_reference") {
+      phase = static_cast<int>(field("phase", 0));
+    } else if (topic == "mpc_status") {
+      const double k = field("kappa_per_m_rad", 0);
       if (phase == 1) r.forward.push_back(k);
       if (phase == 2) r.level.push_back(k);
     }
-  }
+  });
   return r;
 }
 
@@ -169,8 +171,9 @@ TEST(SitlFlight, Circle8PhiTheory) {
 
 // kappa follows the c_z slope the estimator learns, airframe by airframe: at 12 m/s lyu_global
 // flies on the post-stall plateau of its c_z(alpha) (slope ~ 0: kappa at its least-negative
-// bound, -0.03), phi_theory's flat plate has a slope of ~ -0.13 there. The first transition
-// starts on the fallback (MPC_KAPPA, nothing learnt yet); MPC_KAPPA_EST = 0 keeps it throughout.
+// bound, -0.03), phi_theory's flat plate has a slope of ~ -0.10 there (learnt: -0.103). The first
+// transition starts on the fallback (MPC_KAPPA, nothing learnt yet); MPC_KAPPA_EST = 0 keeps it
+// throughout.
 TEST(SitlFlight, MpcKappaFollowsTheLearntSlope) {
   const FlightRun lyu = fly("kappa_lyu", "--speed 12 --airframe lyu_global");
   const FlightRun phi = fly("kappa_phi", "--speed 12 --airframe phi_theory");

@@ -311,8 +311,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       m.qp_status = static_cast<uint8_t>(out->qp_status);
       m.qp_iterations = static_cast<uint16_t>(out->qp_iterations);
       m.c_z = out->predicted_state[0][mpc::sidx::kCz];
-      m.kappa_per_m_rad = mpc_.cz_alpha_gain();
     }
+    m.kappa_per_m_rad = mpc_.cz_alpha_gain();
     consecutive_failures_ = status == msg::MpcStatus::STATUS_FAILED ? consecutive_failures_ + 1 : 0;
     m.failure_count = consecutive_failures_;
     status_pub_.publish(m);
