@@ -87,10 +87,10 @@ class CzSlopeEstimator {
 
 // The MPC's kappa from the learnt slope: scale x slope, clamped. Measured in SITL with constant
 // kappas (README, issue 10): well below the slope in magnitude the MPC asks for more alpha than
-// the airframe needs (phi_theory, slope ~ -0.11 at 25-30 deg: kappa -0.05 swung alpha +-12 deg;
-// lyu_global at 14 m/s, slope ~ -0.12: -0.05 diverged), well above it the MPC withholds alpha
-// (ma_bspline on its plateau at 12 m/s: -0.17 swung +-9 deg). On a plateau the slope is ~ 0 and
-// alpha would no longer change the modelled force (kappa 0 flew 40 deg sideslip), hence the
+// the airframe needs (phi_theory, slope ~ -0.10 at 25-30 deg: kappa -0.05 swung alpha +-12 deg;
+// lyu_global at 14 m/s, slope ~ -0.15: -0.05 swung it +-12 deg), well above it the MPC withholds
+// alpha (ma_bspline on its plateau at 12 m/s: -0.17 swung +-9 deg). On a plateau the slope is ~0
+// and alpha would no longer change the modelled force (kappa 0 flew 41 deg sideslip), hence the
 // least-negative bound. While no slope is learnt around alpha (hover, the first transition) the
 // fallback applies.
 struct KappaSchedule {
