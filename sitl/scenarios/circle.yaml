@@ -4,6 +4,10 @@ name: circle
 description: "Hover -> forward transition -> level circle -> backward transition -> hover"
 start_ned_m: [0.0, 0.0, -10.0]   # hover start (NED; 10 m above the take-off point)
 speed_mps: 12.0                  # cruise speed = V_max (apflight-plan --speed)
+# wind_ned_mps: [0.0, 4.0, 0.0]  # optional wind forecast (velocity of the air, NED, m/s;
+#                                  default 0): a_t and body-rate limits hold in the air frame,
+#                                  V_max stays the ground speed. The SITL's simulated wind is
+#                                  set separately (apflight-sitl --wind).
 path:
   type: circle
   radius_m: 25.0                 # --radius

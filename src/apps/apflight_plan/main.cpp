@@ -1,5 +1,6 @@
 // apflight-plan: plans a scenario's trajectory and writes it (apflight-trajectory JSON) plus
-// plan_metrics.json beside it.
+// plan_metrics.json beside it. With the scenario's wind_ned_mps the tangential acceleration,
+// body rates and alpha in the metrics are air-frame values; peak_speed_mps is the ground speed.
 //   apflight-plan --scenario circle --speed 12 [--radius R] [--scenario-dir DIR] --out traj.json
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -30,6 +31,7 @@ json planner_params_json(const apflight::planner::Scenario& s) {
       {"radius_m", s.path.radius_m},
       {"start_ned_m", {s.start_ned_m.x(), s.start_ned_m.y(), s.start_ned_m.z()}},
       {"v_max_mps", c.v_max_mps},
+      {"wind_ned_mps", {c.wind_ned_mps.x(), c.wind_ned_mps.y(), c.wind_ned_mps.z()}},
       {"a_max_mps2", c.a_max_mps2},
       {"a_min_mps2", c.a_min_mps2},
       {"omega_max_radps", {c.omega_max_radps.x(), c.omega_max_radps.y(), c.omega_max_radps.z()}},
@@ -103,7 +105,10 @@ int run(int argc, char** argv) {
       {"cost", res.cost},
       {"num_pieces", res.trajectory.num_pieces()},
       {"total_time_s", m.total_time_s},
+      {"wind_ned_mps",
+       {sc.planner.wind_ned_mps.x(), sc.planner.wind_ned_mps.y(), sc.planner.wind_ned_mps.z()}},
       {"peak_speed_mps", m.peak_speed_mps},
+      {"peak_airspeed_mps", m.peak_airspeed_mps},
       {"forward_transition_s", m.forward_transition_s},
       {"backward_transition_s", m.backward_transition_s},
       {"peak_tangential_acc_mps2", m.peak_tangential_acc_mps2},

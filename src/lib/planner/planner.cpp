@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 #include "minco/minco_s4.hpp"
 #include "planner/planning_cost.hpp"
@@ -17,6 +19,12 @@ namespace {
 
 bool finite_vec(const Eigen::Vector3d& v) {
   return v.allFinite();
+}
+
+std::string format_g(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
 }
 
 std::vector<double> trapezoid_durations(const PlanProblem& p, const PlannerConfig& cfg) {
@@ -74,6 +82,9 @@ std::string validate(const PlannerConfig& c) {
   }
   if (!pos(c.corridor_norm_weight)) return "corridor_norm_weight must be positive";
   if (!flatness::is_valid(c.flatness)) return "flatness configuration is invalid";
+  if (!c.wind_ned_mps.allFinite() || !(c.wind_ned_mps.norm() <= kMaxWindSpeed_mps)) {
+    return "wind_ned_mps must be finite with magnitude <= " + format_g(kMaxWindSpeed_mps) + " m/s";
+  }
   if (c.lbfgs.max_iterations < 1 || c.lbfgs.mem_size < 1) return "lbfgs parameters are invalid";
   return "";
 }
@@ -94,11 +105,16 @@ TrajectoryMetrics evaluate_trajectory(const trajectory::PolyTrajectory& traj,
   for (int k = 0; k <= n; ++k) {
     const double t = std::min(total, k / rate_hz);
     const auto s = traj.sample(t);
+    // Air-frame flatness map (as in PlanningCost::sample_penalty): air velocity v - w, ground
+    // acceleration and jerk (constant wind).
+    const Eigen::Vector3d v_air = s.velocity_mps - cfg.wind_ned_mps;
     const auto st =
-        flatness::forward<double>(s.velocity_mps, s.acceleration_mps2, s.jerk_mps3, cfg.flatness);
+        flatness::forward<double>(v_air, s.acceleration_mps2, s.jerk_mps3, cfg.flatness);
+    // Speed bound and transitions on the ground speed (V_max is the user's cruise speed).
     const double vel = s.velocity_mps.norm();
     speed[static_cast<size_t>(k)] = vel;
     m.peak_speed_mps = std::max(m.peak_speed_mps, vel);
+    m.peak_airspeed_mps = std::max(m.peak_airspeed_mps, v_air.norm());
     track(&m.speed, vel - cfg.v_max_mps, (vel - cfg.v_max_mps) / cfg.v_max_mps);
     const double at = st.tangential_acc_mps2;
     m.peak_tangential_acc_mps2 = std::max(m.peak_tangential_acc_mps2, at);

@@ -7,7 +7,10 @@
 //        piece with trapezoidal weights, on
 //          |v| <= V_max,  -a_min <= a_t <= a_max,  |Omega_B,i| <= Omega_max,i
 // where a_t and Omega_B come from the coordinated-flight flatness map (flatness::forward), and
-// their gradients from flatness::forward_with_jacobian and the MINCO adjoint.
+// their gradients from flatness::forward_with_jacobian and the MINCO adjoint. With a wind
+// forecast w (PlannerConfig::wind_ned_mps, constant) the map is evaluated on the air velocity
+// v - w with the ground acceleration and jerk (d(v - w)/dt = dv/dt), so a_t, Omega_B and alpha
+// are air-frame quantities; |v| <= V_max stays a bound on the ground speed.
 // Set-up / ground-station code: allocates, runs for milliseconds, not for the flight loops.
 #include <Eigen/Core>
 #include <string>
@@ -32,8 +35,13 @@ inline lbfgs::Params default_planner_lbfgs() {
   return p;
 }
 
+// Largest wind forecast magnitude the planner accepts, m/s (more is taken for a typo).
+inline constexpr double kMaxWindSpeed_mps = 30.0;
+
 struct PlannerConfig {
-  double v_max_mps = 10.0;  // speed bound (the cruise speed)
+  // Speed bound (the cruise speed the user sets). It bounds the GROUND speed |v|, not the air
+  // speed |v - wind_ned_mps|: the user picks how fast the path is flown over the ground.
+  double v_max_mps = 10.0;
   double a_max_mps2 = 3.0;  // tangential acceleration bound (forward transition)
   double a_min_mps2 = 3.0;  // tangential deceleration bound, magnitude (backward transition)
   Eigen::Vector3d omega_max_radps{1.5, 2.5, 1.5};  // body-rate bounds (paper's MPC bounds)
@@ -52,6 +60,10 @@ struct PlannerConfig {
   double constraint_margin = 0.015;
   double corridor_norm_weight = 1e3;    // keeps |xi| near 1 for the corridor surjection
   flatness::FlatnessConfig flatness{};  // phi coefficients (planner_phi()) and regularisation
+  // Wind forecast (velocity of the air over the ground, NED, m/s; constant in time and space).
+  // The flatness map, and so the a_t, Omega_B and alpha constraints and metrics, takes the air
+  // velocity v - wind_ned_mps. Zero (the default) reproduces the still-air planner exactly.
+  Eigen::Vector3d wind_ned_mps = Eigen::Vector3d::Zero();
   lbfgs::Params lbfgs = default_planner_lbfgs();
 };
 
@@ -76,11 +88,14 @@ struct ConstraintViolation {
 
 struct TrajectoryMetrics {
   double total_time_s = 0.0;
-  double peak_speed_mps = 0.0;
+  double peak_speed_mps = 0.0;     // ground speed |v|
+  double peak_airspeed_mps = 0.0;  // |v - wind_ned_mps|; equals peak_speed_mps in still air
   // Time from rest to first reaching 90 % of the peak speed, and from last leaving 90 % of the
   // peak speed to the end (the transitions between hover and level flight).
   double forward_transition_s = 0.0;
   double backward_transition_s = 0.0;
+  // Air-frame quantities (flatness map on v - wind_ned_mps): tangential acceleration dV_a/dt,
+  // body rates and angle of attack.
   double peak_tangential_acc_mps2 = 0.0, min_tangential_acc_mps2 = 0.0;
   Eigen::Vector3d peak_abs_omega_radps = Eigen::Vector3d::Zero();
   double min_alpha_rad = 0.0;  // smallest angle of attack (level flight)
@@ -89,7 +104,8 @@ struct TrajectoryMetrics {
   int num_samples = 0;
 };
 
-// Dense check of a trajectory against the bounds of cfg with the double-precision flatness map.
+// Dense check of a trajectory against the bounds of cfg with the double-precision flatness map
+// (on the air velocity v - cfg.wind_ned_mps; the speed bound on the ground speed).
 TrajectoryMetrics evaluate_trajectory(const trajectory::PolyTrajectory& traj,
                                       const PlannerConfig& cfg, double rate_hz = 1000.0);
 

@@ -119,7 +119,7 @@ class PlanningCost {
   }
 
  private:
-  // Penalty of one sample and its gradient w.r.t. (v, a, j).
+  // Penalty of one sample and its gradient w.r.t. the ground-frame (v, a, j).
   double sample_penalty(const Eigen::Vector3d& v, const Eigen::Vector3d& a,
                         const Eigen::Vector3d& j, Eigen::Vector3d* gv, Eigen::Vector3d* ga,
                         Eigen::Vector3d* gj) const {
@@ -128,11 +128,18 @@ class PlanningCost {
     ga->setZero();
     gj->setZero();
     double pen = 0.0, d = 0.0;
+    // The speed bound is on the ground speed |v| (V_max is the cruise speed the user sets over
+    // the ground), not on the air speed.
     const double vv = v.squaredNorm() / (v_bound_ * v_bound_) - 1.0;
     pen += cfg_.weight_speed * smoothed_l1(vv, mu, &d);
     *gv += cfg_.weight_speed * d * 2.0 * v / (v_bound_ * v_bound_);
 
-    const auto st = flatness::forward<double>(v, a, j, cfg_.flatness);
+    // a_t and Omega_B are air-frame quantities: the flatness map takes the air velocity
+    // v - w with the ground acceleration and jerk (the wind is constant, so d(v - w)/dt = a).
+    // d(v - w)/dv = I, so the Jacobian's v columns are the gradient w.r.t. v unchanged.
+    // Zero wind: v - 0 == v exactly, the still-air results bit for bit.
+    const Eigen::Vector3d v_air = v - cfg_.wind_ned_mps;
+    const auto st = flatness::forward<double>(v_air, a, j, cfg_.flatness);
     const double at = st.tangential_acc_mps2;
     const double g_hi = at / a_hi_ - 1.0, g_lo = -at / a_lo_ - 1.0;
     Eigen::Matrix<double, 6, 1> d_out = Eigen::Matrix<double, 6, 1>::Zero();
@@ -157,7 +164,7 @@ class PlanningCost {
       }
     }
     if (active) {
-      const auto jac = flatness::forward_with_jacobian(v, a, j, cfg_.flatness);
+      const auto jac = flatness::forward_with_jacobian(v_air, a, j, cfg_.flatness);
       const Eigen::Matrix<double, 9, 1> g = jac.d_out_d_vaj.transpose() * d_out;
       *gv += g.segment<3>(0);
       *ga += g.segment<3>(3);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -57,6 +58,22 @@ Eigen::Vector3d read_vec3(const YAML::Node& n, const std::string& where) {
   if (!n.IsSequence() || n.size() != 3) throw ScenarioError(where + " must be a list of 3 numbers");
   return {read_double(n[0], where + "[0]"), read_double(n[1], where + "[1]"),
           read_double(n[2], where + "[2]")};
+}
+
+std::string format_g(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+// Wind forecast: finite (read_vec3) and at most kMaxWindSpeed_mps in magnitude.
+Eigen::Vector3d read_wind(const YAML::Node& n) {
+  const Eigen::Vector3d w = read_vec3(n, "wind_ned_mps");
+  if (!(w.norm() <= kMaxWindSpeed_mps)) {
+    throw ScenarioError("wind_ned_mps magnitude " + format_g(w.norm()) + " m/s exceeds " +
+                        format_g(kMaxWindSpeed_mps) + " m/s");
+  }
+  return w;
 }
 
 void require_positive(double v, const std::string& what) {
@@ -123,7 +140,8 @@ void read_planner(const YAML::Node& n, Scenario* s) {
 Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
   Scenario s;
   check_keys(root,
-             {"name", "description", "start_ned_m", "speed_mps", "path", "corridor", "planner"},
+             {"name", "description", "start_ned_m", "speed_mps", "wind_ned_mps", "path", "corridor",
+              "planner"},
              "scenario");
   if (!root["name"]) throw ScenarioError("missing 'name'");
   s.name = root["name"].as<std::string>();
@@ -156,6 +174,7 @@ Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
     s.path.turn_right = turn == "right";
   }
   if (root["speed_mps"]) s.speed_mps = read_double(root["speed_mps"], "speed_mps");
+  if (root["wind_ned_mps"]) s.planner.wind_ned_mps = read_wind(root["wind_ned_mps"]);
   if (root["corridor"]) {
     const YAML::Node c = root["corridor"];
     check_keys(c, {"box_half_size_m", "flight_volume"}, "corridor");

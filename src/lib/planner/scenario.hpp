@@ -6,7 +6,13 @@
 // Keys (unknown keys are rejected; all lengths in metres, NED):
 //   name: circle                      description: "..."
 //   start_ned_m: [0, 0, -10]          hover start point, also the end of closed paths
-//   speed_mps: 10                     cruise speed = planner V_max (--speed overrides)
+//   speed_mps: 10                     cruise speed = planner V_max (--speed overrides); a
+//                                     bound on the ground speed, also in wind
+//   wind_ned_mps: [0, 4, 0]           optional constant wind forecast (velocity of the air,
+//                                     NED, m/s; default [0, 0, 0]): the planner's a_t and
+//                                     body-rate limits (and its alpha metric) hold in the air
+//                                     frame (PlannerConfig::wind_ned_mps); finite, magnitude
+//                                     <= 30 m/s (kMaxWindSpeed_mps)
 //   path:
 //     type: circle | figure8 | line | hover
 //     radius_m: 25       circle radius; figure8: radius of its two tangent circles (--radius)
@@ -60,7 +66,7 @@ struct Scenario {
   Eigen::Vector3d corridor_half_size_m{2.0, 2.0, 0.5};
   std::optional<HPolytope> flight_volume;
   double piece_duration_s = 1.5;  // target piece duration of the initial time allocation
-  PlannerConfig planner;          // v_max_mps = speed_mps
+  PlannerConfig planner;          // v_max_mps = speed_mps, wind_ned_mps from the top-level key
 };
 
 struct ScenarioOverrides {

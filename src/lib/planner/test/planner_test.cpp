@@ -4,6 +4,8 @@
 #include <limits>
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 #include "planner/planning_cost.hpp"
 #include "planner/scenario.hpp"
@@ -44,11 +46,11 @@ void expect_feasible(const PlanResult& r, const PlannerConfig& cfg, const Eigen:
   EXPECT_GT(m.forward_transition_s, 0.0);
   EXPECT_GT(m.backward_transition_s, 0.0);
 }
-}  // namespace
 
 // The whole chain (corridor map, tau map, MINCO adjoint, flatness Jacobian, quadrature) against
-// central differences, with bounds tight enough that every penalty is active somewhere.
-TEST(PlanningCost, GradientMatchesFiniteDifferences) {
+// central differences, with bounds tight enough that every penalty is active somewhere. Returns
+// the cost at the checked point.
+double check_cost_gradient(const Eigen::Vector3d& wind_ned_mps) {
   Scenario sc;
   PlanProblem p = problem_from("circle", &sc);
   PlannerConfig cfg = sc.planner;
@@ -57,6 +59,7 @@ TEST(PlanningCost, GradientMatchesFiniteDifferences) {
   cfg.a_min_mps2 = 0.8;
   cfg.omega_max_radps = Eigen::Vector3d(0.05, 0.2, 0.05);
   cfg.penalty_smoothing = 0.05;
+  cfg.wind_ned_mps = wind_ned_mps;
   std::vector<CorridorMap> maps;
   for (const auto& c : p.corridors) maps.emplace_back(enumerate_vertices(c));
   detail::PlanningCost cost(p, cfg, maps);
@@ -69,7 +72,8 @@ TEST(PlanningCost, GradientMatchesFiniteDifferences) {
       0.05 * Eigen::VectorXd::Random(x.size() - static_cast<Eigen::Index>(dur.size()));
   Eigen::VectorXd g, scratch;
   const double f0 = cost(x, g);
-  ASSERT_TRUE(std::isfinite(f0));
+  EXPECT_TRUE(std::isfinite(f0));
+  if (!std::isfinite(f0)) return f0;
   const double h = 1e-6;
   int checked = 0;
   for (Eigen::Index i = 0; i < x.size(); i += 7) {
@@ -92,6 +96,22 @@ TEST(PlanningCost, GradientMatchesFiniteDifferences) {
   bad(0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(std::isinf(cost(bad, scratch)));
   EXPECT_TRUE(scratch.allFinite());
+  return f0;
+}
+}  // namespace
+
+TEST(PlanningCost, GradientMatchesFiniteDifferences) {
+  check_cost_gradient(Eigen::Vector3d::Zero());
+}
+
+// The same check with a wind forecast: the flatness map sees the air velocity v - w, its
+// Jacobian's v columns are used unchanged (d(v - w)/dv = I). The wind has a vertical part so
+// that every component of the air velocity is shifted.
+TEST(PlanningCost, GradientMatchesFiniteDifferencesInWind) {
+  const double f_still = check_cost_gradient(Eigen::Vector3d::Zero());
+  const double f_wind = check_cost_gradient(Eigen::Vector3d(2.0, -3.0, 0.5));
+  // The wind reaches the penalties (a wind ignored by the cost would give the same value).
+  EXPECT_GT(std::abs(f_wind - f_still), 1e-3 * std::abs(f_still));
 }
 
 TEST(Planner, ShortLineConverges) {
@@ -126,6 +146,58 @@ TEST(Planner, Circle12Converges) {
   }
 }
 
+// The 12 m/s circle under a 4 m/s wind towards east (wind_ned_mps from the scenario YAML): the
+// reported tangential acceleration and body rates are air-frame values (flatness map on v - w)
+// and stay within their bounds, while the speed bound stays on the ground speed. The same
+// trajectory evaluated in still air gives different metrics (and breaks the a_t bound), and the
+// still-air plan breaks the a_t bound in the air frame, so neither the metrics nor the cost may
+// ignore the wind.
+TEST(Planner, Circle12InWindHoldsAirFrameBounds) {
+  std::ifstream f(scenario_path(scenario_dir(), "circle"));
+  std::stringstream yaml;
+  yaml << f.rdbuf() << "\nwind_ned_mps: [0, 4, 0]\n";
+  ScenarioOverrides ov;
+  ov.speed_mps = 12.0;
+  const auto loaded = parse_scenario_yaml(yaml.str(), ov);
+  ASSERT_TRUE(loaded.ok) << loaded.error;
+  const Scenario& sc = loaded.scenario;
+  ASSERT_TRUE(sc.planner.wind_ned_mps.isApprox(Eigen::Vector3d(0, 4, 0)));
+  const auto built = make_problem(sc);
+  ASSERT_TRUE(built.ok) << built.error;
+  const PlanProblem& p = built.problem;
+  const PlannerConfig& windy = sc.planner;
+  PlannerConfig still = windy;
+  still.wind_ned_mps.setZero();
+
+  const auto r = plan(p, windy);
+  expect_feasible(r, windy, p.start_ned_m, p.end_ned_m);  // air-frame a_t, Omega_B within 3 %
+  const TrajectoryMetrics& m = r.metrics;
+  EXPECT_LE(m.peak_speed_mps, windy.v_max_mps);  // ground speed (measured 11.84)
+  // Head wind on the west side of the circle: air speed about 12 + 4 (measured 15.51).
+  EXPECT_GT(m.peak_airspeed_mps, m.peak_speed_mps + 3.0);
+  EXPECT_LE(m.peak_tangential_acc_mps2, windy.a_max_mps2 * 1.03);  // measured 2.970
+  EXPECT_GE(m.min_tangential_acc_mps2, -windy.a_min_mps2 * 1.03);  // measured -2.980
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LE(m.peak_abs_omega_radps(i), windy.omega_max_radps(i) * 1.03) << "axis " << i;
+  }
+
+  // The same trajectory, metrics in still air (ground velocity into the flatness map).
+  const TrajectoryMetrics g = evaluate_trajectory(r.trajectory, still);
+  EXPECT_DOUBLE_EQ(g.peak_speed_mps, m.peak_speed_mps);  // ground speed either way
+  EXPECT_DOUBLE_EQ(g.peak_airspeed_mps, g.peak_speed_mps);
+  // Measured: a_t peak 4.703 (still air) vs 2.970 (air frame); |Omega_x| 0.386 vs 0.814 rad/s.
+  EXPECT_GT(std::abs(g.peak_tangential_acc_mps2 - m.peak_tangential_acc_mps2), 0.5);
+  EXPECT_GT(std::abs(g.peak_abs_omega_radps.x() - m.peak_abs_omega_radps.x()), 0.2);
+  EXPECT_GT(g.tangential_acc.frac, 0.2);  // measured 0.57
+
+  // The still-air plan flown in this wind: its air-frame a_t breaks the bound (measured
+  // 0.186 of a_min: -3.56 m/s^2).
+  const auto r_still = plan(p, still);
+  ASSERT_TRUE(r_still.ok) << r_still.error;
+  EXPECT_LE(r_still.metrics.max_violation_frac, 0.03);
+  EXPECT_GT(evaluate_trajectory(r_still.trajectory, windy).tangential_acc.frac, 0.1);
+}
+
 TEST(Planner, HoverIsConstant) {
   Scenario sc;
   const PlanProblem p = problem_from("hover", &sc);
@@ -152,6 +224,11 @@ TEST(Planner, RejectsBadProblems) {
   bad = p;
   bad.initial_durations_s[0] = -1.0;
   EXPECT_FALSE(plan(bad, sc.planner).ok);
+  PlannerConfig windy = sc.planner;
+  windy.wind_ned_mps = Eigen::Vector3d(0, 31, 0);
+  EXPECT_NE(plan(p, windy).error.find("wind_ned_mps"), std::string::npos);
+  windy.wind_ned_mps.z() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(validate(windy).find("wind_ned_mps must be finite"), std::string::npos);
   PlannerConfig cfg = sc.planner;
   cfg.v_max_mps = std::numeric_limits<double>::quiet_NaN();
   const auto r = plan(p, cfg);

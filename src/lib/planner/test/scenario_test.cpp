@@ -138,3 +138,28 @@ TEST(Scenario, RejectsBadFiles) {
   EXPECT_FALSE(p.ok);
   EXPECT_NE(p.error.find("excludes"), std::string::npos);
 }
+
+// Top-level wind_ned_mps: optional (default zero), three finite numbers, magnitude <= 30 m/s.
+TEST(Scenario, WindForecastKey) {
+  const std::string base = kMinimal;
+  const auto still = parse_scenario_yaml(base);
+  ASSERT_TRUE(still.ok) << still.error;
+  EXPECT_TRUE(still.scenario.planner.wind_ned_mps.isZero());
+  const auto windy = parse_scenario_yaml(base + "wind_ned_mps: [0, 4, -0.5]\n");
+  ASSERT_TRUE(windy.ok) << windy.error;
+  EXPECT_EQ(windy.scenario.planner.wind_ned_mps, Eigen::Vector3d(0, 4, -0.5));
+  EXPECT_DOUBLE_EQ(windy.scenario.planner.v_max_mps, 8.0);  // V_max stays the ground speed
+  EXPECT_TRUE(parse_scenario_yaml(base + "wind_ned_mps: [0, -30, 0]\n").ok);  // at the limit
+  expect_error(base + "wind_ned_mps: [18, 18, 18]\n",
+               "wind_ned_mps magnitude 31.1769 m/s exceeds 30 m/s");
+  expect_error(base + "wind_ned_mps: [0, 30.5, 0]\n", "exceeds 30 m/s");
+  expect_error(base + "wind_ned_mps: [0, .nan, 0]\n", "wind_ned_mps[1] must be finite");
+  expect_error(base + "wind_ned_mps: [-.inf, 0, 0]\n", "wind_ned_mps[0] must be finite");
+  expect_error(base + "wind_ned_mps: [0, 4]\n", "wind_ned_mps must be a list of 3 numbers");
+  expect_error(base + "wind_ned_mps: [0, 4, 0, 0]\n", "wind_ned_mps must be a list of 3 numbers");
+  expect_error(base + "wind_ned_mps: 4\n", "wind_ned_mps must be a list of 3 numbers");
+  expect_error(base + "wind_ned_mps: [0, east, 0]\n", "wind_ned_mps[1] must be a number");
+  // A top-level key, not a planner parameter.
+  expect_error(base + "planner: {wind_ned_mps: [0, 4, 0]}\n",
+               "unknown key 'wind_ned_mps' in planner");
+}
