@@ -14,6 +14,7 @@ publications:
   - {topic: vehicle_status, rate_hz: 10, qos: telemetry}
   - {topic: estimator_status, rate_hz: 5, qos: telemetry}
   - {topic: aero_estimate, rate_hz: 10, qos: telemetry}
+  - {topic: wind_estimate, rate_hz: 10, qos: telemetry}
   - {topic: mpc_status, rate_hz: 10, qos: telemetry}
   - {topic: mpc_timing, rate_hz: 10, qos: telemetry}
   - {topic: dds_bridge_status, rate_hz: 0, qos: event}

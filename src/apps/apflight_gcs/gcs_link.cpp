@@ -114,6 +114,7 @@ void GcsLink::keep(const dds::TopicEntry& e, const void* data) {
     case msg::TopicId::vehicle_status: std::memcpy(&status, data, sizeof(status)); break;
     case msg::TopicId::estimator_status: std::memcpy(&estimator, data, sizeof(estimator)); break;
     case msg::TopicId::aero_estimate: std::memcpy(&aero, data, sizeof(aero)); break;
+    case msg::TopicId::wind_estimate: std::memcpy(&wind, data, sizeof(wind)); break;
     case msg::TopicId::mpc_status: std::memcpy(&mpc, data, sizeof(mpc)); break;
     case msg::TopicId::mpc_timing: std::memcpy(&mpc_timing, data, sizeof(mpc_timing)); break;
     case msg::TopicId::dds_bridge_status: std::memcpy(&bridge, data, sizeof(bridge)); break;

@@ -64,6 +64,7 @@ class GcsLink {
   msg::VehicleStatus status{};
   msg::EstimatorStatus estimator{};
   msg::AeroEstimate aero{};
+  msg::WindEstimate wind{};
   msg::MpcStatus mpc{};
   msg::MpcTiming mpc_timing{};
   msg::DdsBridgeStatus bridge{};

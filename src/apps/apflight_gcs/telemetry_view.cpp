@@ -139,6 +139,18 @@ void print_page(const GcsLink& link, std::FILE* out) {
                link.mpc.qp_iterations, link.mpc.failure_count);
   std::fprintf(out, "c_z           %8.4f 1/m %s\n", link.aero.c_z,
                link.aero.valid ? "" : "(not valid)");
+  const msg::WindEstimate& wd = link.wind;
+  const double wind_speed = std::hypot(wd.wind_ned_mps[0], wd.wind_ned_mps[1]);
+  // Meteorological convention: the direction the wind blows from.
+  const double wind_from_deg =
+      std::fmod(std::atan2(-wd.wind_ned_mps[1], -wd.wind_ned_mps[0]) * 180.0 / M_PI + 360.0, 360.0);
+  std::fprintf(
+      out, "wind          %5.1f m/s from %5.1f deg  sd %.2f m/s  airspeed %5.1f m/s %s%s\n",
+      wind_speed, wind_from_deg,
+      std::sqrt(std::max(
+          0.0, static_cast<double>(wd.wind_variance_m2ps2[0] + wd.wind_variance_m2ps2[1]))),
+      static_cast<double>(wd.airspeed_mps), wd.valid ? "" : "(not valid)",
+      wd.pitot_failed ? "  PITOT FAILED" : (wd.pitot_in_use ? "  pitot" : ""));
   std::fprintf(out, "estimator     %s%s  pos sd %.2f m  gnss test %.2f  rejected %u\n",
                link.estimator.initialised ? "initialised" : "NOT initialised",
                link.estimator.dead_reckoning ? ", DEAD RECKONING" : "",

@@ -91,6 +91,7 @@ TailsitterModel::TailsitterModel(const MpcModelParams& p) : p_(p) {
 void TailsitterModel::evaluate(const StateVec& s, const InputVec& u, const Sensitivity* S,
                                StateVec* f, Sensitivity* fS) const {
   const Eigen::Vector3d v = s.segment<3>(sidx::kVel);
+  const Eigen::Vector3d va = v - wind_ned_mps_;  // air-relative: the wind is constant (dva/dv = I)
   const Eigen::Vector4d q = s.segment<4>(sidx::kQuat);
   const Eigen::Vector3d om = s.segment<3>(sidx::kRate);
   const double cz = s(sidx::kCz);
@@ -101,7 +102,7 @@ void TailsitterModel::evaluate(const StateVec& s, const InputVec& u, const Sensi
 
   const BodyAxes ax = body_axes(q);
   const double a_t = fc.sum() * inv_m;
-  const double v2 = v.squaredNorm();
+  const double v2 = va.squaredNorm();
   const Eigen::Vector3d j_om = p_.inertia_kgm2.cwiseProduct(om);
   const Eigen::Matrix4d om_mat = omega_matrix(om);
 
@@ -110,7 +111,7 @@ void TailsitterModel::evaluate(const StateVec& s, const InputVec& u, const Sensi
   // flight, v_By ~ 0) the aerodynamic term is (a_Bz v_Bx - a_Bx v_Bz) / V^2; the denominator
   // V^2 + v_reg^2 keeps it smooth and bounded (|.| <= |a| / (2 v_reg)) through hover, where
   // alpha is undefined, and changes it by less than 3 % above V = 6 v_reg.
-  const double v_bx = v.dot(ax.xb), v_bz = v.dot(ax.zb);
+  const double v_bx = va.dot(ax.xb), v_bz = va.dot(ax.zb);
   const double a_bx = g * ax.xb.z() + a_t;      // (R^T g e_z)_x + a_T
   const double a_bz = g * ax.zb.z() + cz * v2;  // (R^T g e_z)_z + c_z V^2
   const double num = a_bz * v_bx - a_bx * v_bz;
@@ -137,7 +138,7 @@ void TailsitterModel::evaluate(const StateVec& s, const InputVec& u, const Sensi
   fS->middleRows<3>(sidx::kPos) = S_v;
 
   // v-dot = g + a_T x_b + c_z V^2 z_b
-  const Eigen::Matrix3d dvdot_dv = (2.0 * cz) * ax.zb * v.transpose();
+  const Eigen::Matrix3d dvdot_dv = (2.0 * cz) * ax.zb * va.transpose();
   const Eigen::Matrix<double, 3, 4> dvdot_dq = a_t * ax.dxb + (cz * v2) * ax.dzb;
   fS->middleRows<3>(sidx::kVel).noalias() = dvdot_dv * S_v + dvdot_dq * S_q;
   fS->middleRows<3>(sidx::kVel).noalias() += (v2 * ax.zb) * S_cz + (inv_m * ax.xb) * S_fc_sum;
@@ -158,13 +159,13 @@ void TailsitterModel::evaluate(const StateVec& s, const InputVec& u, const Sensi
   // c_z-dot = kappa (Omega_y + num / den)
   const double inv_den = 1.0 / den;
   const Eigen::RowVector3d dnum_dv =
-      (a_bz * ax.xb + (2.0 * cz * v_bx) * v - a_bx * ax.zb).transpose();
-  const Eigen::RowVector4d dnum_dq = (v_bx * g) * ax.dzb.row(2) + a_bz * (v.transpose() * ax.dxb) -
-                                     (v_bz * g) * ax.dxb.row(2) - a_bx * (v.transpose() * ax.dzb);
+      (a_bz * ax.xb + (2.0 * cz * v_bx) * va - a_bx * ax.zb).transpose();
+  const Eigen::RowVector4d dnum_dq = (v_bx * g) * ax.dzb.row(2) + a_bz * (va.transpose() * ax.dxb) -
+                                     (v_bz * g) * ax.dxb.row(2) - a_bx * (va.transpose() * ax.dzb);
   const double dnum_dcz = v2 * v_bx;
   const double dnum_dfc = -v_bz * inv_m;  // same for every motor
   const Eigen::RowVector3d dczdot_dv =
-      kappa * (dnum_dv * inv_den - (2.0 * num * inv_den * inv_den) * v.transpose());
+      kappa * (dnum_dv * inv_den - (2.0 * num * inv_den * inv_den) * va.transpose());
   const Eigen::RowVector4d dczdot_dq = (kappa * inv_den) * dnum_dq;
   fS->row(sidx::kCz).noalias() = dczdot_dv * S_v + dczdot_dq * S_q;
   fS->row(sidx::kCz) += kappa * S_om.row(1) + (kappa * inv_den * dnum_dcz) * S_cz +
@@ -173,6 +174,11 @@ void TailsitterModel::evaluate(const StateVec& s, const InputVec& u, const Sensi
   // f_c-dot = u
   fS->middleRows<4>(sidx::kThrust).setZero();
   fS->block<4, 4>(sidx::kThrust, kNe).setIdentity();
+}
+
+void TailsitterModel::set_wind(const Eigen::Vector3d& wind_ned_mps) {
+  for (int i = 0; i < 3; ++i)
+    wind_ned_mps_[i] = std::isfinite(wind_ned_mps[i]) ? wind_ned_mps[i] : 0.0;
 }
 
 void TailsitterModel::set_external_acceleration(const Eigen::Vector3d& accel_ned_mps2) {

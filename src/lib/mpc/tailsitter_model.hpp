@@ -23,6 +23,11 @@
 // hover or hold in a steady wind, the wind's force on the wing (V is the ground speed: the
 // model knows no wind). The aerodynamic term of alpha-dot leaves d out: d is meant for low
 // speed, where that term is regularised towards zero anyway.
+//
+// Beyond the paper (which assumes still air): an optional wind w (world NED, constant over the
+// horizon, from the onboard estimate) makes the aerodynamics air-relative, V and alpha of
+// v_a = v - w in c_z V^2 and in alpha-dot; p-dot stays the ground velocity. w = 0 is the
+// paper's model.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -90,6 +95,11 @@ class TailsitterModel {
 
   const MpcModelParams& params() const { return p_; }
 
+  // Wind w in world NED [m/s] for the air-relative aerodynamics; a non-finite component counts
+  // as zero.
+  void set_wind(const Eigen::Vector3d& wind_ned_mps);
+  const Eigen::Vector3d& wind() const { return wind_ned_mps_; }
+
   // d in world NED [m/s^2]; a non-finite component counts as zero.
   void set_external_acceleration(const Eigen::Vector3d& accel_ned_mps2);
   const Eigen::Vector3d& external_acceleration() const { return external_accel_mps2_; }
@@ -128,6 +138,7 @@ class TailsitterModel {
   Eigen::Vector3d inertia_inv_;
   Eigen::Matrix<double, 3, 4> moment_matrix_;  // M_T = moment_matrix_ * f_c (eq. thrust-model)
   Eigen::Vector3d external_accel_mps2_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d wind_ned_mps_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace apflight::mpc

@@ -172,6 +172,8 @@ class TailsitterMpc {
     model_.set_external_acceleration(accel_ned_mps2);
   }
   // The model's kappa (tailsitter_model.hpp), used from the next prepare().
+  // The model's wind (tailsitter_model.hpp), used from the next prepare().
+  void set_wind(const Eigen::Vector3d& wind_ned_mps) { model_.set_wind(wind_ned_mps); }
   void set_cz_alpha_gain(double kappa_per_m_rad) { model_.set_cz_alpha_gain(kappa_per_m_rad); }
   double cz_alpha_gain() const { return model_.params().cz_alpha_gain_per_m_rad; }
 

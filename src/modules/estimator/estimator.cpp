@@ -1,6 +1,9 @@
 // estimator: runs the EKF on every IMU sample (a callback on sensor_imu, estimator queue) and
-// publishes vehicle_state and estimator_status. EST_SOURCE = 1 replaces the estimate by the
-// simulator's ground truth for controller-only studies.
+// publishes vehicle_state and estimator_status, then the wind estimate (wind_estimate) and the
+// c_z estimate (aero_estimate) on the air-relative velocity. EST_SOURCE = 1 replaces the state
+// estimate by the simulator's ground truth for controller-only studies (the wind is still
+// estimated).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -13,6 +16,7 @@
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
+#include "wind_estimator/wind_estimator.hpp"
 #include "work_queue/work_queue.hpp"
 #include "work_queue_status/thread_options.hpp"
 
@@ -39,6 +43,24 @@ void put3(const V& v, double* out) {
 template <class V>
 void put3f(const V& v, float* out) {
   for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(v[i]);
+}
+
+wind_estimator::WindEstimatorParams wind_params_from_params(double imu_rate_hz) {
+  wind_estimator::WindEstimatorParams p;
+  p.imu_period_s = 1.0 / imu_rate_hz;
+  p.decimation_samples = std::max(1, static_cast<int>(std::lround(0.05 * imu_rate_hz)));
+  p.lateral_force_noise_mps2 = param::get(param::Id::WND_ACC_NOISE);
+  p.wind_random_walk_mps_rts = param::get(param::Id::WND_RW);
+  p.initial_gain_per_m = param::get(param::Id::WND_K0);
+  p.min_airspeed_mps = param::get(param::Id::WND_V_MIN);
+  p.valid_std_mps = param::get(param::Id::WND_STD_OK);
+  p.max_wind_mps = param::get(param::Id::WND_MAX);
+  p.airspeed_noise_mps = param::get(param::Id::WND_ASPD_NOISE);
+  return p;
+}
+
+Eigen::Vector3d vec3(const double* a) {
+  return Eigen::Vector3d(a[0], a[1], a[2]);
 }
 
 }  // namespace
@@ -69,6 +91,12 @@ class Estimator final : public module::Module, public wq::WorkItem {
     cz_slope_ = aero_estimator::CzSlopeEstimator(sp);
     if (!cz_slope_.params_valid()) {
       std::fprintf(stderr, "estimator: invalid c_z slope estimator parameters\n");
+      return false;
+    }
+    wind_enabled_ = param::get_bool(param::Id::WND_EN);
+    wind_ = wind_estimator::WindEstimator(wind_params_from_params(cp.sample_rate_hz));
+    if (!wind_.params_valid()) {
+      std::fprintf(stderr, "estimator: invalid WND_* parameters\n");
       return false;
     }
     set_nominal_interval_us(work_queue_status::inner_loop_period_us());  // one run per IMU sample
@@ -112,15 +140,54 @@ class Estimator final : public module::Module, public wq::WorkItem {
     } else {
       publish_estimate(imu);
     }
-    publish_aero(last_state_);
+    const Eigen::Vector3d air_velocity = vec3(last_state_.velocity_mps) - update_wind(last_state_);
+    publish_aero(last_state_, air_velocity);
   }
 
-  // c_z = a_p,Bz / V^2 on the estimate's specific force, at the IMU rate (paper Sec. IV-C).
-  // Ground speed stands in for airspeed: the framework's wind-free assumption.
-  void publish_aero(const msg::VehicleState& v) {
-    const double speed =
-        std::sqrt(v.velocity_mps[0] * v.velocity_mps[0] + v.velocity_mps[1] * v.velocity_mps[1] +
-                  v.velocity_mps[2] * v.velocity_mps[2]);
+  // The wind estimate on this sample, published; returns the wind the air-relative models use
+  // (zero with WND_EN = 0 or before the estimate is valid: the paper's wind-free assumption).
+  Eigen::Vector3d update_wind(const msg::VehicleState& v) {
+    msg::SensorAirspeed as{};
+    while (airspeed_sub_.update(&as))
+      wind_.add_airspeed_sample(static_cast<double>(as.indicated_airspeed_mps));
+    wind_estimator::WindInput in;
+    in.attitude = Eigen::Quaterniond(v.q[0], v.q[1], v.q[2], v.q[3]);
+    in.velocity_ned_mps = vec3(v.velocity_mps);
+    in.specific_force_b_mps2 = vec3(v.specific_force_mps2);
+    in.state_valid = v.attitude_valid && v.velocity_valid;
+    wind_.add_imu_sample(in);
+    const wind_estimator::WindEstimate& e = wind_.estimate();
+    const Eigen::Vector3d model_wind = wind_enabled_
+                                           ? wind_.model_wind_ned_mps(in.velocity_ned_mps.norm())
+                                           : Eigen::Vector3d::Zero();
+    msg::WindEstimate w{};
+    w.timestamp = v.timestamp;
+    put3(e.wind_ned_mps, w.wind_ned_mps);
+    put3(model_wind, w.model_wind_ned_mps);
+    w.wind_variance_m2ps2[0] = static_cast<float>(e.covariance_m2ps2(0, 0));
+    w.wind_variance_m2ps2[1] = static_cast<float>(e.covariance_m2ps2(1, 1));
+    w.wind_variance_m2ps2[2] = static_cast<float>(e.covariance_m2ps2(0, 1));
+    w.side_force_gain_per_m = static_cast<float>(e.side_force_gain_per_m);
+    w.airspeed_mps = static_cast<float>(e.airspeed_mps);
+    w.use_weight = static_cast<float>(wind_enabled_ ? e.use_weight : 0.0);
+    w.lateral_innov_mps2 = static_cast<float>(e.lateral_innovation_mps2);
+    w.lateral_test_ratio = static_cast<float>(e.lateral_test_ratio);
+    w.airspeed_innov_mps = static_cast<float>(e.airspeed_innovation_mps);
+    w.airspeed_test_ratio = static_cast<float>(e.airspeed_test_ratio);
+    w.fused = e.fused;
+    w.rejected = e.rejected;
+    w.resets = e.resets;
+    w.valid = e.valid;
+    w.pitot_in_use = e.pitot_in_use;
+    w.pitot_failed = e.pitot_failed;
+    wind_pub_.publish(w);
+    return model_wind;
+  }
+
+  // c_z = a_p,Bz / V^2 on the estimate's specific force, at the IMU rate (paper Sec. IV-C), V
+  // the airspeed |v - w| with the wind the models use (the ground speed while there is none).
+  void publish_aero(const msg::VehicleState& v, const Eigen::Vector3d& air_velocity_ned) {
+    const double speed = air_velocity_ned.norm();
     const aero_estimator::CzEstimate e = cz_.update(v.specific_force_mps2[2], speed);
     msg::AeroEstimate a{};
     a.timestamp = v.timestamp;
@@ -133,9 +200,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
     // filtered alpha, or at the raw one while the learning skips slow samples (the curve is a
     // property of the airframe, not of the speed), so the MPC's kappa stays continuous.
     const Eigen::Quaterniond q(v.q[0], v.q[1], v.q[2], v.q[3]);
-    const double alpha_raw = aero_estimator::angle_of_attack_rad(
-        q.normalized(), Eigen::Vector3d(v.velocity_mps[0], v.velocity_mps[1], v.velocity_mps[2]),
-        std::nan(""), 1.0);
+    const double alpha_raw =
+        aero_estimator::angle_of_attack_rad(q.normalized(), air_velocity_ned, std::nan(""), 1.0);
     const double alpha = a.valid && !e.clamped && v.attitude_valid
                              ? cz_slope_.update(alpha_raw, e.cz_per_m, speed)
                              : std::nan("");
@@ -242,6 +308,10 @@ class Estimator final : public module::Module, public wq::WorkItem {
   ekf::Ekf ekf_;
   aero_estimator::CzEstimator cz_;
   aero_estimator::CzSlopeEstimator cz_slope_;
+  bool wind_enabled_ = true;
+  wind_estimator::WindEstimator wind_;
+  bus::Publication<msg::WindEstimate> wind_pub_{0};
+  bus::Subscription<msg::SensorAirspeed> airspeed_sub_{0};
   msg::VehicleState last_state_{};
   bus::Publication<msg::AeroEstimate> aero_pub_{0};
   bus::Subscription<msg::SensorImu> imu_sub_{0};

@@ -28,6 +28,7 @@ constexpr ProfileEntry kProfile[] = {
     {TopicId::sensor_gnss, 0, false},         {TopicId::sensor_baro, 0, false},
     {TopicId::sensor_mag, 0, false},          {TopicId::dshot_frames, 10000, false},
     {TopicId::trajectory, 0, false},          {TopicId::work_queue_status, 0, true},
+    {TopicId::wind_estimate, 50000, false},   {TopicId::sensor_airspeed, 0, false},
 };
 }  // namespace
 

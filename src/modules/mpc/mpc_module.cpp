@@ -3,6 +3,10 @@
 // real-time iteration (feedback now, preparation for the next cycle right after), and
 // publishes the next-stage body rate and thrust acceleration for the 400 Hz loop.
 //
+// With a wind estimate (wind_estimate.model_wind_ned_mps, zero until it is valid) the prediction
+// model's aerodynamics and the reference attitude are air-relative: the vehicle is coordinated
+// with the air, not with its ground track.
+//
 // Outside a mission it tracks a hold reference (the commander's hold point, or the current
 // position during take-off and landing, when the hover controller flies) so that its
 // solution is warm when it takes over.
@@ -150,7 +154,10 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     msg::AeroEstimate ae{};
     const bool have_aero = aero_sub_.copy(&ae) && ae.valid;
     ms.cz_per_m = have_aero ? ae.c_z : 0.0;
-    if (cz_from_phi_model_) ms.cz_per_m = phi_model_cz(ms);
+    wind_ned_ = model_wind();
+    mpc_.set_wind(wind_ned_);
+    const Eigen::Vector3d air_velocity = ms.velocity_mps - wind_ned_;
+    if (cz_from_phi_model_) ms.cz_per_m = phi_model_cz(ms.attitude, air_velocity);
     if (kappa_from_slope_) {
       aero_estimator::CzSlopeEstimate slope;
       slope.valid = have_aero && ae.cz_alpha_slope_valid;
@@ -160,7 +167,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     mpc_.set_external_acceleration(
         disturbance_.update(Eigen::Vector3d(s.specific_force_mps2[0], s.specific_force_mps2[1],
                                             s.specific_force_mps2[2]),
-                            ms.attitude, ms.velocity_mps, ms.cz_per_m));
+                            ms.attitude, air_velocity, ms.cz_per_m));
 
     const uint64_t t0 = time::wall_ns();
     // f_c is not measured: while the MPC flies, it comes from its own previous solution (the
@@ -229,11 +236,23 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     }
   }
 
+  // The estimator's wind for the air-relative models; zero if it is missing, not finite or
+  // beyond WND_MAX (it never reaches the model then).
+  Eigen::Vector3d model_wind() {
+    msg::WindEstimate w{};
+    if (!wind_sub_.copy(&w)) return Eigen::Vector3d::Zero();
+    const Eigen::Vector3d v(w.model_wind_ned_mps[0], w.model_wind_ned_mps[1],
+                            w.model_wind_ned_mps[2]);
+    if (!v.allFinite() || !(v.norm() <= param::get(param::Id::WND_MAX)))
+      return Eigen::Vector3d::Zero();
+    return v;
+  }
+
   // phi-mpc: c_z of the planner's phi-theory model at the measured angle of attack,
-  // f_a,z / m = (phi31 cos(alpha) + phi33 sin(alpha)) V^2 (wind-free: airspeed = velocity).
-  double phi_model_cz(const mpc::MpcState& ms) const {
-    const double alpha =
-        aero_estimator::angle_of_attack_rad(ms.attitude, ms.velocity_mps, M_PI / 2);
+  // f_a,z / m = (phi31 cos(alpha) + phi33 sin(alpha)) V^2, alpha of the air velocity.
+  double phi_model_cz(const Eigen::Quaterniond& attitude,
+                      const Eigen::Vector3d& air_velocity_ned) const {
+    const double alpha = aero_estimator::angle_of_attack_rad(attitude, air_velocity_ned, M_PI / 2);
     return flat_cfg_.phi.phi31 * std::cos(alpha) + flat_cfg_.phi.phi33 * std::sin(alpha);
   }
 
@@ -255,7 +274,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       const double t0 = trajectory_msg::MissionTrajectory::mission_time_s(status_, t_us);
       for (int k = 0; k <= mpc_.num_stages(); ++k) {
         const mpc::StageReference r =
-            mpc::sample_stage_reference(mission_.trajectory(), t0 + k * dt, flat_cfg_);
+            mpc::sample_stage_reference(mission_.trajectory(), t0 + k * dt, flat_cfg_, wind_ned_);
         const Eigen::Vector3d yb = r.yb_valid ? r.yb : hold_yb_;
         mpc_.set_reference(k, r.position_m, r.velocity_mps, yb);
         if (k == 0) {
@@ -360,6 +379,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::VehicleStatus> status_sub_{0};
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::AeroEstimate> aero_sub_{0};
+  bus::Subscription<msg::WindEstimate> wind_sub_{0};
+  Eigen::Vector3d wind_ned_ = Eigen::Vector3d::Zero();  // the model's, this cycle
   bool kappa_from_slope_ = false;
   aero_estimator::KappaSchedule kappa_schedule_;
   bus::Subscription<msg::ActuatorMotors> motors_sub_{0};

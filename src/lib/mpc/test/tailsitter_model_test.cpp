@@ -276,6 +276,32 @@ TEST(TailsitterModel, ExternalAccelerationEntersTheTranslationOnly) {
   EXPECT_TRUE(m.derivative(s, u).allFinite());
 }
 
+// With a wind w the aerodynamics is that of the air velocity v - w: the derivative at ground
+// velocity v in wind w equals the still-air one at v - w, except p-dot (the ground velocity);
+// the sensitivities stay exact; a non-finite component is dropped.
+TEST(TailsitterModel, WindMakesTheAerodynamicsAirRelative) {
+  const MpcModelParams p;
+  TailsitterModel windy(p);
+  const TailsitterModel still(p);
+  std::mt19937 rng(9);
+  const Eigen::Vector3d w(2.5, -3.0, 0.5);
+  windy.set_wind(w);
+  for (int trial = 0; trial < 4; ++trial) {
+    const StateVec s = transition_state(&rng);
+    const InputVec u(1, -2, 3, 0.5);
+    StateVec s_air = s;
+    s_air.segment<3>(sidx::kVel) -= w;
+    StateVec expected = still.derivative(s_air, u);
+    expected.segment<3>(sidx::kPos) = s.segment<3>(sidx::kVel);
+    EXPECT_LT((windy.derivative(s, u) - expected).norm(), 1e-12);
+    EXPECT_GT((windy.derivative(s, u) - still.derivative(s, u)).norm(), 1e-2);
+    check_sensitivities(windy, s, u, windy.step(s, u, 0.05, 1), 0.05, 1);
+    check_sensitivities(windy, s, u, windy.step(s, u, 0.05, 1), 0.05, 3);
+  }
+  windy.set_wind(Eigen::Vector3d(std::nan(""), 1.0, std::numeric_limits<double>::infinity()));
+  EXPECT_EQ(windy.wind(), Eigen::Vector3d(0.0, 1.0, 0.0));
+}
+
 TEST(TailsitterModel, ParameterValidation) {
   MpcModelParams p;
   EXPECT_TRUE(valid(p));
