@@ -55,3 +55,9 @@ parameters:
     max: 1.0
     unit: s
     description: A motor without a valid DShot frame for longer spins down.
+  SIM_PITOT_EN:
+    type: int32
+    default: 0
+    min: 0
+    max: 1
+    description: Plant truth. The vehicle carries a pitot-static airspeed sensor along x_b (sensor_airspeed, 50 Hz; sitl/sensors/airspeed.hpp). Most tail-sitters carry none.

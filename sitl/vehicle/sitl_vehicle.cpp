@@ -18,6 +18,7 @@ SitlVehicleConfig SitlVehicleConfig::from_params() {
   c.plant.geometry.arm_z_m = param::get(param::Id::SIM_ARM_Z);
   c.plant.geometry.torque_coefficient_m = param::get(param::Id::SIM_CM);
   c.dshot_timeout_s = param::get(param::Id::SIM_DSHOT_TOUT);
+  c.pitot = param::get_bool(param::Id::SIM_PITOT_EN);
   return c;
 }
 
@@ -75,6 +76,16 @@ bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
   gnss_ = std::make_unique<sensors::Gnss>(gp);
   baro_ = std::make_unique<sensors::Barometer>(bp);
   mag_ = std::make_unique<sensors::Magnetometer>(mp);
+  pitot_.reset();
+  if (cfg.pitot) {
+    if (const char* e = sensors::airspeed_params_error(cfg.pitot_params)) {
+      *error = std::string("pitot: ") + e;
+      return false;
+    }
+    sensors::AirspeedParams ap = cfg.pitot_params;
+    ap.seed = cfg.seed * 1000 + 6;
+    pitot_ = std::make_unique<sensors::AirspeedSensor>(ap);
+  }
   throttle_.fill(cfg.plant.motor_curve.throttle_from_thrust(cfg.start_motor_thrust_n));
   last_valid_frame_us_.fill(0);
   return true;
@@ -175,6 +186,17 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
     m.timestamp_sample = s->timestamp_us;
     for (int i = 0; i < 3; ++i) m.field_gauss[i] = static_cast<float>(s->field_b_gauss[i]);
     mag_pub_.publish(m);
+  }
+  if (pitot_) {
+    const double air_x = (tr.attitude_b_to_ned.conjugate() * (tr.velocity_ned_mps - wind_ned_)).x();
+    if (auto s = pitot_->update(t_us, air_x, faults_.pitot)) {
+      msg::SensorAirspeed m{};
+      m.timestamp = t_us;
+      m.timestamp_sample = s->timestamp_us;
+      m.differential_pressure_pa = static_cast<float>(s->differential_pressure_pa);
+      m.indicated_airspeed_mps = static_cast<float>(s->indicated_airspeed_mps);
+      airspeed_pub_.publish(m);
+    }
   }
 }
 

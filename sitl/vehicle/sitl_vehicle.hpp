@@ -11,6 +11,7 @@
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
 #include "plant/plant.hpp"
+#include "sensors/airspeed.hpp"
 #include "sensors/barometer.hpp"
 #include "sensors/gnss.hpp"
 #include "sensors/imu.hpp"
@@ -33,6 +34,8 @@ struct SitlVehicleConfig {
   // Motor thrusts at the start (0: on the ground, motors off). Tests that start airborne set the
   // hover split m g / 4 so the vehicle does not drop while the firmware spins up.
   double start_motor_thrust_n = 0.0;
+  bool pitot = false;  // a pitot-static airspeed sensor along x_b (SIM_PITOT_EN)
+  sensors::AirspeedParams pitot_params;
 
   // Plant geometry, motors and physics rate from the SIM_* parameters.
   static SitlVehicleConfig from_params();
@@ -49,6 +52,7 @@ struct SensorFaults {
   Eigen::Vector3d gyro_spike_radps = Eigen::Vector3d::Zero();  // added to one sample when armed
   bool gyro_spike_pending = false;
   Eigen::Vector3d wind_offset_ned_mps = Eigen::Vector3d::Zero();  // added to the modelled wind
+  sensors::AirspeedFault pitot = sensors::AirspeedFault::kNone;
 };
 
 struct SitlVehicleStats {
@@ -89,6 +93,7 @@ class SitlVehicle {
   std::unique_ptr<sensors::Gnss> gnss_;
   std::unique_ptr<sensors::Barometer> baro_;
   std::unique_ptr<sensors::Magnetometer> mag_;
+  std::unique_ptr<sensors::AirspeedSensor> pitot_;  // null without a pitot
   std::unique_ptr<wind::WindModel> wind_;
   Eigen::Vector3d wind_ned_ = Eigen::Vector3d::Zero();
   uint64_t step_us_ = 500;
@@ -102,6 +107,7 @@ class SitlVehicle {
   bus::Publication<msg::SensorGnss> gnss_pub_{0};
   bus::Publication<msg::SensorBaro> baro_pub_{0};
   bus::Publication<msg::SensorMag> mag_pub_{0};
+  bus::Publication<msg::SensorAirspeed> airspeed_pub_{0};
   bus::Publication<msg::SimGroundTruth> truth_pub_{0};
 };
 

@@ -34,7 +34,23 @@ constexpr KindName kKinds[] = {
     {FaultKind::kMpcFail, "mpc_fail"},
     {FaultKind::kMpcOverrun, "mpc_overrun"},
     {FaultKind::kLinkLoss, "link_loss"},
+    {FaultKind::kPitotStuck, "pitot_stuck"},
+    {FaultKind::kPitotBlocked, "pitot_blocked"},
+    {FaultKind::kPitotNan, "pitot_nan"},
 };
+
+bool is_pitot(FaultKind k) {
+  return k == FaultKind::kPitotStuck || k == FaultKind::kPitotBlocked || k == FaultKind::kPitotNan;
+}
+
+sitl::sensors::AirspeedFault pitot_fault(FaultKind k) {
+  switch (k) {
+    case FaultKind::kPitotStuck: return sitl::sensors::AirspeedFault::kStuck;
+    case FaultKind::kPitotBlocked: return sitl::sensors::AirspeedFault::kBlocked;
+    case FaultKind::kPitotNan: return sitl::sensors::AirspeedFault::kNotFinite;
+    default: return sitl::sensors::AirspeedFault::kNone;
+  }
+}
 
 bool is_gnss(FaultKind k) {
   return k == FaultKind::kGnssOutage || k == FaultKind::kGnssSpike;
@@ -45,7 +61,10 @@ double duration_s(const Fault& f) {
   const double mpc_period_s = 1.0 / param::get(param::Id::MPC_RATE_HZ);
   switch (f.kind) {
     case FaultKind::kGnssOutage:
-    case FaultKind::kLinkLoss: return f.arg;
+    case FaultKind::kLinkLoss:
+    case FaultKind::kPitotStuck:
+    case FaultKind::kPitotBlocked:
+    case FaultKind::kPitotNan: return f.arg;
     case FaultKind::kGust: return kGustDurationS;
     case FaultKind::kMpcFail:
     case FaultKind::kMpcOverrun: return f.arg * mpc_period_s;
@@ -205,6 +224,9 @@ void FaultInjector::apply_start(Fault& f, const FaultObservation& obs, sitl::Sit
                          f.arg);
       break;
     case FaultKind::kLinkLoss: op->set_link_up(false); break;
+    case FaultKind::kPitotStuck:
+    case FaultKind::kPitotBlocked:
+    case FaultKind::kPitotNan: break;  // held every step below
   }
 }
 
@@ -241,6 +263,7 @@ void FaultInjector::step(const FaultObservation& obs, sitl::SitlVehicle* vehicle
   last_transition_count_ = obs.status.transition_count;
   Fault* latest = nullptr;
   bool outage = false, link_down = false;
+  sitl::sensors::AirspeedFault pitot = sitl::sensors::AirspeedFault::kNone;
   for (Fault& f : faults_) {
     if (!f.started) {
       if (obs.mission_s < f.at_s) {
@@ -256,6 +279,7 @@ void FaultInjector::step(const FaultObservation& obs, sitl::SitlVehicle* vehicle
     if (!active) f.ended = true;
     if (f.kind == FaultKind::kGnssOutage && active) outage = true;
     if (f.kind == FaultKind::kLinkLoss && active) link_down = true;
+    if (is_pitot(f.kind) && active) pitot = pitot_fault(f.kind);
     if (is_gnss(f.kind) && obs.have_estimate) track_estimator(f, obs, err);
     if (f.kind == FaultKind::kMpcFail && obs.mission_s <= end_s + 1.0)
       f.mpc_failed_cycles += obs.new_mpc_failed_statuses;
@@ -263,6 +287,7 @@ void FaultInjector::step(const FaultObservation& obs, sitl::SitlVehicle* vehicle
       f.longest_command_gap_s = std::max(f.longest_command_gap_s, obs.mpc_command_age_s);
   }
   vehicle->faults().gnss_outage = outage;
+  vehicle->faults().pitot = pitot;
   op->set_link_up(!link_down);
   vehicle->faults().wind_offset_ned_mps =
       gust_start_s_ >= 0.0

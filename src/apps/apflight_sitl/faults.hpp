@@ -19,6 +19,10 @@
 //                                           else hold
 //   link_loss       duration [s]            offboard heartbeats stop      continue below
 //                                           COM_LINK_TOUT, else COM_LINK_ACT (hold)
+//   pitot_stuck     duration [s]            pitot holds its reading       continue (pitot
+//   pitot_blocked   duration [s]            pitot reads ~0 (total port)   dropped by the
+//   pitot_nan       duration [s]            pitot reads NaN               wind estimate)
+//                   (the pitot faults need SIM_PITOT_EN = 1)
 // Firmware-side faults (mpc_*) go through vehicle_command CMD_INJECT_FAILURE with
 // SYS_FAILURE_EN set, like PX4's failure injection; the rest act in the simulator.
 // The observed behaviour is the most severe commander failsafe (vehicle_status) between the
@@ -48,6 +52,9 @@ enum class FaultKind {
   kMpcFail,
   kMpcOverrun,
   kLinkLoss,
+  kPitotStuck,
+  kPitotBlocked,
+  kPitotNan,
 };
 const char* to_string(FaultKind k);
 
