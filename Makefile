@@ -66,7 +66,7 @@ bench: build
 	@$(BUILD_DIR)/apflight_bench --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json $(BENCH_ARGS)
 
 experiments: build
-	@for e in benchmark wind; do $(BUILD_DIR)/bin/apflight-experiments $$e --build $(BUILD_DIR) $(EXPERIMENTS_ARGS) || exit 1; done
+	@for e in benchmark wind wind-circuits; do $(BUILD_DIR)/bin/apflight-experiments $$e --build $(BUILD_DIR) $(EXPERIMENTS_ARGS) || exit 1; done
 	@for a in phi_theory ma_bspline lyu_global; do $(BUILD_DIR)/bin/apflight-experiments transition --build $(BUILD_DIR) --airframe $$a $(EXPERIMENTS_ARGS) || exit 1; done
 
 format:

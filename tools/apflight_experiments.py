@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """apflight-experiments: the paper's simulation experiments, reproduced with apflight-sitl.
 
-usage: apflight-experiments {benchmark,wind,transition} [--build DIR] [--jobs N] [--runs DIR]
+usage: apflight-experiments {benchmark,wind,wind-circuits,transition} [--build DIR] [--jobs N] [--runs DIR]
                             [--results DIR] [--emit-jobs FILE | --merge DIR] [experiment options]
 
   benchmark   circles at --speeds x --airframes x --controllers: RMSE / MaxAE per flight phase and
@@ -9,6 +9,9 @@ usage: apflight-experiments {benchmark,wind,transition} [--build DIR] [--jobs N]
   wind        the operational boundary: a straight 12 m/s flight (scenario `line`, heading north)
               under constant longitudinal (north, + = tailwind) x crosswind (east) wind; MaxAE per
               cell, pass at MaxAE <= 1 m, boundary from a logistic-regression classifier.
+  wind-circuits  the 12 m/s circle and figure-eight on every airframe in wind of 2 and 4 m/s from 8
+              directions, without and with light turbulence: MaxAE, air-relative sideslip, alpha spread
+              and the onboard wind estimate's error per flight.
   transition  fast forward / backward transitions (scenario transition_fast) at three
               tangential-acceleration bounds: transition time, height MaxAE, pitch/speed traces.
 
@@ -284,6 +287,115 @@ def wind_report(a, results):
 
 
 # ----------------------------------------------------------------------------------------------
+# wind, second map: circuits (circle and figure-eight) in wind from 8 directions
+
+CIRCUIT_TARGETS = {2.0: 0.5, 4.0: 1.0}  # MaxAE bound per wind speed [m] (light turbulence: 1.2)
+TURBULENT_TARGET_M = 1.2
+
+
+def circuit_jobs(a):
+    jobs = []
+    for airframe in a.airframes:
+        for scenario in a.scenarios:
+            for speed in a.wind_speeds:
+                for d in a.directions:
+                    for turb in a.turbulence:
+                        # Wind blowing FROM d (clockwise from north): the air moves towards d + 180.
+                        n = -speed * math.cos(math.radians(d))
+                        e = -speed * math.sin(math.radians(d))
+                        jobs.append(sitl_jobs.Job(
+                            f"{a.controller}_{airframe}/{scenario}_w{speed:g}_from{d:03.0f}_{turb}",
+                            ["--scenario", scenario, "--speed", f"{a.speed:g}", "--airframe", airframe,
+                             "--controller", a.controller, "--wind", f"{n:.4f},{e:.4f},0",
+                             "--turbulence", turb, "--seed", str(a.seed)] + a.extra))
+    return jobs
+
+
+def circuit_row(j, rc, m):
+    arg = lambda k: j.args[j.args.index(k) + 1]  # noqa: E731
+    n, e = (float(x) for x in arg("--wind").split(",")[:2])
+    speed = round(math.hypot(n, e), 3)
+    ok = flown_ok(rc, m)
+    level = m.get("phases", {}).get("level", {})
+    turb = arg("--turbulence")
+    bound = TURBULENT_TARGET_M if turb != "none" else CIRCUIT_TARGETS.get(speed, 1.0)
+    row = {"airframe": arg("--airframe"), "scenario": arg("--scenario"), "wind_mps": speed,
+           "from_deg": round(math.degrees(math.atan2(-e, -n))) % 360, "turbulence": turb, "flown": ok,
+           "maxae_m": m.get("maxae_m", math.nan) if ok else math.nan,
+           "rmse_m": m.get("rmse_m", math.nan) if ok else math.nan,
+           "sideslip_deg": m.get("max_sideslip_deg", math.nan),
+           "alpha_std_deg": level.get("alpha_deg", {}).get("std", math.nan),
+           "wind_rms_error_mps": m.get("wind_estimate", {}).get("rms_error_mps", math.nan),
+           "crash_reason": m.get("crash_reason"), "maxae_bound_m": bound}
+    row["pass_maxae"] = bool(ok and row["maxae_m"] <= bound)
+    # Sideslip and alpha-spread targets are set for steady wind; with turbulence only MaxAE counts.
+    row["pass_air"] = bool(turb != "none" or (row["sideslip_deg"] <= 5.0 and row["alpha_std_deg"] <= 5.0))
+    row["pass_wind_estimate"] = bool(turb != "none" or row["wind_rms_error_mps"] <= 0.5)
+    return row
+
+
+def circuit_report(a, results):
+    rows = [circuit_row(j, rc, m) for j, rc, m in results]
+    lines = [f"# Wind: circuits, {a.controller}, {a.speed:g} m/s circle and figure-eight", "",
+             f"Command: `{command_line()}`", "",
+             "Wind from 8 directions (clockwise from north, the direction it blows from), constant, without and "
+             "with Dryden turbulence (MIL-F-8785C). Per cell: MaxAE [m] / level-flight air-relative sideslip max "
+             "[deg] / level-flight alpha std [deg] / wind-estimate RMS error after the first full turn [m/s]. "
+             f"Bounds: MaxAE ≤ {CIRCUIT_TARGETS[2.0]:g} m at 2 m/s, ≤ {CIRCUIT_TARGETS[4.0]:g} m at 4 m/s, "
+             f"≤ {TURBULENT_TARGET_M:g} m with turbulence; sideslip ≤ 5 deg, alpha std ≤ 5 deg and wind error ≤ "
+             "0.5 m/s in steady wind. **bold**: a bound missed; ✗: crash.", ""]
+    dirs = sorted(set(r["from_deg"] for r in rows))
+    for turb in a.turbulence:
+        lines += [f"## Turbulence: {turb}", "",
+                  "| airframe | scenario | wind m/s | " + " | ".join(f"from {d}°" for d in dirs) + " |",
+                  "|---|---|---|" + "---|" * len(dirs)]
+        for airframe in a.airframes:
+            for scenario in a.scenarios:
+                for speed in a.wind_speeds:
+                    cells = []
+                    for d in dirs:
+                        r = next((r for r in rows if r["airframe"] == airframe and r["scenario"] == scenario and
+                                  r["wind_mps"] == speed and r["from_deg"] == d and r["turbulence"] == turb), None)
+                        if r is None:
+                            cells.append("—")
+                        elif not r["flown"]:
+                            cells.append("✗")
+                        else:
+                            txt = (f"{r['maxae_m']:.2f} / {r['sideslip_deg']:.1f} / {r['alpha_std_deg']:.1f} / "
+                                   f"{r['wind_rms_error_mps']:.2f}")
+                            good = r["pass_maxae"] and r["pass_air"] and r["pass_wind_estimate"]
+                            cells.append(txt if good else f"**{txt}**")
+                    lines.append(f"| {airframe} | {scenario} | {speed:g} | " + " | ".join(cells) + " |")
+        sel = [r for r in rows if r["turbulence"] == turb]
+        lines += ["", f"{turb}: {sum(r['flown'] for r in sel)} of {len(sel)} flown without a crash; MaxAE within its "
+                      f"bound in {sum(r['pass_maxae'] for r in sel)}; sideslip and alpha spread within theirs in "
+                      f"{sum(r['pass_air'] for r in sel)}; wind estimate within 0.5 m/s in "
+                      f"{sum(r['pass_wind_estimate'] for r in sel)}.", ""]
+    write(os.path.join(a.results, f"wind_circuits_{a.controller}.md"), "\n".join(lines) + "\n")
+    write(os.path.join(a.results, f"wind_circuits_{a.controller}.json"),
+          json.dumps({"command": command_line(), "cells": rows}, indent=1) + "\n")
+    fig, axes = plt.subplots(1, len(a.turbulence), figsize=(6 * len(a.turbulence), 4.5), squeeze=False)
+    for ax, turb in zip(axes[0], a.turbulence):
+        for airframe, marker in zip(a.airframes, "os^"):
+            for speed, color in zip(a.wind_speeds, ["tab:blue", "tab:red", "tab:green"]):
+                sel = [r for r in rows if r["airframe"] == airframe and r["wind_mps"] == speed and
+                       r["turbulence"] == turb and r["flown"]]
+                ax.scatter([r["from_deg"] for r in sel], [r["maxae_m"] for r in sel], marker=marker, c=color,
+                           label=f"{airframe}, {speed:g} m/s", alpha=0.7)
+        for speed, bound in CIRCUIT_TARGETS.items():
+            ax.axhline(TURBULENT_TARGET_M if turb != "none" else bound, ls="--", c="gray", lw=0.8)
+        ax.set_xlabel("wind from [deg]")
+        ax.set_ylabel("MaxAE [m]")
+        ax.set_title(f"turbulence: {turb}")
+        ax.set_xticks(dirs)
+    axes[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.results, f"wind_circuits_{a.controller}.png"), dpi=110)
+    plt.close(fig)
+    print("\n".join(lines))
+
+
+# ----------------------------------------------------------------------------------------------
 # transition
 
 def transition_scenario(a, level, a_max, a_min):
@@ -446,6 +558,16 @@ def main():
     w.add_argument("--airframe", default="lyu_global")
     w.add_argument("--controller", default="ap-mpc")
     w.add_argument("--threshold", type=float, default=1.0, help="pass: MaxAE <= this [m]")
+    c = sub.add_parser("wind-circuits", help="circle and figure-eight in wind from 8 directions")
+    common(c)
+    c.add_argument("--airframes", nargs="+", default=["lyu_global", "ma_bspline", "phi_theory"])
+    c.add_argument("--scenarios", nargs="+", default=["circle", "figure8"])
+    c.add_argument("--wind-speeds", nargs="+", type=float, default=[2.0, 4.0])
+    c.add_argument("--directions", nargs="+", type=float, default=[0, 45, 90, 135, 180, 225, 270, 315],
+                   help="wind from [deg, clockwise from north]")
+    c.add_argument("--turbulence", nargs="+", default=["none", "light"], choices=["none", "light", "moderate"])
+    c.add_argument("--speed", type=float, default=12.0)
+    c.add_argument("--controller", default="ap-mpc")
     t = sub.add_parser("transition", help="fast transitions at three aggressiveness levels")
     common(t)
     t.add_argument("--levels", nargs="+", default=["4:4.5", "6:6.5", "8:8.5"],
@@ -457,7 +579,8 @@ def main():
     if a.experiment == "transition":
         a.levels = [tuple(float(x) for x in lv.split(":")) for lv in a.levels]
     a.runs = a.merge or a.runs or os.path.join("out", "experiments", a.experiment)
-    jobs = {"benchmark": benchmark_jobs, "wind": wind_jobs, "transition": transition_jobs}[a.experiment](a)
+    jobs = {"benchmark": benchmark_jobs, "wind": wind_jobs, "wind-circuits": circuit_jobs,
+            "transition": transition_jobs}[a.experiment](a)
     if a.emit_jobs:
         # Absolute paths: the lines may run from another directory or machine (shared file system).
         sitl_jobs.emit_jobs(a.emit_jobs, os.path.abspath(a.build), os.path.abspath(a.runs), jobs)
@@ -469,7 +592,8 @@ def main():
     else:
         sys.stderr.write(f"{a.experiment}: {len(jobs)} flights on {a.jobs} processes -> {a.runs}\n")
         results = sitl_jobs.run_jobs(a.build, a.runs, jobs, a.jobs)
-    {"benchmark": benchmark_report, "wind": wind_report, "transition": transition_report}[a.experiment](a, results)
+    {"benchmark": benchmark_report, "wind": wind_report, "wind-circuits": circuit_report,
+     "transition": transition_report}[a.experiment](a, results)
     return 0
 
 

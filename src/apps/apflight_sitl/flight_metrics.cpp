@@ -40,6 +40,27 @@ void FlightMetrics::add_estimator(const Eigen::Vector3d& p_est, const Eigen::Vec
   est_att_deg_.add(q_est.angularDistance(q_true) * 180.0 / M_PI);
 }
 
+void FlightMetrics::add_wind_estimate(double t_traj_s, const Eigen::Vector3d& estimate_ned_mps,
+                                      bool valid, const Eigen::Vector3d& mean_wind_ned_mps,
+                                      const Eigen::Vector3d& velocity_ned_mps) {
+  if (valid && wind_valid_s_ < 0.0) wind_valid_s_ = t_traj_s;
+  if (trajectory::flight_phase_at(phases_, total_s_, t_traj_s) != trajectory::FlightPhase::kLevel)
+    return;
+  const double error = (estimate_ned_mps - mean_wind_ned_mps).head<2>().norm();
+  const bool within = valid && error <= kWindConvergedMps;
+  if (!within) wind_converged_s_ = -1.0;
+  if (within && wind_converged_s_ < 0.0) wind_converged_s_ = t_traj_s;
+  wind_last_level_s_ = t_traj_s;
+  wind_error_level_.add(error);
+  if (velocity_ned_mps.head<2>().norm() > 1.0) {
+    const double heading = std::atan2(velocity_ned_mps.y(), velocity_ned_mps.x());
+    if (std::isfinite(last_heading_rad_))
+      heading_swept_rad_ += std::fabs(std::remainder(heading - last_heading_rad_, 2.0 * M_PI));
+    last_heading_rad_ = heading;
+  }
+  if (heading_swept_rad_ >= 2.0 * M_PI) wind_error_after_turn_.add(error);
+}
+
 void FlightMetrics::mark_crash(const std::string& reason) {
   if (!crashed_) crash_reason_ = reason;
   crashed_ = true;
@@ -88,6 +109,14 @@ nlohmann::json FlightMetrics::to_json() const {
   }
   j["mpc_status_counts"] = counts;
   j["mpc_failures"] = failures;
+  const bool full_turn = wind_error_after_turn_.n > 0;
+  j["wind_estimate"] = {
+      {"rms_error_mps", full_turn ? wind_error_after_turn_.rms() : wind_error_level_.rms()},
+      {"max_error_mps", full_turn ? wind_error_after_turn_.max : wind_error_level_.max},
+      {"after_full_turn", full_turn},
+      {"level_rms_error_mps", wind_error_level_.rms()},
+      {"valid_s", wind_valid_s_},
+      {"converged_s", wind_converged_s_}};
   j["estimator"] = {{"pos_rms_m", est_pos_.rms()},
                     {"vel_rms_mps", est_vel_.rms()},
                     {"att_rms_deg", est_att_deg_.rms()},

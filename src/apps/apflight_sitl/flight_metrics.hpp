@@ -47,6 +47,11 @@ class FlightMetrics {
   void add_estimator(const Eigen::Vector3d& p_est, const Eigen::Vector3d& p_true,
                      const Eigen::Vector3d& v_est, const Eigen::Vector3d& v_true,
                      const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q_true);
+  // The onboard wind estimate against the plant's mean wind (turbulence and gusts excluded),
+  // sampled with the tracking; velocity_ned_mps turns the heading counter of level flight.
+  void add_wind_estimate(double t_traj_s, const Eigen::Vector3d& estimate_ned_mps, bool valid,
+                         const Eigen::Vector3d& mean_wind_ned_mps,
+                         const Eigen::Vector3d& velocity_ned_mps);
   void add_mpc_timing(double total_us) { mpc_us_.push_back(total_us); }
   void add_mpc_status(int status) { ++mpc_status_[status]; }
   void mark_crash(const std::string& reason);
@@ -69,6 +74,16 @@ class FlightMetrics {
   double peak_speed_mps_ = 0.0;
   double last_error_m_ = 0.0;
   SampleStats est_pos_, est_vel_, est_att_deg_;
+  // Wind estimate: horizontal error in level flight once the ground track has turned a full
+  // 360 deg (heading_swept_rad_), the first time it was valid, and the time after which it
+  // stayed within kWindConvergedMps until the end of level flight.
+  static constexpr double kWindConvergedMps = 0.5;
+  SampleStats wind_error_after_turn_, wind_error_level_;
+  double heading_swept_rad_ = 0.0;
+  double last_heading_rad_ = std::nan("");
+  double wind_valid_s_ = -1.0;
+  double wind_converged_s_ = -1.0;  // -1: not (yet) within the bound
+  double wind_last_level_s_ = -1.0;
   std::vector<double> mpc_us_;
   std::map<int, long> mpc_status_;
   bool crashed_ = false;

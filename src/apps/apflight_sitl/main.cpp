@@ -21,7 +21,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -65,6 +64,7 @@ struct Options {
   double radius_m = 0.0;
   std::string airframe = "lyu_global";
   std::string wind = "0,0,0";
+  std::string turbulence = "none";
   std::string estimator = "ekf";
   std::string controller = "ap-mpc";
   std::string sensors = "default";
@@ -85,16 +85,35 @@ struct Options {
 const std::vector<std::string> kControllers = {"ap-mpc", "phi-mpc", "hf-mpc", "cascaded-pid",
                                                "linear-transition"};
 
+// Exactly three finite numbers separated by commas (blanks around them allowed).
 bool parse_vec3(const std::string& s, Eigen::Vector3d* v) {
-  std::stringstream ss(s);
-  std::string a, b, c;
-  if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c)) return false;
-  try {
-    *v = Eigen::Vector3d(std::stod(a), std::stod(b), std::stod(c));
-  } catch (...) {
-    return false;
+  const char* p = s.c_str();
+  for (int i = 0; i < 3; ++i) {
+    char* end = nullptr;
+    (*v)[i] = std::strtod(p, &end);
+    if (end == p) return false;
+    p = end;
+    while (*p == ' ' || *p == '\t') ++p;
+    if (i < 2 && *p++ != ',') return false;
   }
-  return v->allFinite();
+  return *p == '\0' && v->allFinite();
+}
+
+// --turbulence: the MIL-F-8785C low-altitude intensities by the wind speed at 20 ft (W20).
+struct TurbulenceLevel {
+  const char* name;
+  double w20_mps;  // 0: no turbulence
+};
+constexpr TurbulenceLevel kTurbulenceLevels[] = {{"none", 0.0}, {"light", 7.7}, {"moderate", 15.4}};
+
+bool parse_turbulence(const std::string& s, double* w20_mps) {
+  for (const TurbulenceLevel& level : kTurbulenceLevels) {
+    if (s == level.name) {
+      *w20_mps = level.w20_mps;
+      return true;
+    }
+  }
+  return false;
 }
 
 int fail_input(const std::string& what) {
@@ -150,7 +169,10 @@ int main(int argc, char** argv) {
   app.add_option("--speed", o.speed_mps, "cruise speed [m/s]")->check(CLI::Range(0.5, 40.0));
   app.add_option("--radius", o.radius_m, "circle / figure-eight radius [m] (0: scenario's)");
   app.add_option("--airframe", o.airframe, "phi_theory | ma_bspline | lyu_global");
-  app.add_option("--wind", o.wind, "constant wind N,E,D [m/s]");
+  app.add_option("--wind", o.wind, "constant wind N,E,D [m/s], e.g. 0,4,0");
+  app.add_option("--turbulence", o.turbulence,
+                 "Dryden turbulence (MIL-F-8785C low altitude, seeded by --seed): none | light "
+                 "(W20 = 7.7 m/s) | moderate (W20 = 15.4 m/s)");
   app.add_option("--estimator", o.estimator, "ekf | truth")->check(CLI::IsMember({"ekf", "truth"}));
   app.add_option("--controller", o.controller,
                  "ap-mpc | phi-mpc | hf-mpc | cascaded-pid | linear-transition")
@@ -169,7 +191,7 @@ int main(int argc, char** argv) {
                  "KIND@T:ARG, T s after mission start (repeatable): gnss_outage@T:S, "
                  "gnss_spike@T:M, gyro_bias@T:DEG_S, accel_bias@T:M_S2, gyro_spike@T:RAD_S, "
                  "motor_eff@T:E, gust@T:M_S, mpc_fail@T:CYCLES, mpc_overrun@T:CYCLES, "
-                 "link_loss@T:S")
+                 "link_loss@T:S, pitot_stuck@T:S, pitot_blocked@T:S, pitot_nan@T:S")
       ->take_all();
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
@@ -224,7 +246,14 @@ int main(int argc, char** argv) {
   }
   sitl_app::FaultInjector injector(faults);
   Eigen::Vector3d wind_ned;
-  if (!parse_vec3(o.wind, &wind_ned)) return fail_input("--wind expects N,E,D in m/s");
+  if (!parse_vec3(o.wind, &wind_ned)) {
+    return fail_input("bad --wind '" + o.wind +
+                      "': expected N,E,D, three numbers in m/s separated by commas (e.g. 0,4,0)");
+  }
+  double turbulence_w20_mps = 0.0;
+  if (!parse_turbulence(o.turbulence, &turbulence_w20_mps)) {
+    return fail_input("bad --turbulence '" + o.turbulence + "': expected none | light | moderate");
+  }
 
   // ---- scenario and trajectory
   planner::ScenarioOverrides ov;
@@ -268,6 +297,9 @@ int main(int argc, char** argv) {
   vc.airframe = o.airframe;
   vc.seed = o.seed;
   vc.wind.constant_ned_mps = wind_ned;
+  vc.wind.turbulence.enabled = turbulence_w20_mps > 0.0;
+  vc.wind.turbulence.wind_speed_at_6m_mps = turbulence_w20_mps;
+  vc.wind.turbulence.seed = o.seed * 1000 + 5;  // its own stream, as each sensor's (SitlVehicle)
   if (o.sensors == "ideal") vc.noise = sitl::sensors::SensorNoise::ideal();
   vc.start_position_ned_m = Eigen::Vector3d(start.x(), start.y(), 0.0);
   sitl::SitlVehicle vehicle;
@@ -306,6 +338,7 @@ int main(int argc, char** argv) {
   bus::Subscription<msg::SimGroundTruth> truth_sub{0};
   bus::Subscription<msg::VehicleStatus> status_sub{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub{0};
+  bus::Subscription<msg::WindEstimate> wind_sub{0};
   auto& mgr = wq::WorkQueueManager::instance();
   const uint64_t dt_us = vehicle.step_us();
   // Real-time: the plant's time is the stack's clock, started on a 10 ms grid so the 100 Hz
@@ -362,6 +395,12 @@ int main(int argc, char** argv) {
       if (tt <= traj.total_duration_s()) {
         metrics.add_tracking(tt, ps.position_ned_m, traj.position(tt), po.air.beta_rad,
                              po.air.alpha_rad, po.air.airspeed_mps, ps.velocity_ned_mps.norm());
+        msg::WindEstimate we{};
+        if (wind_sub.copy(&we)) {
+          metrics.add_wind_estimate(
+              tt, Eigen::Vector3d(we.wind_ned_mps[0], we.wind_ned_mps[1], we.wind_ned_mps[2]),
+              we.valid, wind_ned, ps.velocity_ned_mps);
+        }
       }
     }
     msg::VehicleState vs{};
@@ -422,6 +461,8 @@ int main(int argc, char** argv) {
   j["controller"] = o.controller;
   j["seed"] = o.seed;
   j["wind_mps"] = {wind_ned.x(), wind_ned.y(), wind_ned.z()};
+  j["turbulence"] = o.turbulence;
+  j["turbulence_w20_mps"] = turbulence_w20_mps;
   j["trajectory_s"] = traj.total_duration_s();
   j["deadline_misses"] = {{"rate_ctrl", deadline_misses(wq::QueueId::kRateCtrl)},
                           {"estimator", deadline_misses(wq::QueueId::kEstimator)},
@@ -467,6 +508,11 @@ int main(int argc, char** argv) {
   std::printf("  angle of attack (level) %.1f +- %.1f deg (%.1f .. %.1f)\n",
               alpha["mean"].get<double>(), alpha["std"].get<double>(), alpha["min"].get<double>(),
               alpha["max"].get<double>());
+  const auto& we = j["wind_estimate"];
+  std::printf("  wind estimate: RMS error %.2f m/s (%s), valid at %.1f s, converged at %.1f s\n",
+              we["rms_error_mps"].get<double>(),
+              we["after_full_turn"].get<bool>() ? "after the first full turn" : "level flight",
+              we["valid_s"].get<double>(), we["converged_s"].get<double>());
   std::printf("  MPC solve: median %.0f us, p99 %.0f us, max %.0f us; failures %ld\n",
               j["mpc_solve_us"]["median"].get<double>(), j["mpc_solve_us"]["p99"].get<double>(),
               j["mpc_solve_us"]["max"].get<double>(), j["mpc_failures"].get<long>());
