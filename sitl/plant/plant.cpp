@@ -94,11 +94,15 @@ void Plant::record_cvode_error(const char* function, const char* msg) {
                 msg != nullptr ? msg : "");
 }
 
+Eigen::Vector3d Plant::wind_at(double t) const {
+  const double ramp = std::clamp((t - thrust_t0_s_) / step_dt_s_, 0.0, 1.0);
+  return wind_start_ned_mps_ + (inputs_.wind_ned_mps - wind_start_ned_mps_) * ramp;
+}
+
 int Plant::rhs(double t, const double* x, double* x_dot) {
   ++stats_.rhs_evaluations;
   HeldInputs u = inputs_;
-  const double ramp = std::clamp((t - thrust_t0_s_) / step_dt_s_, 0.0, 1.0);
-  u.wind_ned_mps = wind_start_ned_mps_ + (inputs_.wind_ned_mps - wind_start_ned_mps_) * ramp;
+  u.wind_ned_mps = wind_at(t);
   // 1: recoverable error, CVODE retries with a smaller step (and gives up eventually).
   return dynamics_.derivative(x, thrust_at(t), u, x_dot) ? 0 : 1;
 }
@@ -109,7 +113,7 @@ Eigen::Vector4d Plant::thrust_at(double t) const {
 }
 
 double Plant::ground_root(const double* x) const {
-  return ground_contact_ ? -1.0 : x[si::kPosition + 2] - ground_z();
+  return ground_contact_ ? -1.0 : x[si::kPosition + 2] - ground_z() - kTouchdownDepthM;
 }
 
 bool Plant::reinit(double t) {
@@ -167,7 +171,7 @@ bool Plant::reset(const PlantState& s) {
   outputs_ = PlantOutputs{};
   ground_contact_ = false;
   ground_stick_ = false;
-  decide_contact();
+  decide_contact(thrust_n_, wind_start_ned_mps_);
   needs_reinit_ = true;
   store_state();
   return clean;
@@ -237,7 +241,7 @@ void Plant::touchdown() {
   needs_reinit_ = true;
 }
 
-void Plant::decide_contact() {
+void Plant::decide_contact(const Eigen::Vector4d& thrust_n, const Eigen::Vector3d& wind_ned_mps) {
   const bool was = ground_contact_;
   const bool stick_was = ground_stick_;
   ground_contact_ = false;
@@ -246,10 +250,10 @@ void Plant::decide_contact() {
     if (x_[si::kVelocity + 2] > 0.0) touchdown();
     HeldInputs free_inputs = inputs_;
     free_inputs.ground_contact = false;
-    free_inputs.wind_ned_mps = wind_start_ned_mps_;
+    free_inputs.wind_ned_mps = wind_ned_mps;
     std::array<double, si::kSize> x_dot{};
     DynamicsDetail detail;
-    if (dynamics_.derivative(x_, thrust_n_, free_inputs, x_dot.data(), &detail)) {
+    if (dynamics_.derivative(x_, thrust_n, free_inputs, x_dot.data(), &detail)) {
       const double az = detail.free_acceleration_ned_mps2.z();
       ground_contact_ = az >= 0.0;  // net force presses the vehicle onto the ground
       normal_accel_mps2_ = ground_contact_ ? az : 0.0;
@@ -317,7 +321,10 @@ const char* Plant::integrate(double t_end) {
     stats_.internal_steps += nst_after - nst_before;
     if (flag == CV_ROOT_RETURN && events < 8) {
       touchdown();
-      decide_contact();
+      // The net force at the touchdown instant: the thrust and wind have moved on since the
+      // step start (with the step-start thrust, a vehicle whose motors spin down through the
+      // weight lifted off again at once, touchdown after touchdown).
+      decide_contact(thrust_at(t_reached), wind_at(t_reached));
       if (!reinit(t_reached)) return "CVodeReInit failed";
       if (CVodeSetStopTime(mem, t_end) != CV_SUCCESS) return "CVodeSetStopTime failed";
       continue;
@@ -371,7 +378,7 @@ bool Plant::step(double dt_s) {
     needs_reinit_ = true;
     wind_jump_ = false;
   }
-  decide_contact();
+  decide_contact(thrust_n_, wind_start_ned_mps_);
   if (needs_reinit_ || params().integrator.reinit_every_step) {
     if (!reinit(time_s_)) return restore("CVodeReInit failed");
   }

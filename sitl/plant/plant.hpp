@@ -101,7 +101,10 @@ class Plant {
   // cvode_failed_ says whether CVode itself gave up).
   const char* integrate(double t_end);
   bool at_ground_level() const;
-  void decide_contact();
+  // Contact from the net force with these thrusts and wind at the current state.
+  void decide_contact(const Eigen::Vector4d& thrust_n, const Eigen::Vector3d& wind_ned_mps);
+  // The wind at time t within the current step (the first-order hold of set_wind_ned).
+  Eigen::Vector3d wind_at(double t) const;
   void touchdown();
   void apply_friction(double max_speed_change_mps);
   void end_of_step_constraints(double dt_s);
@@ -133,6 +136,10 @@ class Plant {
   bool ground_stick_ = false;  // resting, held by static friction (see HeldInputs)
   // Horizontal speed below which a resting vehicle can stick (friction zeroes the residue).
   static constexpr double kStickSpeedMps = 1e-6;
+  // The touchdown root fires this far below the ground plane (touchdown() then puts the vehicle
+  // on it): a vehicle lifting off from exactly the plane starts at the root, where the
+  // integrator's rounding noise alone (1e-20 m) made "touchdowns" nanoseconds apart.
+  static constexpr double kTouchdownDepthM = 1e-9;
   bool needs_reinit_ = true;
   bool cvode_failed_ = false;
 

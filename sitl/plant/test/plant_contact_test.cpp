@@ -155,5 +155,31 @@ TEST(PlantContact, TakeOffThenLandAgain) {
   EXPECT_EQ(plant.state().velocity_ned_mps.norm(), 0.0);
 }
 
+// Resting with the thrust just above the weight while the motors spin down (the end of a
+// landing): the vehicle lifts off at the step start, and the thrust falls below the weight
+// within the same step, so it touches down again mid-step. The contact decided at that
+// touchdown must use the thrust at that instant: with the step-start thrust it lifted off again
+// at once and touched down again, 6-7 times; and a vehicle lifting off from exactly the ground
+// plane made touchdown roots of the integrator's rounding noise, nanoseconds apart, until the
+// step failed (the root-event limit; seen landing cascaded-pid on ma_bspline).
+TEST(PlantContact, MotorsSpinningDownThroughTheWeightWithinAStep) {
+  PlantParams p;
+  Plant plant(p, nullptr);
+  const double weight_share = p.mass_kg * kG / 4.0;
+  for (double excess : {1e-6, 1e-4, 1e-3, 1e-2}) {
+    PlantState s0;
+    s0.motor_thrust_n.fill(weight_share * (1.0 + excess));
+    ASSERT_TRUE(plant.reset(s0));
+    ASSERT_FALSE(plant.ground_contact()) << excess;  // net force up: no contact at the start
+    plant.set_motor_throttle({0.0, 0.0, 0.0, 0.0});
+    for (int k = 0; k < 100; ++k)
+      ASSERT_TRUE(plant.step(1.25e-3)) << excess << ": " << plant.error();
+    EXPECT_TRUE(plant.ground_contact()) << excess;
+    EXPECT_EQ(plant.outputs().touchdown_count, 1u) << excess;  // 6-7 with the step-start thrust
+    EXPECT_LT(plant.state().position_ned_m.z(), 1e-9);
+    EXPECT_GT(plant.state().position_ned_m.z(), -1e-6) << excess;
+  }
+}
+
 }  // namespace
 }  // namespace apflight::sitl
