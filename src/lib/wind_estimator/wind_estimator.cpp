@@ -11,11 +11,12 @@ bool positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
 
-// Largest eigenvalue of a symmetric 2x2 matrix.
-double max_eigenvalue(const Eigen::Matrix2d& m) {
+// Eigenvalues (smaller, larger) of a symmetric 2x2 matrix.
+Eigen::Vector2d eigenvalues(const Eigen::Matrix2d& m) {
   const double mean = 0.5 * (m(0, 0) + m(1, 1));
   const double half_diff = 0.5 * (m(0, 0) - m(1, 1));
-  return mean + std::sqrt(half_diff * half_diff + m(0, 1) * m(0, 1));
+  const double r = std::sqrt(half_diff * half_diff + m(0, 1) * m(0, 1));
+  return Eigen::Vector2d(mean - r, mean + r);
 }
 
 }  // namespace
@@ -119,7 +120,7 @@ bool WindEstimator::add_imu_sample(const WindInput& in) {
   }
   check_and_publish(n);
   const double ramp = dt_s / p_.use_ramp_s;
-  est_.use_weight = std::clamp(est_.use_weight + (est_.valid ? ramp : -ramp), 0.0, 1.0);
+  est_.use_weight = std::clamp(est_.use_weight + (est_.in_use ? ramp : -ramp), 0.0, 1.0);
   return true;
 }
 
@@ -229,7 +230,15 @@ void WindEstimator::check_and_publish(const WindInput& in) {
   est_.wind_ned_mps = Vec3(x_.x(), x_.y(), 0.0);
   est_.covariance_m2ps2 = P_.topLeftCorner<2, 2>();
   est_.side_force_gain_per_m = std::exp(x_.z());
-  est_.valid = sane && max_eigenvalue(est_.covariance_m2ps2) <= p_.valid_std_mps * p_.valid_std_mps;
+  const Eigen::Vector2d eig = eigenvalues(est_.covariance_m2ps2);
+  const double bound = p_.valid_std_mps * p_.valid_std_mps;
+  est_.valid = sane && eig(1) <= bound;
+  // In use: the span component is determined up to the side-force gain (the covariance given
+  // k). Coordinating with it excites the sideslip that separates k from the wind, and the loop's
+  // fixed point does not depend on k.
+  const Eigen::Matrix2d given_k =
+      est_.covariance_m2ps2 - P_.block<2, 1>(0, 2) * P_.block<1, 2>(2, 0) / P_(2, 2);
+  est_.in_use = sane && eigenvalues(given_k)(0) <= bound;
   const Vec3 used = est_.valid ? est_.wind_ned_mps : Vec3::Zero();
   est_.airspeed_mps = (in.velocity_ned_mps - used).norm();
 }

@@ -51,9 +51,11 @@ struct WindEstimatorParams {
   double pitot_stuck_range_mps = 0.05;
   double pitot_stuck_excitation_mps = 0.3;
   // Share of the estimate given to the air-relative models: ramps to 1 over use_ramp_s once
-  // the estimate is valid, and is faded with the ground speed between zero_speed_mps (hover:
+  // the estimate is in use (its best-observed horizontal direction converged up to the gain k: a
+  // straight flight observes the wind along the span, which is what coordination needs, while
+  // the along-track component stays at its prior, zero, until a turn observes it), and is faded with the ground speed between zero_speed_mps (hover:
   // the low-speed models of the controllers carry the wind there) and full_speed_mps.
-  double use_ramp_s = 2.0;
+  double use_ramp_s = 0.5;
   double zero_speed_mps = 3.0;
   double full_speed_mps = 6.0;
 };
@@ -82,7 +84,10 @@ struct WindEstimate {
   Eigen::Vector3d wind_ned_mps = Eigen::Vector3d::Zero();      // D always 0 (not estimated)
   Eigen::Matrix2d covariance_m2ps2 = Eigen::Matrix2d::Zero();  // of (N, E)
   double side_force_gain_per_m = 0.0;                          // k
-  bool valid = false;
+  bool valid = false;   // both horizontal 1-sigmas below valid_std_mps
+  // The smaller horizontal 1-sigma given the side-force gain below valid_std_mps: the models
+  // use the estimate.
+  bool in_use = false;
   // Share of the estimate in use (see WindEstimatorParams::use_ramp_s), [0, 1].
   double use_weight = 0.0;
   double airspeed_mps = 0.0;             // |v - w| with the estimate (ground speed if not valid)

@@ -178,6 +178,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
     w.rejected = e.rejected;
     w.resets = e.resets;
     w.valid = e.valid;
+    w.in_use = e.in_use;
     w.pitot_in_use = e.pitot_in_use;
     w.pitot_failed = e.pitot_failed;
     wind_pub_.publish(w);
