@@ -19,11 +19,14 @@ Eigen::Vector2d eigenvalues(const Eigen::Matrix2d& m) {
   return Eigen::Vector2d(mean - r, mean + r);
 }
 
+// A larger lateral bias than this is no IMU's: the filter has diverged.
+constexpr double kMaxLateralBiasMps2 = 2.0;
+
 }  // namespace
 
 LateralForceModel lateral_force_model(const Eigen::Quaterniond& attitude,
                                       const Eigen::Vector3d& velocity_ned_mps,
-                                      const Eigen::Vector3d& state) {
+                                      const StateVec& state) {
   LateralForceModel m;
   const Eigen::Vector3d va_ned = velocity_ned_mps - Eigen::Vector3d(state.x(), state.y(), 0.0);
   m.airspeed_mps = va_ned.norm();
@@ -31,11 +34,13 @@ LateralForceModel lateral_force_model(const Eigen::Quaterniond& attitude,
   const Eigen::Vector3d yb = attitude.toRotationMatrix().col(1);
   const double va_y = yb.dot(va_ned);
   const double k = std::exp(state.z());
-  m.force_mps2 = -k * m.airspeed_mps * va_y;
+  const double side = -k * m.airspeed_mps * va_y;
+  m.force_mps2 = side + state(3);
   // dV/dw = -(v - w)_NE / V and dv_y/dw = -y_b,NE.
   m.jacobian(0) = k * (va_ned.x() * va_y / m.airspeed_mps + m.airspeed_mps * yb.x());
   m.jacobian(1) = k * (va_ned.y() * va_y / m.airspeed_mps + m.airspeed_mps * yb.y());
-  m.jacobian(2) = m.force_mps2;
+  m.jacobian(2) = side;
+  m.jacobian(3) = 1.0;
   return m;
 }
 
@@ -44,6 +49,7 @@ bool valid(const WindEstimatorParams& p) {
          positive(p.lateral_force_noise_mps2) && positive(p.wind_random_walk_mps_rts) &&
          positive(p.initial_wind_std_mps) && positive(p.initial_gain_per_m) &&
          positive(p.gain_log_std) && positive(p.gain_log_random_walk_rts) &&
+         positive(p.lateral_bias_std_mps2) && positive(p.lateral_bias_random_walk_mps2_rts) &&
          positive(p.min_airspeed_mps) && positive(p.valid_std_mps) && positive(p.max_wind_mps) &&
          positive(p.innovation_gate_sigma) && positive(p.airspeed_noise_mps) &&
          positive(p.pitot_fail_s) && positive(p.pitot_nis_time_constant_s) &&
@@ -59,10 +65,11 @@ WindEstimator::WindEstimator(const WindEstimatorParams& params)
 }
 
 void WindEstimator::reset() {
-  x_ = Vec3(0.0, 0.0, params_ok_ ? std::log(p_.initial_gain_per_m) : 0.0);
+  x_ = StateVec(0.0, 0.0, params_ok_ ? std::log(p_.initial_gain_per_m) : 0.0, 0.0);
   const double s_w = params_ok_ ? p_.initial_wind_std_mps : 1.0;
   const double s_k = params_ok_ ? p_.gain_log_std : 1.0;
-  P_ = Vec3(s_w * s_w, s_w * s_w, s_k * s_k).asDiagonal();
+  const double s_b = params_ok_ ? p_.lateral_bias_std_mps2 : 1.0;
+  P_ = StateVec(s_w * s_w, s_w * s_w, s_k * s_k, s_b * s_b).asDiagonal();
   window_count_ = 0;
   window_fy_sum_ = 0.0;
   have_airspeed_ = false;
@@ -74,7 +81,7 @@ void WindEstimator::reset() {
   est_ = WindEstimate{};
   est_.resets = resets;
   est_.pitot_failed = pitot_failed;  // a failed pitot stays dropped for the flight
-  est_.side_force_gain_per_m = std::exp(x_.z());
+  est_.side_force_gain_per_m = std::exp(x_(2));
 }
 
 void WindEstimator::add_airspeed_sample(double airspeed_x_mps) {
@@ -132,6 +139,7 @@ void WindEstimator::predict(double dt_s) {
   const double var_k_max = p_.gain_log_std * p_.gain_log_std;
   P_(2, 2) = std::min(P_(2, 2) + p_.gain_log_random_walk_rts * p_.gain_log_random_walk_rts * dt_s,
                       var_k_max);
+  P_(3, 3) += p_.lateral_bias_random_walk_mps2_rts * p_.lateral_bias_random_walk_mps2_rts * dt_s;
 }
 
 void WindEstimator::fuse_lateral_force(const WindInput& in, double mean_fy_mps2) {
@@ -150,7 +158,7 @@ void WindEstimator::fuse_airspeed(const WindInput& in) {
   const Vec3 xb = in.attitude.toRotationMatrix().col(0);
   const Vec3 va_ned = air_velocity_ned(in);
   if (!wing_borne(in, va_ned.norm())) return;
-  const Eigen::RowVector3d H(-xb.x(), -xb.y(), 0.0);
+  const Eigen::RowVector4d H(-xb.x(), -xb.y(), 0.0, 0.0);
   const double r = p_.airspeed_noise_mps * p_.airspeed_noise_mps;
   est_.airspeed_innovation_mps = airspeed_x_mps_ - xb.dot(va_ned);
   const double dt_s = p_.decimation_samples * p_.imu_period_s;
@@ -204,17 +212,17 @@ void WindEstimator::drop_pitot() {
   P_(1, 1) = std::max(P_(1, 1), var);
 }
 
-bool WindEstimator::scalar_update(double innovation, const Eigen::RowVector3d& H, double noise_var,
+bool WindEstimator::scalar_update(double innovation, const Eigen::RowVector4d& H, double noise_var,
                                   double* test_ratio) {
-  const Vec3 PHt = P_ * H.transpose();
+  const StateVec PHt = P_ * H.transpose();
   const double s = H.dot(PHt) + noise_var;
   const double gate = p_.innovation_gate_sigma;
   *test_ratio = innovation * innovation / (gate * gate * s);
   if (!(*test_ratio <= 1.0)) return false;
-  const Vec3 K = PHt / s;
+  const StateVec K = PHt / s;
   x_ += K * innovation;
   // Joseph form: stays symmetric positive definite with round-off.
-  const Mat3 I_KH = Mat3::Identity() - K * H;
+  const Mat4 I_KH = Mat4::Identity() - K * H;
   P_ = I_KH * P_ * I_KH.transpose() + (noise_var * K) * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   return true;
@@ -222,14 +230,15 @@ bool WindEstimator::scalar_update(double innovation, const Eigen::RowVector3d& H
 
 void WindEstimator::check_and_publish(const WindInput& in) {
   const bool sane = x_.allFinite() && P_.allFinite() && x_.head<2>().norm() <= p_.max_wind_mps &&
-                    x_.z() < 5.0 && x_.z() > -20.0;
+                    x_(2) < 5.0 && x_(2) > -20.0 && std::fabs(x_(3)) <= kMaxLateralBiasMps2;
   if (!sane) {
     ++est_.resets;
     reset();
   }
   est_.wind_ned_mps = Vec3(x_.x(), x_.y(), 0.0);
   est_.covariance_m2ps2 = P_.topLeftCorner<2, 2>();
-  est_.side_force_gain_per_m = std::exp(x_.z());
+  est_.side_force_gain_per_m = std::exp(x_(2));
+  est_.lateral_bias_mps2 = x_(3);
   const Eigen::Vector2d eig = eigenvalues(est_.covariance_m2ps2);
   const double bound = p_.valid_std_mps * p_.valid_std_mps;
   est_.valid = sane && eig(1) <= bound;

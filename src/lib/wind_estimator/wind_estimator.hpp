@@ -5,8 +5,10 @@
 // accelerometer's lateral specific force (the rotors thrust along x_b only) is, to first order,
 //   f_y = -k V_a v_a,y,   v_a = R^T (v - w),   V_a = |v_a|,
 // with k = 0.5 rho S |C_Y,beta| / m > 0 [1/m] a property of the airframe the filter is not told.
-// The filter's state is (w_N, w_E, ln k): every sample constrains the wind along the span y_b, and
-// as y_b sweeps the horizon in turns both horizontal components become observable. Its fixed
+// The filter's state is (w_N, w_E, ln k, b_y), b_y the accelerometer's lateral bias that the
+// navigation filter leaves (a body-fixed offset a wind would otherwise absorb): every sample
+// constrains the wind along the span y_b, and as y_b sweeps the horizon in turns both horizontal
+// components become observable and separate from the body-fixed bias. Its fixed
 // point does not depend on k: it is the wind at which the vehicle, coordinated with the estimate,
 // feels no side force (PX4 EKF2's synthetic-sideslip fusion, measured here instead of assumed),
 // so a poor guess of k only changes how fast it gets there. Vertical wind is not observable
@@ -38,6 +40,8 @@ struct WindEstimatorParams {
   double initial_gain_per_m = 0.02;  // k guess; the fixed point does not depend on it
   double gain_log_std = 1.0;         // 1-sigma of ln k, initial and at most
   double gain_log_random_walk_rts = 0.02;
+  double lateral_bias_std_mps2 = 0.1;  // prior 1-sigma of b_y (IMU turn-on bias class)
+  double lateral_bias_random_walk_mps2_rts = 0.001;
   double min_airspeed_mps = 7.0;       // fuse only in wing-borne flight (ground or air speed above)
   double valid_std_mps = 0.7;          // valid when both horizontal 1-sigmas are below this
   double max_wind_mps = 20.0;          // a larger estimate is not believed: reset
@@ -53,8 +57,9 @@ struct WindEstimatorParams {
   // Share of the estimate given to the air-relative models: ramps to 1 over use_ramp_s once
   // the estimate is in use (its best-observed horizontal direction converged up to the gain k: a
   // straight flight observes the wind along the span, which is what coordination needs, while
-  // the along-track component stays at its prior, zero, until a turn observes it), and is faded with the ground speed between zero_speed_mps (hover:
-  // the low-speed models of the controllers carry the wind there) and full_speed_mps.
+  // the along-track component stays at its prior, zero, until a turn observes it), and is faded
+  // with the ground speed between zero_speed_mps (hover: the low-speed models of the controllers
+  // carry the wind there) and full_speed_mps.
   double use_ramp_s = 0.5;
   double zero_speed_mps = 3.0;
   double full_speed_mps = 6.0;
@@ -62,15 +67,17 @@ struct WindEstimatorParams {
 
 bool valid(const WindEstimatorParams& p);
 
-// The measurement model f_y = -k V_a v_a,y at state x = (w_N, w_E, ln k) and its Jacobian.
+using StateVec = Eigen::Vector4d;  // (w_N, w_E, ln k, b_y)
+
+// The measurement model f_y = -k V_a v_a,y + b_y at state x and its Jacobian.
 struct LateralForceModel {
   double force_mps2 = 0.0;
-  Eigen::RowVector3d jacobian = Eigen::RowVector3d::Zero();  // d f_y / d x
+  Eigen::RowVector4d jacobian = Eigen::RowVector4d::Zero();  // d f_y / d x
   double airspeed_mps = 0.0;                                 // V_a
 };
 LateralForceModel lateral_force_model(const Eigen::Quaterniond& attitude,
                                       const Eigen::Vector3d& velocity_ned_mps,
-                                      const Eigen::Vector3d& state);
+                                      const StateVec& state);
 
 // One IMU-rate sample of the navigation state.
 struct WindInput {
@@ -84,7 +91,8 @@ struct WindEstimate {
   Eigen::Vector3d wind_ned_mps = Eigen::Vector3d::Zero();      // D always 0 (not estimated)
   Eigen::Matrix2d covariance_m2ps2 = Eigen::Matrix2d::Zero();  // of (N, E)
   double side_force_gain_per_m = 0.0;                          // k
-  bool valid = false;   // both horizontal 1-sigmas below valid_std_mps
+  double lateral_bias_mps2 = 0.0;                              // b_y
+  bool valid = false;  // both horizontal 1-sigmas below valid_std_mps
   // The smaller horizontal 1-sigma given the side-force gain below valid_std_mps: the models
   // use the estimate.
   bool in_use = false;
@@ -123,12 +131,12 @@ class WindEstimator {
 
  private:
   using Vec3 = Eigen::Vector3d;
-  using Mat3 = Eigen::Matrix3d;
+  using Mat4 = Eigen::Matrix4d;
   void predict(double dt_s);
   void fuse_lateral_force(const WindInput& in, double mean_fy_mps2);
   void fuse_airspeed(const WindInput& in);
   // Scalar measurement update with Jacobian H; returns false if gated out.
-  bool scalar_update(double innovation, const Eigen::RowVector3d& H, double noise_var,
+  bool scalar_update(double innovation, const Eigen::RowVector4d& H, double noise_var,
                      double* test_ratio);
   void check_and_publish(const WindInput& in);
   void drop_pitot();
@@ -139,8 +147,8 @@ class WindEstimator {
 
   WindEstimatorParams p_;
   bool params_ok_ = false;
-  Vec3 x_ = Vec3::Zero();  // (w_N, w_E, ln k)
-  Mat3 P_ = Mat3::Zero();
+  StateVec x_ = StateVec::Zero();
+  Mat4 P_ = Mat4::Zero();
   int window_count_ = 0;
   double window_fy_sum_ = 0.0;
   bool have_airspeed_ = false;

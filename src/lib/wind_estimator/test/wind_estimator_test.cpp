@@ -23,6 +23,7 @@ struct Flight {
   double noise_mps2 = 0.2;
   bool coordinate_with_estimate = true;  // else with the ground velocity (sideslip stays)
   double pitot_stuck_after_s = -1.0;     // >= 0: the pitot holds its reading from then on
+  double lateral_bias_mps2 = 0.0;        // accelerometer bias the navigation filter left
   bool pitot = false;
 };
 
@@ -68,8 +69,10 @@ Result fly(const Flight& f, double turns, WindEstimator* est) {
     WindInput in;
     in.attitude = q;
     in.velocity_ned_mps = v;
-    in.specific_force_b_mps2 =
-        Vector3d(9.0, -f.true_gain_per_m * va_b.norm() * va_b.y() + f.noise_mps2 * n01(rng), -9.0);
+    in.specific_force_b_mps2 = Vector3d(
+        9.0,
+        -f.true_gain_per_m * va_b.norm() * va_b.y() + f.lateral_bias_mps2 + f.noise_mps2 * n01(rng),
+        -9.0);
     in.state_valid = true;
     if (f.pitot && i % 8 == 0) {
       const bool stuck = f.pitot_stuck_after_s >= 0.0 && t >= f.pitot_stuck_after_s;
@@ -116,6 +119,20 @@ TEST(WindEstimator, ConvergesInOpenLoopAndLearnsTheSideForceGain) {
   const Result r = fly(f, 4.0, &est);
   EXPECT_LT(r.final_error_mps, 0.3);
   EXPECT_NEAR(r.estimate.side_force_gain_per_m, f.true_gain_per_m, 0.3 * f.true_gain_per_m);
+}
+
+// A body-fixed lateral accelerometer offset looks like a wind along the span in straight flight;
+// turns separate the two.
+TEST(WindEstimator, LateralAccelerometerBiasIsNotTakenForWind) {
+  for (const Vector3d& wind : {Vector3d(0.0, 0.0, 0.0), Vector3d(3.0, -2.0, 0.0)}) {
+    Flight f;
+    f.wind_ned = wind;
+    f.lateral_bias_mps2 = 0.1;
+    WindEstimator est;
+    const Result r = fly(f, 3.0, &est);
+    EXPECT_LT(r.final_error_mps, 0.15) << "wind " << wind.transpose();
+    EXPECT_NEAR(r.estimate.lateral_bias_mps2, 0.1, 0.03);
+  }
 }
 
 TEST(WindEstimator, FixedPointDoesNotDependOnTheGainGuess) {
@@ -217,12 +234,12 @@ TEST(WindEstimator, ModelWindFadesWithGroundSpeed) {
 TEST(WindEstimator, LateralForceJacobianMatchesFiniteDifferences) {
   const Vector3d v(10.0, 5.0, 0.5);
   const Eigen::Quaterniond q = level_attitude(Vector3d(1.0, 0.2, 0.0), 0.4);
-  const Vector3d x0(1.0, -2.0, std::log(0.03));
+  const StateVec x0(1.0, -2.0, std::log(0.03), 0.07);
   const LateralForceModel m = lateral_force_model(q, v, x0);
   const Vector3d va_b = q.conjugate() * (v - Vector3d(1.0, -2.0, 0.0));
-  EXPECT_NEAR(m.force_mps2, -0.03 * va_b.norm() * va_b.y(), 1e-12);
-  for (int i = 0; i < 3; ++i) {
-    Vector3d dx = Vector3d::Zero();
+  EXPECT_NEAR(m.force_mps2, -0.03 * va_b.norm() * va_b.y() + 0.07, 1e-12);
+  for (int i = 0; i < 4; ++i) {
+    StateVec dx = StateVec::Zero();
     dx(i) = 1e-6;
     const double numeric = (lateral_force_model(q, v, x0 + dx).force_mps2 -
                             lateral_force_model(q, v, x0 - dx).force_mps2) /
