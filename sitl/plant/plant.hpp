@@ -15,7 +15,8 @@
 // force points up.
 //
 // Aerodynamics: the airframe model's wrench, made continuous on the span axis where alpha is
-// undefined (continuous_aero.hpp, PlantParams::aero_span_cone_half_angle_rad).
+// undefined (continuous_aero.hpp, PlantParams::aero_span_cone_half_angle_rad), plus roll and yaw
+// rate damping (PlantParams::aero_rate_damping), which the static airframe data lack.
 //
 // Physics rate: the accuracy depends on the step (CVODE's history is kept across the step
 // boundaries, see IntegratorParams). Against an RK4 reference over a 3 s manoeuvre with 400 Hz

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aero/air_angles.hpp"
 #include "plant/continuous_aero.hpp"
 #include "plant/thrust_mixing.hpp"
 
@@ -17,7 +18,18 @@ TailsitterDynamics::TailsitterDynamics(const PlantParams& params, const aero::Ae
       inertia_inv_(params.inertia_kgm2.inverse()),
       spin_dir_(rotor_spin_directions()),
       inv_mass_(1.0 / params.mass_kg),
-      inv_rate_hold_tau_(1.0 / params.ground.rate_hold_time_constant_s) {}
+      inv_rate_hold_tau_(1.0 / params.ground.rate_hold_time_constant_s) {
+  // rho S b^2 / 4 * (C_lp, 0, C_nr): moment per (airspeed x body rate).
+  const AeroRateDamping& d = params.aero_rate_damping;
+  const double scale = 0.25 * d.air_density_kg_per_m3 * d.reference_area_m2 * d.reference_span_m *
+                       d.reference_span_m;
+  damping_per_speed_ = scale * Eigen::Vector3d(d.roll_damping_per_rad, 0.0, d.yaw_damping_per_rad);
+}
+
+double TailsitterDynamics::damping_speed(const Eigen::Vector3d& v_air_b) {
+  // Saturated as the airframe models' speed (air_angles.hpp), so every finite state stays finite.
+  return v_air_b.allFinite() ? std::min(v_air_b.norm(), aero::kMaxAirspeedMps) : 0.0;
+}
 
 bool TailsitterDynamics::derivative(const double* x, const Eigen::Vector4d& f, const HeldInputs& u,
                                     double* x_dot, DynamicsDetail* detail) const {
@@ -41,6 +53,7 @@ bool TailsitterDynamics::derivative(const double* x, const Eigen::Vector4d& f, c
   aero::AeroWrench aero;
   if (aero_ != nullptr) {
     aero = continuous_wrench(*aero_, v_air_b, params_.aero_span_cone_half_angle_rad);
+    aero.moment_b_nm += damping_per_speed_.cwiseProduct(w) * damping_speed(v_air_b);
   }
 
   const Eigen::Vector4d thrust_wrench = mixing_ * f;  // [F_x, M_x, M_y, M_z]

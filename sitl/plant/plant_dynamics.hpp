@@ -38,7 +38,7 @@ struct DynamicsDetail {
   Eigen::Vector3d free_acceleration_ned_mps2 = Eigen::Vector3d::Zero();  // before ground reaction
   Eigen::Vector3d specific_force_b_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d air_velocity_b_mps = Eigen::Vector3d::Zero();
-  aero::AeroWrench aero_wrench;
+  aero::AeroWrench aero_wrench;  // the airframe's (continuous_aero.hpp) plus the rate damping
 };
 
 class TailsitterDynamics {
@@ -61,6 +61,8 @@ class TailsitterDynamics {
   Eigen::Vector4d spin_dir_;
   double inv_mass_;
   double inv_rate_hold_tau_;
+  Eigen::Vector3d damping_per_speed_;  // AeroRateDamping: moment / (airspeed x body rate)
+  static double damping_speed(const Eigen::Vector3d& v_air_b);
 };
 
 }  // namespace apflight::sitl

@@ -60,6 +60,15 @@ const char* plant_params_error(const PlantParams& p) {
   if (!(p.aero_span_cone_half_angle_rad >= 0.0 && p.aero_span_cone_half_angle_rad < 1.5)) {
     return "aero_span_cone_half_angle_rad must be in [0, 1.5) rad";
   }
+  const AeroRateDamping& d = p.aero_rate_damping;
+  if (!non_negative(d.air_density_kg_per_m3) || !non_negative(d.reference_area_m2) ||
+      !non_negative(d.reference_span_m)) {
+    return "aero_rate_damping: density, area and span must be finite and >= 0";
+  }
+  if (!(d.roll_damping_per_rad <= 0.0 && d.yaw_damping_per_rad <= 0.0) ||
+      !std::isfinite(d.roll_damping_per_rad) || !std::isfinite(d.yaw_damping_per_rad)) {
+    return "aero_rate_damping: C_lp and C_nr must be finite and <= 0 (damping)";
+  }
   return nullptr;
 }
 

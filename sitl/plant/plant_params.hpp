@@ -63,6 +63,19 @@ struct IntegratorParams {
   bool reinit_every_step = false;
 };
 
+// Aerodynamic roll and yaw rate damping, the dynamic derivatives the static airframe data lack
+// (sitl/airframes/README.md, "Rate damping"): in frame B,
+//   M_Bx += q S b C_lp (p b / 2V),  M_Bz += q S b C_nr (r b / 2V),  i.e. (rho S b^2 V / 4) C p,
+// with V the airspeed and p, r the body rates about x_B and z_B. They damp the lateral motion the
+// sideslip moments (dihedral, weathercock) excite. Zero coefficients: none. Only with an airframe.
+struct AeroRateDamping {
+  double air_density_kg_per_m3 = 1.225;
+  double reference_area_m2 = 0.25;      // S
+  double reference_span_m = 1.10;       // b
+  double roll_damping_per_rad = -0.45;  // C_lp
+  double yaw_damping_per_rad = -0.03;   // C_nr
+};
+
 struct PlantParams {
   double mass_kg = 2.0;
   Eigen::Matrix3d inertia_kgm2 =
@@ -79,6 +92,7 @@ struct PlantParams {
   // without it lyu_global is discontinuous there and CVODE fails in a crosswind hover.
   // 0: the model as it is.
   double aero_span_cone_half_angle_rad = 5.0 * std::numbers::pi / 180.0;
+  AeroRateDamping aero_rate_damping;
 };
 
 // nullptr if the parameters are usable, otherwise a static description of the first problem.

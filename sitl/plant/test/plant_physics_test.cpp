@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "plant/plant.hpp"
+#include "test_aero_models.hpp"
 
 namespace apflight::sitl {
 namespace {
@@ -179,6 +180,55 @@ TEST(PlantPhysics, RotorGyroscopicMoment) {
   const double wz_dot = plant.state().body_rate_radps.z() / step;
   EXPECT_NEAR(wz_dot, h_x / p.inertia_kgm2(2, 2), 1e-3 * std::abs(h_x / p.inertia_kgm2(2, 2)));
   EXPECT_GT(std::abs(h_x), 1e-3);
+}
+
+// Roll and yaw rate damping (AeroRateDamping): in a steady airflow with no other moment, a roll
+// rate about x_B decays as exp(-t / tau), tau = I_xx / (rho S b^2 V |C_lp| / 4), and so does a
+// yaw rate about z_B with C_nr; without an airframe model there is none.
+TEST(PlantPhysics, RollAndYawRateDampingInTheAirflow) {
+  PlantParams p;
+  p.gravity_mps2 = 0.0;  // the airflow stays steady: no fall, no thrust
+  const AeroRateDamping& d = p.aero_rate_damping;
+  const double speed = 12.0;
+  const double per_rate = 0.25 * d.air_density_kg_per_m3 * d.reference_area_m2 *
+                          d.reference_span_m * d.reference_span_m * speed;
+  test::ZeroAero aero;
+  for (int axis : {0, 2}) {
+    Plant plant(p, &aero);
+    PlantState s0;
+    s0.position_ned_m = Eigen::Vector3d(0.0, 0.0, -100.0);
+    s0.attitude_b_to_ned = Eigen::Quaterniond::Identity();  // x_B north, level
+    s0.velocity_ned_mps = Eigen::Vector3d(speed, 0.0, 0.0);
+    s0.body_rate_radps = 0.5 * Eigen::Vector3d::Unit(axis);
+    ASSERT_TRUE(plant.reset(s0));
+    const double c = axis == 0 ? d.roll_damping_per_rad : d.yaw_damping_per_rad;
+    const double tau = p.inertia_kgm2(axis, axis) / (per_rate * std::abs(c));
+    const double t_end = 0.2;
+    for (int k = 0; k < 400; ++k) ASSERT_TRUE(plant.step(t_end / 400));
+    // The body rotates about the axis it spins on: the airflow in B stays [V, 0, 0].
+    EXPECT_NEAR(plant.state().body_rate_radps(axis), 0.5 * std::exp(-t_end / tau), 1e-6) << axis;
+    EXPECT_LT(plant.outputs().aero_wrench.moment_b_nm(axis), 0.0) << axis;  // against the rate
+  }
+  // No airframe: no aerodynamics at all, no damping.
+  Plant bare(p, nullptr);
+  PlantState s0;
+  s0.position_ned_m = Eigen::Vector3d(0.0, 0.0, -100.0);
+  s0.velocity_ned_mps = Eigen::Vector3d(speed, 0.0, 0.0);
+  s0.attitude_b_to_ned = Eigen::Quaterniond::Identity();
+  s0.body_rate_radps = Eigen::Vector3d(0.5, 0.0, 0.0);
+  ASSERT_TRUE(bare.reset(s0));
+  for (int k = 0; k < 400; ++k) ASSERT_TRUE(bare.step(0.0005));
+  EXPECT_NEAR(bare.state().body_rate_radps.x(), 0.5, 1e-9);
+}
+
+TEST(PlantPhysics, RateDampingParametersAreChecked) {
+  PlantParams p;
+  EXPECT_EQ(plant_params_error(p), nullptr);
+  p.aero_rate_damping.roll_damping_per_rad = 0.1;  // would feed energy in
+  EXPECT_NE(plant_params_error(p), nullptr);
+  p = PlantParams{};
+  p.aero_rate_damping.reference_span_m = std::nan("");
+  EXPECT_NE(plant_params_error(p), nullptr);
 }
 
 }  // namespace

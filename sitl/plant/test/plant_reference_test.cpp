@@ -47,9 +47,20 @@ struct Reference {
                  cm = p.geometry.torque_coefficient_m;
     const Eigen::Vector3d r[4] = {{0, dy, dz}, {0, dy, -dz}, {0, -dy, dz}, {0, -dy, -dz}};
     const double spin[4] = {-1.0, 1.0, 1.0, -1.0};  // rotor spin about +x_B; drag torque opposes it
-    const aero::AeroWrench a = aero->wrench(s.R.transpose() * (s.v - wind(t)));
+    const Eigen::Vector3d v_air = s.R.transpose() * (s.v - wind(t));
+    const aero::AeroWrench a = aero->wrench(v_air);
     Eigen::Vector3d force = a.force_b_n;
     Eigen::Vector3d moment = a.moment_b_nm;
+    // Rate damping, textbook form: q S b C (omega b / 2V).
+    const AeroRateDamping& dmp = p.aero_rate_damping;
+    const double speed = v_air.norm();
+    const double qsb = 0.5 * dmp.air_density_kg_per_m3 * speed * speed * dmp.reference_area_m2 *
+                       dmp.reference_span_m;
+    if (speed > 0.0) {
+      const double per_rate = qsb * dmp.reference_span_m / (2.0 * speed);
+      moment += per_rate * Eigen::Vector3d(dmp.roll_damping_per_rad * s.w.x(), 0.0,
+                                           dmp.yaw_damping_per_rad * s.w.z());
+    }
     Eigen::Vector3d h_rotor = Eigen::Vector3d::Zero();
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector3d thrust(s.f(i), 0, 0);
