@@ -152,9 +152,12 @@ TEST(SitlFlight, HoverInSteadyWind) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(r.metrics["crashed"].get<bool>()) << r.output;
   EXPECT_LE(r.metrics["maxae_m"].get<double>(), 1.0) << r.output;
-  // The hold against the wind: 0.48 m RMSE without the MPC's low-speed disturbance estimate
-  // (MPC_DIST_GAIN = 0), 0.04 m with it.
-  EXPECT_LE(r.metrics["rmse_m"].get<double>(), 0.15) << r.output;
+  // The hold against the wind: 0.65 m RMSE without the MPC's low-speed disturbance estimate
+  // (MPC_DIST_GAIN = 0), 0.26 m with it. Before the plant's sideslip moments these were 0.43 and
+  // 0.04 m: this oblique wind now yaws the hovering vehicle about x_b (lyu_global's Cl: the
+  // wing's centre of pressure moves towards the windward tip), against the motors' drag torque,
+  // their only authority about that axis, which it saturates (sitl/airframes/README.md).
+  EXPECT_LE(r.metrics["rmse_m"].get<double>(), 0.35) << r.output;
   EXPECT_GT(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.0) << r.output;
   EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.1) << r.output;
 }

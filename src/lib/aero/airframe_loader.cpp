@@ -234,7 +234,7 @@ std::unique_ptr<LyuGlobalModel> load_lyu_global(const std::filesystem::path& fil
 
 std::unique_ptr<AeroModel> load_airframe(std::string_view name,
                                          const std::filesystem::path& airframe_dir,
-                                         std::string* error) {
+                                         std::string* error, const AirframeOptions& options) {
   const std::string file_name = airframe_file_name(name);
   if (file_name.empty()) {
     if (error) {
@@ -245,9 +245,15 @@ std::unique_ptr<AeroModel> load_airframe(std::string_view name,
     return nullptr;
   }
   const std::filesystem::path file = airframe_dir / file_name;
-  if (name == "phi_theory") return load_phi_theory(file, error);
-  if (name == "ma_bspline") return load_ma_bspline(file, error);
-  return load_lyu_global(file, error);
+  if (name == "lyu_global") return load_lyu_global(file, error, options.lyu);
+  std::unique_ptr<AeroModel> base;
+  if (name == "phi_theory") base = load_phi_theory(file, error);
+  if (name == "ma_bspline") base = load_ma_bspline(file, error);
+  if (!base || !options.sideslip) return base;
+  std::string why;
+  auto model = SideslipAirframe::create(std::move(base), options.sideslip_params, &why);
+  if (!model) set_error(error, file, why);
+  return model;
 }
 
 }  // namespace apflight::aero

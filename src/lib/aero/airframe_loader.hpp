@@ -11,6 +11,7 @@
 #include "aero/lyu_global_model.hpp"
 #include "aero/ma_bspline_model.hpp"
 #include "aero/phi_theory_model.hpp"
+#include "aero/sideslip_model.hpp"
 
 namespace apflight::aero {
 
@@ -25,10 +26,23 @@ std::string airframe_file_name(std::string_view name);
 // $APFLIGHT_SOURCE_DIR/sitl/airframes if set, else the source tree this library was built from.
 std::filesystem::path default_airframe_dir();
 
+// The airframe as the SITL plant flies it (sitl/airframes/README.md). The defaults are the
+// plant's physics; the baselines that may know the model load the bare data with the
+// load_<model> functions below.
+struct AirframeOptions {
+  // phi_theory, ma_bspline: plus the sideslip wrench of sideslip_model.hpp (their data have no
+  // lateral-directional terms). false: the bare data model.
+  bool sideslip = true;
+  SideslipParams sideslip_params;
+  // lyu_global keeps its own side force CY, and here also the sideslip part of its roll and yaw
+  // moments Cl, Cn (not their values at zero sideslip; sitl/airframes/README.md).
+  LyuGlobalOptions lyu{.roll_yaw_moments = true, .roll_yaw_offsets = false};
+};
+
 // By name, from airframe_dir/<airframe_file_name(name)>.
 std::unique_ptr<AeroModel> load_airframe(std::string_view name,
                                          const std::filesystem::path& airframe_dir,
-                                         std::string* error);
+                                         std::string* error, const AirframeOptions& options = {});
 
 // The concrete models from a given file.
 std::unique_ptr<PhiTheoryModel> load_phi_theory(const std::filesystem::path& file,

@@ -204,7 +204,8 @@ std::unique_ptr<LyuGlobalModel> LyuGlobalModel::create(const LyuGlobalParams& pa
   return model;
 }
 
-void LyuGlobalModel::evaluate(const AirFlow& flow, bool with_roll_yaw, double out[6]) const {
+void LyuGlobalModel::evaluate(const AirFlow& flow, bool with_roll_yaw, bool with_roll_yaw_offsets,
+                              double out[6]) const {
   const double alpha = flow.angles.alpha_rad, beta = flow.angles.beta_rad;
   // exp(k alpha) for the five gains from one exp (|20 alpha| <= 63: no overflow).
   double exp_k_alpha[kNumGains];
@@ -241,6 +242,11 @@ void LyuGlobalModel::evaluate(const AirFlow& flow, bool with_roll_yaw, double ou
       with_roll_yaw ? kLayout.num_segments : kLayout.num_segments_without_roll_yaw;
   for (int s = 0; s < num_segments; ++s) {
     const Segment& seg = kLayout.segments[s];
+    if (!with_roll_yaw_offsets && s >= kLayout.num_segments_without_roll_yaw &&
+        (seg.basis == Basis::kLinear || seg.basis == Basis::kLinearPlusPi ||
+         seg.basis == Basis::kLinearMinusPi)) {
+      continue;  // a beta-even (cos^2(beta)) block of Cl or Cn
+    }
     const int b = static_cast<int>(seg.basis);
     const double* values = basis + kBasisOffset[b];
     const double* k = k_.data() + seg.k_offset;
@@ -264,7 +270,7 @@ LyuCoefficients LyuGlobalModel::coefficients(double alpha_rad, double beta_rad) 
   flow.sin_beta = std::sin(beta);
   flow.cos_beta = std::cos(beta);
   double c[kNumCoefficients];
-  evaluate(flow, true, c);
+  evaluate(flow, true, true, c);
   return LyuCoefficients{c[kLiftC], c[kDragC], c[kSideC], c[kRollC], c[kPitchC], c[kYawC]};
 }
 
@@ -274,7 +280,7 @@ AeroWrench LyuGlobalModel::wrench(const Eigen::Vector3d& v_air_b_mps) const {
   if (!sanitize_air_velocity(v_air_b_mps, &v)) return out;
   const AirFlow flow = air_flow(v);
   double c[kNumCoefficients];
-  evaluate(flow, options_.roll_yaw_moments, c);
+  evaluate(flow, options_.roll_yaw_moments, options_.roll_yaw_offsets, c);
   const double speed = flow.angles.airspeed_mps;
   const double q = 0.5 * rho_kg_per_m3_ * speed * speed;
   const double sa = flow.sin_alpha, ca = flow.cos_alpha;

@@ -7,7 +7,9 @@
 // sitl/airframes/README.md; the file supplies rho and the six vectors.
 // F_S = q [-CD, CY, -CL] in the stability frame, F_B = [[ca,0,-sa],[0,1,0],[sa,0,ca]] F_S;
 // M_B = q [0, Cm, 0] (the reference simulator's choice), or q [Cl, Cm, Cn] with
-// LyuGlobalOptions::roll_yaw_moments (a harder plant).
+// LyuGlobalOptions::roll_yaw_moments, optionally without the beta-even parts of Cl and Cn (their
+// values at zero sideslip, which a symmetric airframe does not have; the SITL plant's choice,
+// see sitl/airframes/README.md).
 #include <array>
 #include <memory>
 #include <string>
@@ -26,6 +28,9 @@ struct LyuGlobalParams {
 
 struct LyuGlobalOptions {
   bool roll_yaw_moments = false;  // false: M_B = q [0, Cm, 0] as the reference simulator
+  // With roll_yaw_moments: also the beta-even blocks of Cl and Cn (B, B1, B3: cos^2(beta) times
+  // their value at beta = 0). false: only the odd N_Y blocks, the moments due to sideslip.
+  bool roll_yaw_offsets = true;
 };
 
 // Coefficients (m^2, area folded in): force = q * coefficient, moment = q * coefficient.
@@ -63,7 +68,9 @@ class LyuGlobalModel final : public AeroModel {
   LyuGlobalModel() = default;
   // Coefficients in the order lift, drag, side, pitch, roll, yaw (the last two only if
   // with_roll_yaw); alpha in [-pi, pi], beta in [-pi/2, pi/2].
-  void evaluate(const AirFlow& flow, bool with_roll_yaw, double out[6]) const;
+  // with_roll_yaw_offsets: also the beta-even blocks of roll and yaw.
+  void evaluate(const AirFlow& flow, bool with_roll_yaw, bool with_roll_yaw_offsets,
+                double out[6]) const;
 
   double rho_kg_per_m3_ = 0.0;
   LyuGlobalOptions options_;

@@ -6,6 +6,7 @@
 
 #include "aero/air_angles.hpp"
 #include "aero/airframe_loader.hpp"
+#include "aero/sideslip_model.hpp"
 
 namespace {
 
@@ -25,6 +26,20 @@ TEST(AeroAllocation, WrenchDoesNotAllocate) {
     EXPECT_TRUE(sum.allFinite());
     EXPECT_GT(allocation_count(), 0);  // the counter is live: loading allocated
   }
+}
+
+TEST(AeroAllocation, SideslipWrenchDoesNotAllocate) {
+  namespace aero = apflight::aero;
+  const aero::SideslipParams params;
+  const long before = allocation_count();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 1000; ++i) {  // every attitude, beta over [-90, 90] deg
+    const Eigen::Vector3d v =
+        aero::air_velocity_b(0.1 + 0.03 * i, 0.0063 * i - 3.14, 0.00314 * i - 1.57);
+    sum += aero::sideslip_wrench(params, v, -0.1 * i).moment_b_nm;
+  }
+  EXPECT_EQ(allocation_count(), before);
+  EXPECT_TRUE(sum.allFinite());
 }
 
 }  // namespace
