@@ -15,6 +15,9 @@ usage: apflight-experiments {benchmark,wind,wind-circuits,transition} [--build D
   transition  fast forward / backward transitions (scenario transition_fast) at three
               tangential-acceleration bounds: transition time, height MaxAE, pitch/speed traces.
 
+benchmark, wind and transition fly every run with --turbulence none|light|moderate (default none;
+apflight-sitl's Dryden turbulence, MIL-F-8785C, seeded by --seed); wind-circuits sweeps a list.
+
 Every run is an independent apflight-sitl process writing its own metrics.json under --runs
 (default out/experiments/<experiment>). --emit-jobs FILE writes the command lines instead of
 running them (GNU parallel: `parallel -j 8 < FILE`; Slurm: one line per array task); --merge DIR
@@ -62,9 +65,14 @@ def write(path, text):
 # ----------------------------------------------------------------------------------------------
 # benchmark
 
+def turbulence_args(a):
+    """--turbulence for apflight-sitl (nothing for none: the command lines stay as they were)."""
+    return [] if a.turbulence == "none" else ["--turbulence", a.turbulence]
+
+
 def benchmark_jobs(a):
     return [sitl_jobs.Job(f"{c}/{af}_{v:g}", ["--scenario", "circle", "--speed", f"{v:g}", "--airframe", af,
-                                               "--controller", c, "--seed", str(a.seed)] + a.extra)
+                                               "--controller", c, "--seed", str(a.seed)] + turbulence_args(a) + a.extra)
             for c in a.controllers for af in a.airframes for v in a.speeds]
 
 
@@ -73,7 +81,8 @@ def benchmark_report(a, results):
     lines = [f"# Benchmark: circles, {len(a.airframes)} airframes x {len(a.speeds)} speeds x "
              f"{len(a.controllers)} controllers", "",
              f"Command: `{command_line()}`", "",
-             "No wind, default sensor noise, EKF in the loop, seed %d; errors against the planned trajectory "
+             ("No wind" if a.turbulence == "none" else f"No mean wind, {a.turbulence} Dryden turbulence") +
+             ", default sensor noise, EKF in the loop, seed %d; errors against the planned trajectory "
              "(m), sideslip in level flight (deg). `CRASH` rows fly until the crash; their errors are not "
              "comparable." % a.seed, "",
              "| airframe | speed m/s | controller | RMSE m | MaxAE m | fwd RMSE/MaxAE | level RMSE/MaxAE | "
@@ -197,7 +206,8 @@ def frange(lo, hi, step):
 def wind_jobs(a):
     return [sitl_jobs.Job(f"{a.controller}_{a.airframe}/lon{lon:+g}_cross{cr:+g}",
                           ["--scenario", "line", "--speed", f"{a.speed:g}", "--airframe", a.airframe,
-                           "--controller", a.controller, "--wind", f"{lon:g},{cr:g},0", "--seed", str(a.seed)] + a.extra)
+                           "--controller", a.controller, "--wind", f"{lon:g},{cr:g},0", "--seed", str(a.seed)]
+                          + turbulence_args(a) + a.extra)
             for lon in frange(*a.longitudinal) for cr in frange(*a.cross)]
 
 
@@ -233,7 +243,8 @@ def wind_report(a, results):
     cell = {(r["longitudinal_mps"], r["cross_mps"]): r for r in rows}
     lines = [f"# Wind: operational boundary, {a.controller} on {a.airframe}, line at {a.speed:g} m/s", "",
              f"Command: `{command_line()}`", "",
-             f"MaxAE (m) per cell; longitudinal wind north (+ tailwind, the line flies north), crosswind east. "
+             f"MaxAE (m) per cell; longitudinal wind north (+ tailwind, the line flies north), crosswind east"
+             + ("" if a.turbulence == "none" else f", with {a.turbulence} Dryden turbulence") + ". "
              f"Pass: flown and MaxAE ≤ {a.threshold:g} m (**bold**: fail; ✗: crash in the mission; ✗h: crash in "
              f"the take-off or hold before the mission).", "",
              "| cross \\ long. m/s | " + " | ".join(f"{x:+g}" for x in lons) + " |",
@@ -416,8 +427,8 @@ def transition_jobs(a):
         sc = transition_scenario(a, i, amax, amin)
         for c in a.controllers:
             jobs.append(sitl_jobs.Job(f"{c}_L{i}", ["--scenario", sc, "--speed", f"{a.speed:g}", "--airframe",
-                                                    a.airframe, "--controller", c, "--seed", str(a.seed)] + a.extra,
-                                      post))
+                                                    a.airframe, "--controller", c, "--seed", str(a.seed)]
+                                      + turbulence_args(a) + a.extra, post))
     return jobs
 
 
@@ -545,13 +556,20 @@ def main():
         p.add_argument("--merge", metavar="DIR", help="tabulate the runs already in DIR, fly nothing")
         p.add_argument("extra", nargs="*", help="extra apflight-sitl arguments (after --)")
 
+    def turbulence(p):
+        p.add_argument("--turbulence", default="none", choices=["none", "light", "moderate"],
+                       help="apflight-sitl --turbulence of every flight: Dryden, MIL-F-8785C low altitude, "
+                            "W20 = 7.7 (light) or 15.4 m/s (moderate), seeded by --seed")
+
     b = sub.add_parser("benchmark", help="circles: speeds x airframes x controllers")
     common(b)
+    turbulence(b)
     b.add_argument("--speeds", nargs="+", type=float, default=[8, 10, 12, 14])
     b.add_argument("--airframes", nargs="+", default=["lyu_global", "ma_bspline", "phi_theory"])
     b.add_argument("--controllers", nargs="+", default=CONTROLLERS)
     w = sub.add_parser("wind", help="longitudinal x crosswind sweep")
     common(w)
+    turbulence(w)
     w.add_argument("--longitudinal", nargs=3, type=float, default=[-4, 4, 1], metavar=("MIN", "MAX", "STEP"))
     w.add_argument("--cross", nargs=3, type=float, default=[-4, 4, 1], metavar=("MIN", "MAX", "STEP"))
     w.add_argument("--speed", type=float, default=12.0)
@@ -570,6 +588,7 @@ def main():
     c.add_argument("--controller", default="ap-mpc")
     t = sub.add_parser("transition", help="fast transitions at three aggressiveness levels")
     common(t)
+    turbulence(t)
     t.add_argument("--levels", nargs="+", default=["4:4.5", "6:6.5", "8:8.5"],
                    help="tangential-acceleration bounds a_max:a_min per level [m/s^2]")
     t.add_argument("--speed", type=float, default=12.0)

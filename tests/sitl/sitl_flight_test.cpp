@@ -270,3 +270,26 @@ TEST(SitlFlight, BadInputIsRejectedWithExitCode2) {
   EXPECT_EQ(fly("bad5", "--fault gnss_outage@-1:5").exit_code, 2);
   EXPECT_EQ(fly("bad6", "--fault magnet_storm@3:1").exit_code, 2);
 }
+
+// A malformed --wind or --turbulence value: exit 2 (not CLI11's own codes, e.g. 106 for a
+// failed validator) and the expected format on stderr, before anything is planned or flown.
+TEST(SitlFlight, MalformedWindOrTurbulenceExitsWith2AndSaysTheFormat) {
+  for (const char* wind : {"1,2", "1,2,3,4", "0,4x,0", "north", "0,,0", "nan,0,0", "1e999,0,0"}) {
+    const FlightRun r = fly("bad_wind", std::string("--wind ") + wind);
+    EXPECT_EQ(r.exit_code, 2) << wind << ": " << r.output;
+    EXPECT_NE(r.output.find("expected N,E,D"), std::string::npos) << wind << ": " << r.output;
+    EXPECT_FALSE(r.metrics.is_object()) << wind;
+  }
+  for (const char* turbulence : {"severe", "Light", "7.7", "\"\""}) {
+    const FlightRun r = fly("bad_turbulence", std::string("--turbulence ") + turbulence);
+    EXPECT_EQ(r.exit_code, 2) << turbulence << ": " << r.output;
+    EXPECT_NE(r.output.find("expected none | light | moderate"), std::string::npos)
+        << turbulence << ": " << r.output;
+  }
+  // A missing value is CLI11's parse error: also 2, with its message.
+  for (const char* args : {"--wind", "--turbulence"}) {
+    const FlightRun r = fly("bad_missing", args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(args), std::string::npos) << r.output;
+  }
+}
