@@ -30,6 +30,7 @@ import math
 import os
 import re
 import shlex
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -56,6 +57,22 @@ def command_line():
     return "apflight-experiments " + " ".join(shlex.quote(a) for a in sys.argv[1:])
 
 
+def source_commit():
+    """The commit of the source tree, with "+changes" when files outside docs/ differ from it."""
+    try:
+        head = subprocess.run(["git", "-C", SRC, "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", SRC, "status", "--porcelain", "--untracked-files=no", "--", ".",
+                                ":(exclude)docs"], capture_output=True, text=True, check=True).stdout.strip()
+        return head + ("+changes" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def provenance():
+    return f"Command: `{command_line()}`, commit `{source_commit()}`"
+
+
 def write(path, text):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as f:
@@ -80,7 +97,7 @@ def benchmark_report(a, results):
     by = {(j.args[7], j.args[5], float(j.args[3])): (rc, m) for j, rc, m in results}
     lines = [f"# Benchmark: circles, {len(a.airframes)} airframes x {len(a.speeds)} speeds x "
              f"{len(a.controllers)} controllers", "",
-             f"Command: `{command_line()}`", "",
+             provenance(), "",
              ("No wind" if a.turbulence == "none" else f"No mean wind, {a.turbulence} Dryden turbulence") +
              ", default sensor noise, EKF in the loop, seed %d; errors against the planned trajectory "
              "(m), sideslip in level flight (deg). `CRASH` rows fly until the crash; their errors are not "
@@ -242,7 +259,7 @@ def wind_report(a, results):
     lons, crs = frange(*a.longitudinal), frange(*a.cross)
     cell = {(r["longitudinal_mps"], r["cross_mps"]): r for r in rows}
     lines = [f"# Wind: operational boundary, {a.controller} on {a.airframe}, line at {a.speed:g} m/s", "",
-             f"Command: `{command_line()}`", "",
+             provenance(), "",
              f"MaxAE (m) per cell; longitudinal wind north (+ tailwind, the line flies north), crosswind east"
              + ("" if a.turbulence == "none" else f", with {a.turbulence} Dryden turbulence") + ". "
              f"Pass: flown and MaxAE ≤ {a.threshold:g} m (**bold**: fail; ✗: crash in the mission; ✗h: crash in "
@@ -348,7 +365,7 @@ def circuit_row(j, rc, m):
 def circuit_report(a, results):
     rows = [circuit_row(j, rc, m) for j, rc, m in results]
     lines = [f"# Wind: circuits, {a.controller}, {a.speed:g} m/s circle and figure-eight", "",
-             f"Command: `{command_line()}`", "",
+             provenance(), "",
              "Wind from 8 directions (clockwise from north, the direction it blows from), constant, without and "
              "with Dryden turbulence (MIL-F-8785C). Per cell: MaxAE [m] / level-flight air-relative sideslip max "
              "[deg] / level-flight alpha std [deg] / wind-estimate RMS error after the first full turn [m/s]. "
@@ -378,10 +395,14 @@ def circuit_report(a, results):
                             cells.append(txt if good else f"**{txt}**")
                     lines.append(f"| {airframe} | {scenario} | {speed:g} | " + " | ".join(cells) + " |")
         sel = [r for r in rows if r["turbulence"] == turb]
-        lines += ["", f"{turb}: {sum(r['flown'] for r in sel)} of {len(sel)} flown without a crash; MaxAE within its "
-                      f"bound in {sum(r['pass_maxae'] for r in sel)}; sideslip and alpha spread within theirs in "
-                      f"{sum(r['pass_air'] for r in sel)}; wind estimate within 0.5 m/s in "
-                      f"{sum(r['pass_wind_estimate'] for r in sel)}.", ""]
+        flown = [r for r in sel if r["flown"]]
+        summary = (f"{turb}: {len(flown)} of {len(sel)} flown without a crash; MaxAE within its bound in "
+                   f"{sum(r['pass_maxae'] for r in sel)}")
+        if turb == "none":
+            summary += (f"; sideslip ≤ 5° in {sum(r['sideslip_deg'] <= 5.0 for r in flown)}, alpha std ≤ 5° in "
+                        f"{sum(r['alpha_std_deg'] <= 5.0 for r in flown)}, wind estimate within 0.5 m/s in "
+                        f"{sum(r['wind_rms_error_mps'] <= 0.5 for r in flown)}")
+        lines += ["", summary + ".", ""]
     write(os.path.join(a.results, f"wind_circuits_{a.controller}.md"), "\n".join(lines) + "\n")
     write(os.path.join(a.results, f"wind_circuits_{a.controller}.json"),
           json.dumps({"command": command_line(), "cells": rows}, indent=1) + "\n")
@@ -480,7 +501,7 @@ def transition_traces(d, cruise_mps):
 
 
 def transition_report(a, results):
-    lines = [f"# Fast transitions on {a.airframe} at {a.speed:g} m/s", "", f"Command: `{command_line()}`", "",
+    lines = [f"# Fast transitions on {a.airframe} at {a.speed:g} m/s", "", provenance(), "",
              "Levels: the planner's tangential-acceleration bounds a_max / a_min (m/s²) of scenario "
              "transition_fast. Transition times on the flown speed: forward from 0.5 m/s to 90 % of the "
              "cruise speed, backward from the last 90 % to 0.5 m/s; peak tangential acceleration / deceleration "
