@@ -58,12 +58,13 @@ def command_line():
 
 
 def source_commit():
-    """The commit of the source tree, with "+changes" when files outside docs/ differ from it."""
+    """The commit of the source tree, with "+changes" when a file that can change a flight differs from it
+    (anything but docs/ and Markdown)."""
     try:
         head = subprocess.run(["git", "-C", SRC, "rev-parse", "--short", "HEAD"], capture_output=True,
                               text=True, check=True).stdout.strip()
         dirty = subprocess.run(["git", "-C", SRC, "status", "--porcelain", "--untracked-files=no", "--", ".",
-                                ":(exclude)docs"], capture_output=True, text=True, check=True).stdout.strip()
+                                ":(exclude)docs", ":(exclude)*.md"], capture_output=True, text=True, check=True).stdout.strip()
         return head + ("+changes" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
