@@ -162,6 +162,64 @@ TEST(SitlFlight, HoverInSteadyWind) {
   EXPECT_LE(r.metrics["estimator"]["pos_rms_m"].get<double>(), 0.1) << r.output;
 }
 
+// What the wind estimate said over a flight (ULog wind_estimate records).
+struct WindLog {
+  int records = 0;
+  bool pitot_used = false;    // pitot_in_use seen
+  bool pitot_failed = false;  // pitot_failed at the end
+  double max_model_wind_mps = 0.0;
+};
+WindLog wind_log(const std::string& ulog_path) {
+  WindLog w;
+  for_each_ulog_record(ulog_path, [&](const std::string& topic, const auto& field) {
+    if (topic != "wind_estimate") return;
+    ++w.records;
+    w.pitot_used |= field("pitot_in_use", 0) != 0.0;
+    w.pitot_failed = field("pitot_failed", 0) != 0.0;
+    w.max_model_wind_mps =
+        std::max(w.max_model_wind_mps,
+                 std::hypot(field("model_wind_ned_mps", 0), field("model_wind_ned_mps", 1)));
+  });
+  return w;
+}
+
+// 4 m/s of crosswind on the 12 m/s circle (phi_theory): the onboard estimate converges within
+// the flight and the vehicle flies coordinated with the air. Measured (docs/wind.md): MaxAE
+// 0.34 m and an estimate 0.31 m/s RMS off the plant's wind; the wind-free stack
+// (WND_EN=0) flies the same circle with 2.3 m.
+TEST(SitlFlight, CircleInCrosswindWithTheOnboardWindEstimate) {
+  const char* args = "--speed 12 --airframe phi_theory --wind 0,4,0";
+  const FlightRun r = fly("wind_circle", args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_LE(r.metrics["maxae_m"].get<double>(), 0.6) << r.output;
+  const auto& we = r.metrics["wind_estimate"];
+  EXPECT_LE(we["rms_error_mps"].get<double>(), 0.5) << r.output;
+  EXPECT_GE(we["valid_s"].get<double>(), 0.0) << r.output;
+  EXPECT_GE(we["converged_s"].get<double>(), 0.0) << r.output;
+  const WindLog w = wind_log(r.out_dir + "/flight_000.ulg");
+  EXPECT_GT(w.records, 100);
+  EXPECT_NEAR(w.max_model_wind_mps, 4.0, 1.0);  // the models used it
+  const FlightRun off = fly("wind_circle_off", std::string(args) + " --param WND_EN=0");
+  ASSERT_TRUE(off.metrics.is_object()) << off.output;
+  EXPECT_GT(off.metrics["maxae_m"].get<double>(), r.metrics["maxae_m"].get<double>()) << off.output;
+}
+
+// A pitot that sticks at the end of the forward transition is dropped by the wind estimate (its
+// reading stops moving while the airspeed it should see moves) and the flight goes on without it.
+TEST(SitlFlight, StuckPitotIsDroppedAndTheFlightContinues) {
+  const FlightRun r = fly("pitot_stuck",
+                          "--speed 12 --airframe phi_theory --wind 0,4,0 --param SIM_PITOT_EN=1 "
+                          "--fault pitot_stuck@5:20");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(r.metrics["faults_as_expected"].get<bool>()) << r.output;
+  // Measured 0.56 m (0.34 m without a pitot): the estimate it dragged before the drop
+  // re-converges on the side force; the 4 m/s wind target is 1 m.
+  EXPECT_LE(r.metrics["maxae_m"].get<double>(), 1.0) << r.output;
+  const WindLog w = wind_log(r.out_dir + "/flight_000.ulg");
+  EXPECT_TRUE(w.pitot_used);
+  EXPECT_TRUE(w.pitot_failed);
+}
+
 TEST(SitlFlight, Circle8LyuGlobal) {
   expect_circle_targets(fly("circle8_lyu", "--speed 8 --airframe lyu_global"));
 }
