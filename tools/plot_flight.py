@@ -9,6 +9,7 @@ Writes into RUN_DIR:
   speed.png           speed vs time (flown, reference)
   attitude.png        pitch of the thrust axis and tilt of the lateral axis (flown, reference)
   sideslip.png        sideslip angle vs time
+  wind.png            onboard wind estimate (and the share the models use) vs the plant's wind
   body_rates.png      body rates (flown, MPC command)
   cz.png              online c_z estimate, the learnt slope dc_z/dalpha and the MPC's kappa
   external_moment.png the rate loop's external-moment estimate (aerodynamic moment, RC_DOB_HZ)
@@ -207,6 +208,26 @@ def main():
             ax.legend(fontsize=8)
         axes[-1][0].set_xlabel("time [s]")
         save(fig, run, "cz.png")
+
+    we = load(run, "wind_estimate")
+    if we is not None:
+        fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+        for k, name in enumerate(("north", "east")):
+            ax = axes[k]
+            shade_phases(ax, ref)
+            ax.plot(gt["t_s"], gt[f"wind_mps[{k}]"], color="0.5", lw=0.8, label="plant (truth)")
+            ax.plot(we["t_s"], we[f"wind_ned_mps[{k}]"], "C0", label="estimate")
+            ax.plot(we["t_s"], we[f"model_wind_ned_mps[{k}]"], "C3--", lw=1, label="used by the models")
+            sd = [2.0 * v ** 0.5 for v in we[f"wind_variance_m2ps2[{k}]"]]
+            lo = [w - s for w, s in zip(we[f"wind_ned_mps[{k}]"], sd)]
+            hi = [w + s for w, s in zip(we[f"wind_ned_mps[{k}]"], sd)]
+            ax.fill_between(we["t_s"], [max(x, -10.0) for x in lo], [min(x, 10.0) for x in hi], color="C0",
+                            alpha=0.15, lw=0, label="2-sigma")
+            ax.set_ylabel(f"wind {name} [m/s]")
+        axes[0].legend(fontsize=8, ncol=4)
+        axes[0].set_title("Onboard wind estimate")
+        axes[1].set_xlabel("time [s]")
+        save(fig, run, "wind.png")
 
     rs = load(run, "rate_setpoint")
     if rs is not None and "external_moment_nm[0]" in rs:
