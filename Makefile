@@ -76,7 +76,7 @@ clean:
 	@rm -rf $(BUILD_DIR)
 
 # ASan + UBSan + libFuzzer (clang): one tree for the sanitized test suite and the fuzz targets.
-# No benchmarks there; SANITIZE_CTEST_ARGS can exclude tests (see README, Reliability).
+# No benchmarks there; SANITIZE_CTEST_ARGS can exclude tests (see docs/reliability.md).
 # Warnings are errors here as in the GCC trees (WERROR, default ON), clang's extra ones included.
 SANITIZE_DIR ?= build/sanitize
 FUZZ_SECONDS ?= 30

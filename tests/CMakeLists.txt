@@ -40,7 +40,7 @@ if(TARGET apflight_sitl)
     add_dependencies(test_sitl_flight apflight_sitl apflight_ulog_tool)
     apflight_test(NAME baseline_flight SOURCES sitl/baseline_flight_test.cpp DEPENDS apflight_test_support TIMEOUT 300 LABELS integration)
     add_dependencies(test_baseline_flight apflight_sitl)
-    # Every fault of the README's Reliability table, flown and checked (tools/fault_table.py).
+    # Every fault of the fault table in docs/reliability.md, flown and checked (tools/fault_table.py).
     add_test(NAME fault_campaign COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/fault_table.py
       --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/test_runs/faults --jobs 1)
     set_tests_properties(fault_campaign PROPERTIES TIMEOUT 900 LABELS integration)

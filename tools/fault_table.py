@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """SITL fault campaign: flies apflight-sitl once per fault case, checks each run's verdict
-(metrics.json: faults[].as_expected, invariants, crash) and prints the README's fault table.
+(metrics.json: faults[].as_expected, invariants, crash) and prints the fault table of docs/reliability.md.
 
   python3 tools/fault_table.py --build build/sitl_default [--jobs 2] [--out out/faults]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fly a grid of SITL flights and print the accuracy table (Markdown) the README quotes.
+"""Fly a grid of SITL flights and print the accuracy table (Markdown) that README.md and docs/results.md quote.
 
 usage: sitl_grid.py [--build build/sitl_default] [--speeds 8 10 12 14] [--airframes ...]
                     [--scenarios circle figure8@12] [--jobs 2] [--out out/grid] [-- extra apflight-sitl args]

@@ -40,7 +40,7 @@ parameters:
     min: 0.01
     max: 1.0
     unit: m
-    description: "Plant truth. Motor displacement toward the belly d_z. 0.3 m (upper and lower motor pairs 0.6 m apart), our stand-in for the paper's inclined motor layout that makes the aerodynamic moment negligible. With 0.2 m the lyu_global pitching moment (q Cm, up to 2.8 N m at 12 m/s) holds two motors at idle in level flight, which costs the x_b (roll) and pitch-up authority (level-turn sideslip 7 deg, backward transition 1.9 m MaxAE; README); with 0.1 m it exceeds the authority outright."
+    description: "Plant truth. Motor displacement toward the belly d_z. 0.3 m (upper and lower motor pairs 0.6 m apart), our stand-in for the paper's inclined motor layout that makes the aerodynamic moment negligible. With 0.2 m the lyu_global pitching moment (q Cm, up to 2.8 N m at 12 m/s) holds two motors at idle in level flight, which costs the x_b (roll) and pitch-up authority (level-turn sideslip 7 deg, backward transition 1.9 m MaxAE; docs/control.md); with 0.1 m it exceeds the authority outright."
   SIM_CM:
     type: float
     default: 0.016

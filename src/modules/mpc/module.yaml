@@ -42,7 +42,7 @@ parameters:
     default: 1.0
     min: 0.1
     max: 10.0
-    description: Factor on the learnt slope (1 = the slope itself; README, issue 10, for the sweep).
+    description: Factor on the learnt slope (1 = the slope itself; docs/control.md for the sweep).
   MPC_KAPPA_LO:
     type: float
     default: -0.3

@@ -95,7 +95,7 @@ parameters:
     min: 0.0
     max: 100.0
     unit: Hz
-    description: "Cutoff of the external-moment observer (rate loop; J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed, subtracted from the moment demand; held at zero within RC_HOV_GND_H of the ground in take-off and landing). 0 turns it off. It cancels the airframe's aerodynamic pitch stiffness, so it needs the MPC's kappa to fit the airframe (MPC_KAPPA_EST): with the constant kappa -0.1 lyu_global's 12 m/s level flight swung alpha 13-44 deg (README)."
+    description: "Cutoff of the external-moment observer (rate loop; J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed, subtracted from the moment demand; held at zero within RC_HOV_GND_H of the ground in take-off and landing). 0 turns it off. It cancels the airframe's aerodynamic pitch stiffness, so it needs the MPC's kappa to fit the airframe (MPC_KAPPA_EST): with the constant kappa -0.1 lyu_global's 12 m/s level flight swung alpha 13-44 deg (docs/control.md)."
   RC_DOB_LIM:
     type: float
     default: 3.0

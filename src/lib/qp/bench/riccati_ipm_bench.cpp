@@ -1,6 +1,6 @@
 // BM_QpSolve: the Riccati IPM on the synthetic NMPC-sized QP (NX = 18, NU = 4, N = 20).
 // BM_QpSolveFile: every recorded problem in src/lib/qp/bench/data/*.qp (the NMPC's QPs: NX = 17,
-// NU = 4, NMAX = 40; see the README for where they come from), solved one per benchmark
+// NU = 4, NMAX = 40; see docs/performance.md for where they come from), solved one per benchmark
 // iteration in turn (cold start). us_per_iteration = time per IPM iteration.
 #include <benchmark/benchmark.h>
 
