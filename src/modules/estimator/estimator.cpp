@@ -145,7 +145,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
   }
 
   // The wind estimate on this sample, published; returns the wind the air-relative models use
-  // (zero with WND_EN = 0 or before the estimate is valid: the paper's wind-free assumption).
+  // (zero with WND_EN = 0 or before the estimate is in use: the paper's wind-free assumption).
   Eigen::Vector3d update_wind(const msg::VehicleState& v) {
     msg::SensorAirspeed as{};
     while (airspeed_sub_.update(&as))

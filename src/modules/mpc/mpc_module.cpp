@@ -3,7 +3,7 @@
 // real-time iteration (feedback now, preparation for the next cycle right after), and
 // publishes the next-stage body rate and thrust acceleration for the 400 Hz loop.
 //
-// With a wind estimate (wind_estimate.model_wind_ned_mps, zero until it is valid) the prediction
+// With a wind estimate (wind_estimate.model_wind_ned_mps, zero until it is in use) the prediction
 // model's aerodynamics and the reference attitude are air-relative: the vehicle is coordinated
 // with the air, not with its ground track.
 //
