@@ -6,6 +6,8 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include "cli/cli_parse.hpp"
+
 #include <csignal>
 #include <cstdio>
 #include <string>
@@ -39,6 +41,7 @@ void print_status() {
 int main(int argc, char** argv) {
   using namespace apflight;
   CLI::App app{"apflight flight stack (companion computer)"};
+  apflight::cli::show_defaults(app);
   std::string params_file = APFLIGHT_DEFAULT_PARAMS;
   std::string log_dir = "/var/log/apflight";
   bool realtime = true;
@@ -50,7 +53,8 @@ int main(int argc, char** argv) {
                  "aerodynamic model file for the prior-based baselines (CTL_CONTROLLER >= 2)");
   app.add_flag("!--no-realtime", realtime, "run the work queues at normal priority");
   app.add_flag("--list-modules", list, "print the modules of this board and exit");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
+    return rc;
 
   if (list) {
     for (int i = 0; i < module::kModuleCount; ++i) std::printf("%s\n", module::kModules[i].name);

@@ -20,6 +20,8 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include "cli/cli_parse.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -332,6 +334,7 @@ int flood(double rate_hz, double seconds) {
 
 int main(int argc, char** argv) {
   CLI::App app{"apflight DDS link figures (loopback)"};
+  apflight::cli::show_defaults(app);
   app.require_subcommand(1);
   int samples = 3000;
   double seconds = 10.0;
@@ -351,7 +354,8 @@ int main(int argc, char** argv) {
   auto* rx = app.add_subcommand("receiver", "internal: the receiving process");
   rx->add_option("--samples", samples);
   rx->add_option("--duration", duration_s);
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
+    return rc;
   // Loopback unless told otherwise: the repo's configuration, or --dds-config / CYCLONEDDS_URI.
   if (dds_config.empty() && std::getenv("CYCLONEDDS_URI") == nullptr)
     dds_config = std::string(APFLIGHT_SOURCE_DIR) + "/config/dds/cyclonedds_loopback.xml";

@@ -9,6 +9,8 @@
 // Exit status: 0 accepted / done, 1 refused or failed, 2 bad input, 3 no vehicle.
 #include <CLI/CLI.hpp>
 
+#include "cli/cli_parse.hpp"
+
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -89,6 +91,7 @@ int upload(gcs::GcsLink& link, const trajectory::PolyTrajectory& t, double timeo
 
 int main(int argc, char** argv) {
   CLI::App app{"apflight ground station: telemetry and commands over DDS"};
+  apflight::cli::show_defaults(app);
   app.require_subcommand(1);
   int domain = 0;
   std::string vehicle;
@@ -136,7 +139,8 @@ int main(int argc, char** argv) {
   paf->add_option("--trajectory", traj_file, "fly this trajectory JSON instead of planning");
   paf->add_option("--summary", summary_file, "write the flight summary JSON here");
   paf->add_option("--max-wall", fly_opts.max_wall_s, "give up after this many seconds");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
+    return rc;
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

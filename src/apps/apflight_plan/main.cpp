@@ -3,12 +3,14 @@
 // body rates and alpha in the metrics are air-frame values; peak_speed_mps is the ground speed.
 //   apflight-plan --scenario circle --speed 12 [--radius R] [--scenario-dir DIR] --out traj.json
 #include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include "cli/cli_parse.hpp"
 
 #include "planner/planner.hpp"
 #include "planner/scenario.hpp"
@@ -50,6 +52,7 @@ json planner_params_json(const apflight::planner::Scenario& s) {
 
 int run(int argc, char** argv) {
   CLI::App app{"apflight-plan: aerodynamic-prior-free tail-sitter trajectory planner"};
+  apflight::cli::show_defaults(app);
   std::string scenario_name, out_path;
   std::string scenario_dir = std::string(APFLIGHT_SOURCE_DIR) + "/sitl/scenarios";
   double speed = std::numeric_limits<double>::quiet_NaN(),
@@ -61,11 +64,8 @@ int run(int argc, char** argv) {
   app.add_option("--radius", radius, "radius override, m (circle, figure8)");
   app.add_option("--scenario-dir", scenario_dir, "directory of scenario YAML files");
   app.add_option("--out", out_path, "output trajectory JSON")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
+    return rc;
 
   apflight::planner::ScenarioOverrides ov;
   if (app.count("--speed")) ov.speed_mps = speed;

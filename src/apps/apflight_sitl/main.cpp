@@ -14,6 +14,8 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include "cli/cli_parse.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -164,6 +166,7 @@ uint64_t deadline_misses(wq::QueueId q) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"apflight SITL: fly the whole stack against the simulated tail-sitter"};
+  apflight::cli::show_defaults(app);
   app.add_option("--scenario", o.scenario, "scenario name (sitl/scenarios) or YAML path");
   app.add_option("--scenario-dir", o.scenario_dir, "directory of scenario files");
   app.add_option("--speed", o.speed_mps, "cruise speed [m/s]")->check(CLI::Range(0.5, 40.0));
@@ -203,11 +206,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-time", o.offboard_options.max_sim_s,
                  "--offboard: stop after this many simulated seconds")
       ->check(CLI::Range(1.0, 36000.0));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // --help: 0; any bad option: the documented bad-input 2
-  }
+  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
+    return rc;
 
   // ---- parameters
   std::string err;

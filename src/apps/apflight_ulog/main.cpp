@@ -3,6 +3,8 @@
 //   apflight-ulog csv FILE OUTDIR [--topics a,b,c]
 #include <CLI/CLI.hpp>
 
+#include "cli/cli_parse.hpp"
+
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -27,6 +29,7 @@ bool read_all(const std::string& path, std::vector<uint8_t>* out) {
 int main(int argc, char** argv) {
   using apflight::ulog::Reader;
   CLI::App app{"apflight ULog tool"};
+  apflight::cli::show_defaults(app);
   app.require_subcommand(1);
   std::string file, outdir, topics_csv;
   auto* info = app.add_subcommand("info", "print topics, sample counts and parameters");
@@ -35,7 +38,8 @@ int main(int argc, char** argv) {
   csv->add_option("file", file)->required();
   csv->add_option("outdir", outdir)->required();
   csv->add_option("--topics", topics_csv, "comma-separated topic names (default: all)");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
+    return rc;
 
   std::vector<uint8_t> bytes;
   if (!read_all(file, &bytes)) {
