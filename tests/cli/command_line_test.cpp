@@ -40,4 +40,33 @@ TEST(CommandLine, HelpExitsWith0AndShowsTheDefaults) {
   EXPECT_EQ(status("bin/apflight-gcs --help", &out), 0) << out;
 }
 
+// Output folders are made; a topic the log does not hold is an error, not an empty export.
+TEST(CommandLine, OutputFoldersAreMadeAndUnknownTopicsRejected) {
+  std::string out;
+  ASSERT_EQ(status("rm -rf test_runs/cli && bin/apflight-plan --scenario hover "
+                   "--out test_runs/cli/new/dir/traj.json",
+                   &out),
+            0)
+      << out;
+  EXPECT_EQ(status("test -s test_runs/cli/new/dir/traj.json && test -s "
+                   "test_runs/cli/new/dir/plan_metrics.json"),
+            0);
+  ASSERT_EQ(
+      status("bin/apflight-sitl --scenario hover --quiet --no-plots --out test_runs/cli/log", &out),
+      0)
+      << out;
+  const std::string log = "test_runs/cli/log/flight_000.ulg";
+  EXPECT_EQ(status("bin/apflight-ulog csv " + log + " test_runs/cli/csv/a/b --topics vehicle_state",
+                   &out),
+            0)
+      << out;
+  EXPECT_EQ(status("test -s test_runs/cli/csv/a/b/vehicle_state.csv"), 0);
+  EXPECT_EQ(
+      status("bin/apflight-ulog csv " + log + " test_runs/cli/csv2 --topics no_such_topic", &out),
+      2)
+      << out;
+  EXPECT_NE(out.find("no_such_topic"), std::string::npos) << out;
+  EXPECT_NE(out.find("vehicle_state"), std::string::npos) << out;  // says what it holds
+}
+
 }  // namespace

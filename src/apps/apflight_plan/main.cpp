@@ -88,6 +88,15 @@ int run(int argc, char** argv) {
     return 3;
   }
   std::string err;
+  // The output's folder is made if it does not exist, as apflight-sitl does with --out.
+  const std::filesystem::path out_dir = std::filesystem::path(out_path).parent_path();
+  std::error_code ec;
+  if (!out_dir.empty()) std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << "apflight-plan: cannot create " << out_dir.string() << ": " << ec.message()
+              << '\n';
+    return 4;
+  }
   if (!apflight::trajectory::write_trajectory_file(out_path, res.trajectory,
                                                    planner_params_json(sc), &err)) {
     std::cerr << "apflight-plan: " << err << '\n';

@@ -6,8 +6,10 @@
 #include "cli/cli_parse.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -73,6 +75,24 @@ int main(int argc, char** argv) {
   std::stringstream ss(topics_csv);
   for (std::string t; std::getline(ss, t, ',');) {
     if (!t.empty()) wanted.insert(t);
+  }
+  // A topic the log does not hold is an error, not an empty export.
+  std::set<std::string> logged;
+  for (const auto& [id, sub] : r.subscriptions()) logged.insert(sub.message_name);
+  for (const std::string& t : wanted) {
+    if (logged.count(t)) continue;
+    std::string names;
+    for (const std::string& n : logged) names += (names.empty() ? "" : ", ") + n;
+    std::fprintf(stderr, "apflight-ulog: %s holds no topic '%s' (it holds: %s)\n", file.c_str(),
+                 t.c_str(), names.c_str());
+    return 2;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(outdir, ec);
+  if (ec) {
+    std::fprintf(stderr, "apflight-ulog: cannot create %s: %s\n", outdir.c_str(),
+                 ec.message().c_str());
+    return 2;
   }
   for (const auto& [id, sub] : r.subscriptions()) {
     if (!wanted.empty() && !wanted.count(sub.message_name)) continue;
