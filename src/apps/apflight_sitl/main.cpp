@@ -213,15 +213,7 @@ int main(int argc, char** argv) {
   std::string err;
   if (!o.params_file.empty() && !param::load_file(o.params_file, &err)) return fail_input(err);
   for (const std::string& kv : o.param_overrides) {
-    const auto eq = kv.find('=');
-    param::Id id{};
-    if (eq == std::string::npos || !param::find(kv.substr(0, eq), &id))
-      return fail_input("bad --param " + kv);
-    char* end = nullptr;
-    const double v = std::strtod(kv.c_str() + eq + 1, &end);
-    if (*end != '\0') return fail_input("bad value in --param " + kv);
-    const param::SetResult r = param::set(id, v);
-    if (r != param::SetResult::kOk) return fail_input("--param " + kv + ": " + param::to_string(r));
+    if (!param::set_from_assignment(kv, &err)) return fail_input("--param " + kv + ": " + err);
   }
   param::set(param::Id::EST_SOURCE, o.estimator == "truth" ? 1.0 : 0.0);
   param::set(param::Id::CTL_CONTROLLER,

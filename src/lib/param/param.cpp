@@ -42,10 +42,30 @@ SetResult check(const Def& d, double v) {
   return SetResult::kOk;
 }
 
+const char* type_name(Type t) {
+  return t == Type::kBool ? "bool" : t == Type::kInt32 ? "int32" : "float";
+}
+
+// "NAME: out of range (VALUE, allowed MIN .. MAX UNIT)": what a user needs to mend a value.
+std::string rejection(const Def& d, SetResult r, const std::string& value_text) {
+  std::ostringstream os;
+  os << d.name << ": " << to_string(r) << " (" << value_text << ", allowed " << d.min << " .. "
+     << d.max;
+  if (d.unit != nullptr && d.unit[0] != '\0') os << " " << d.unit;
+  if (r == SetResult::kWrongType) os << ", " << type_name(d.type);
+  os << ")";
+  return os.str();
+}
+
 // Parses a scalar for the given type; false if it is not of that type.
+bool parse_text(const Def& d, const std::string& s, double* out);
+
 bool parse_value(const Def& d, const YAML::Node& n, double* out) {
   if (!n.IsScalar()) return false;
-  const std::string& s = n.Scalar();
+  return parse_text(d, n.Scalar(), out);
+}
+
+bool parse_text(const Def& d, const std::string& s, double* out) {
   if (d.type == Type::kBool) {
     if (s == "true" || s == "1") {
       *out = 1.0;
@@ -113,6 +133,31 @@ void reset_all_to_defaults() {
   store().changes.fetch_add(1, std::memory_order_acq_rel);
 }
 
+bool set_from_assignment(std::string_view assignment, std::string* error) {
+  const auto eq = assignment.find('=');
+  const std::string name(assignment.substr(0, eq));
+  Id id{};
+  if (eq == std::string_view::npos || !find(name, &id)) {
+    if (error) {
+      *error = eq == std::string_view::npos
+                   ? "expected NAME=VALUE, got '" + std::string(assignment) + "'"
+                   : "unknown parameter '" + name +
+                         "' (the parameters are listed in each module's module.yaml)";
+    }
+    return false;
+  }
+  const Def& d = kDefs[static_cast<int>(id)];
+  const std::string text(assignment.substr(eq + 1));
+  double v = 0.0;
+  if (!parse_text(d, text, &v)) {
+    if (error) *error = rejection(d, SetResult::kWrongType, text);
+    return false;
+  }
+  const SetResult r = set(id, v);
+  if (r != SetResult::kOk && error) *error = rejection(d, r, text);
+  return r == SetResult::kOk;
+}
+
 bool load_string(std::string_view yaml_text, const std::string& origin, std::string* error) {
   auto fail = [&](int line, const std::string& what) {
     if (error) {
@@ -140,18 +185,9 @@ bool load_string(std::string_view yaml_text, const std::string& origin, std::str
     const Def& d = kDefs[static_cast<int>(id)];
     double v = 0.0;
     if (!parse_value(d, kv.second, &v))
-      return fail(line, name + ": wrong type (expected " +
-                            (d.type == Type::kBool    ? "bool"
-                             : d.type == Type::kInt32 ? "int32"
-                                                      : "float") +
-                            ")");
+      return fail(line, name + ": wrong type (expected " + type_name(d.type) + ")");
     const SetResult r = check(d, v);
-    if (r != SetResult::kOk) {
-      std::ostringstream os;
-      os << name << ": " << to_string(r) << " (" << kv.second.Scalar() << ", allowed " << d.min
-         << " .. " << d.max << ")";
-      return fail(line, os.str());
-    }
+    if (r != SetResult::kOk) return fail(line, rejection(d, r, kv.second.Scalar()));
     pending.emplace_back(id, v);
   }
   for (const auto& [id, v] : pending)

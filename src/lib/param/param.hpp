@@ -29,6 +29,9 @@ const char* to_string(SetResult r);
 // Validates type and range; the value is left unchanged on any failure.
 SetResult set(Id id, double value);
 bool find(std::string_view name, Id* id);
+// "NAME=VALUE" (a command-line override). On any problem nothing changes, false, and *error
+// says what is wrong: the unknown name, or the value with the allowed range, unit and type.
+bool set_from_assignment(std::string_view assignment, std::string* error);
 const Def* definition(Id id);
 // Incremented by every successful change (modules compare it to re-read their cache).
 uint32_t change_count();

@@ -38,6 +38,28 @@ TEST_F(Params, SetValidatesRangeTypeAndFiniteness) {
   EXPECT_FALSE(find("NOPE", &id));
 }
 
+// A command-line NAME=VALUE: set when good, otherwise unchanged and an error that names the
+// problem and, for a value, the allowed range, unit and type.
+TEST_F(Params, AssignmentFromTheCommandLineSaysWhatIsWrong) {
+  std::string err;
+  EXPECT_TRUE(set_from_assignment("LOG_RATE_HZ=50", &err)) << err;
+  EXPECT_DOUBLE_EQ(get(Id::LOG_RATE_HZ), 50.0);
+  const Def* d = definition(Id::LOG_RATE_HZ);
+  EXPECT_FALSE(set_from_assignment("LOG_RATE_HZ=1000", &err));
+  EXPECT_NE(err.find("LOG_RATE_HZ: out of range (1000, allowed"), std::string::npos) << err;
+  EXPECT_NE(err.find(" Hz)"), std::string::npos) << err;
+  EXPECT_NE(err.find(std::to_string(static_cast<int>(d->max))), std::string::npos) << err;
+  EXPECT_FALSE(set_from_assignment("LOG_RATE_HZ=fast", &err));
+  EXPECT_NE(err.find("wrong type (fast"), std::string::npos) << err;
+  EXPECT_FALSE(set_from_assignment("LOG_BUFFER_KB=1.5", &err));
+  EXPECT_NE(err.find("int32"), std::string::npos) << err;
+  EXPECT_FALSE(set_from_assignment("NO_SUCH_PARAM=1", &err));
+  EXPECT_NE(err.find("unknown parameter 'NO_SUCH_PARAM'"), std::string::npos) << err;
+  EXPECT_FALSE(set_from_assignment("LOG_RATE_HZ", &err));
+  EXPECT_NE(err.find("expected NAME=VALUE"), std::string::npos) << err;
+  EXPECT_DOUBLE_EQ(get(Id::LOG_RATE_HZ), 50.0);  // every failure left it alone
+}
+
 TEST_F(Params, LoadsAFileAllOrNothingWithFileLineAndName) {
   std::string err;
   EXPECT_TRUE(load_string("LOG_RATE_HZ: 200\nLOG_ENABLE: false\n", "a.yaml", &err)) << err;
