@@ -3,6 +3,9 @@
 
 usage: plot_flight.py RUN_DIR        (RUN_DIR holds csv/<topic>.csv from apflight-ulog csv)
 
+Without simulator ground truth (a real flight's log) the state estimate is plotted as flown and
+the sideslip figure is left out.
+
 Writes into RUN_DIR:
   top_view.png        reference vs flown path (north-east)
   position_error.png  |p - p_ref| vs time, phases shaded
@@ -92,10 +95,13 @@ def main():
         print(__doc__)
         return 2
     run = sys.argv[1]
-    gt = load(run, "sim_ground_truth")
+    truth = load(run, "sim_ground_truth")
     ref = load(run, "trajectory_reference")
+    # A real flight has no simulator truth: the state estimate stands in (same field names);
+    # the figures that need the truth (sideslip, the plant's wind) are left out.
+    gt = truth if truth is not None else load(run, "vehicle_state")
     if gt is None:
-        print(f"plot_flight: no ground truth in {run}/csv", file=sys.stderr)
+        print(f"plot_flight: neither sim_ground_truth nor vehicle_state in {run}/csv", file=sys.stderr)
         return 1
 
     fig, ax = plt.subplots(figsize=(6, 6))
@@ -162,14 +168,16 @@ def main():
     ax.set_title("Attitude")
     save(fig, run, "attitude.png")
 
-    fig, ax = plt.subplots(figsize=(9, 4))
-    shade_phases(ax, ref)
-    beta = [math.degrees(b) if v > 3.0 else float("nan") for b, v in zip(gt["beta_rad"], gt["airspeed_mps"])]
-    ax.plot(gt["t_s"], beta, "C2")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("sideslip [deg] (airspeed > 3 m/s)")
-    ax.set_title("Sideslip")
-    save(fig, run, "sideslip.png")
+    if truth is not None:
+        fig, ax = plt.subplots(figsize=(9, 4))
+        shade_phases(ax, ref)
+        beta = [math.degrees(b) if v > 3.0 else float("nan")
+                for b, v in zip(truth["beta_rad"], truth["airspeed_mps"])]
+        ax.plot(truth["t_s"], beta, "C2")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("sideslip [deg] (airspeed > 3 m/s)")
+        ax.set_title("Sideslip")
+        save(fig, run, "sideslip.png")
 
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     cmd = load(run, "mpc_command")
@@ -215,7 +223,8 @@ def main():
         for k, name in enumerate(("north", "east")):
             ax = axes[k]
             shade_phases(ax, ref)
-            ax.plot(gt["t_s"], gt[f"wind_mps[{k}]"], color="0.5", lw=0.8, label="plant (truth)")
+            if truth is not None:
+                ax.plot(truth["t_s"], truth[f"wind_mps[{k}]"], color="0.5", lw=0.8, label="plant (truth)")
             ax.plot(we["t_s"], we[f"wind_ned_mps[{k}]"], "C0", label="estimate")
             ax.plot(we["t_s"], we[f"model_wind_ned_mps[{k}]"], "C3--", lw=1, label="used by the models")
             sd = [2.0 * v ** 0.5 for v in we[f"wind_variance_m2ps2[{k}]"]]

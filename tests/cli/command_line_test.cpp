@@ -3,6 +3,7 @@
 // codes; --help shows the defaults.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 
 #include "tests/support/run_command.hpp"
@@ -67,6 +68,29 @@ TEST(CommandLine, OutputFoldersAreMadeAndUnknownTopicsRejected) {
       << out;
   EXPECT_NE(out.find("no_such_topic"), std::string::npos) << out;
   EXPECT_NE(out.find("vehicle_state"), std::string::npos) << out;  // says what it holds
+}
+
+// The flight figures of a log without simulator truth (a real flight): the state estimate is
+// plotted, the truth-only sideslip figure is left out, nothing fails.
+TEST(CommandLine, FlightFiguresWithoutSimulatorTruth) {
+  std::string out;
+  const char* dir = "test_runs/cli_plot";
+  ASSERT_EQ(
+      status(std::string("rm -rf ") + dir + " && bin/apflight-sitl --scenario hover --quiet " +
+                 "--no-plots --out " + dir + " && bin/apflight-ulog csv " + dir +
+                 "/flight_000.ulg " + dir + "/csv && rm " + dir + "/csv/sim_ground_truth.csv",
+             &out),
+      0)
+      << out;
+  const char* source = std::getenv("APFLIGHT_SOURCE_DIR");
+  ASSERT_NE(source, nullptr);
+  // The interpreter apflight-sitl starts the figures with.
+  EXPECT_EQ(
+      status(std::string("/usr/bin/python3 ") + source + "/tools/plot_flight.py " + dir, &out), 0)
+      << out;
+  for (const char* png : {"top_view.png", "position_error.png", "attitude.png", "wind.png"})
+    EXPECT_EQ(status(std::string("test -s ") + dir + "/" + png), 0) << png;
+  EXPECT_NE(status(std::string("test -e ") + dir + "/sideslip.png"), 0);
 }
 
 }  // namespace
