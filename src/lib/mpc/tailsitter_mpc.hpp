@@ -82,7 +82,7 @@ struct MpcParams {
   static qp::IpmSettings default_qp_settings() {
     qp::IpmSettings s;
     s.tol_stationarity = s.tol_equality = s.tol_inequality = s.tol_complementarity = 1e-6;
-    s.warm_start_dual_mu = 1e-2;    // 7 -> 4 iterations per cycle along a transition
+    s.warm_start_dual_mu = 1e-2;  // 7 -> 4 iterations per cycle along a transition
     return s;
   }
 };
@@ -160,13 +160,7 @@ class TailsitterMpc {
   // and zero thrust rates. feedback() does this itself on its first call, with the hover split
   // m g / 4 per motor, if initialize() was not called.
   MpcStatus initialize(const MpcState& state, const Eigen::Vector4d& motor_thrust_n);
-  // The next feedback() takes f_c,0 from these motor thrusts (clamped to the thrust limits)
-  // instead of from the previous solution: while another controller flies, the solution then
-  // stays warm (shifted, linearised, dual warm start) yet starts from the thrusts that are
-  // really commanded. Non-finite thrusts are ignored (the previous solution's are kept).
-  void set_measured_motor_thrust(const Eigen::Vector4d& motor_thrust_n);
   void reset() {
-    measured_thrust_valid_ = false;
     solver_.clear_dual_warm_start();
     initialized_ = false;
     prepared_ = false;
@@ -218,9 +212,7 @@ class TailsitterMpc {
   bool initialized_ = false;
   bool prepared_ = false;
   bool needs_shift_ = false;
-  bool have_solution_ = false;          // at least one feedback succeeded since initialisation
-  bool measured_thrust_valid_ = false;  // set_measured_motor_thrust() since the last feedback
-  Eigen::Vector4d measured_thrust_n_ = Eigen::Vector4d::Zero();
+  bool have_solution_ = false;  // at least one feedback succeeded since initialisation
 
   std::array<StateVec, kMaxStages + 1> x_{};
   std::array<InputVec, kMaxStages> u_{};

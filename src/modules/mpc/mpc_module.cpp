@@ -172,9 +172,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     const uint64_t t0 = time::wall_ns();
     // f_c is not measured: while the MPC flies, it comes from its own previous solution (the
     // paper's choice). While another controller flies (take-off, landing, hover fallback), that
-    // guess would drift open-loop, so each cycle starts from the thrusts the allocator actually
-    // commands; the solution itself stays warm (shifted, with its multipliers), so the hand-over
-    // starts from the real f_c and a converged solution without a cold solve every cycle.
+    // guess would drift open-loop, so the MPC restarts every cycle from the thrusts the
+    // allocator actually commands; the hand-over then starts from the real f_c.
     msg::RateSetpoint rs{};
     const bool mpc_in_control =
         setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;
@@ -184,14 +183,11 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       if (motors_sub_.copy(&am) && am.armed)
         f = Eigen::Vector4f(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3])
                 .cast<double>();
-      if (!mpc_.initialized()) {
+      if (!mpc_.initialized())
         hold_yb_ =
             horizontal_unit(ms.attitude * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY());
-        mpc_.initialize(ms, f);
-        prepared_for_us_ = 0;
-      } else {
-        mpc_.set_measured_motor_thrust(f);
-      }
+      mpc_.initialize(ms, f);
+      prepared_for_us_ = 0;
     }
     if (prepared_for_us_ != now) {
       set_references(now, ms);

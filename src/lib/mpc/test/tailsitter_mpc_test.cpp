@@ -378,40 +378,6 @@ TEST(TailsitterMpc, PrepareBeforeInitializationAndHorizonParameters) {
   EXPECT_EQ(mpc->feedback(nominal_hover_state(), &out), MpcStatus::kOk);
 }
 
-// While another controller flies, the module keeps the solution warm and sets f_c,0 from the
-// allocator's thrusts: that feedback starts from them (clamped to the limits), and only that
-// one; non-finite thrusts are ignored.
-TEST(TailsitterMpc, MeasuredMotorThrustSetsTheNextInitialValueOnly) {
-  MpcParams p;
-  auto mpc = std::make_unique<TailsitterMpc>(p);
-  set_hover_references(mpc.get());
-  MpcOutput out;
-  ASSERT_EQ(mpc->feedback(nominal_hover_state(), &out), MpcStatus::kOk);
-  const Eigen::Vector4d hover = mpc->predicted_state(0).segment<4>(sidx::kThrust);
-  const Eigen::Vector4d f = hover + Eigen::Vector4d(0.2, -0.2, 0.1, -0.1);
-  mpc->set_measured_motor_thrust(f);
-  ASSERT_EQ(mpc->feedback(nominal_hover_state(), &out), MpcStatus::kOk);
-  EXPECT_LT((mpc->predicted_state(0).segment<4>(sidx::kThrust) - f).norm(), 1e-9);
-  EXPECT_GT(out.qp_iterations, 0);
-  // The next feedback takes f_c,0 from the (shifted) solution again.
-  const Eigen::Vector4d next = mpc->predicted_state(1).segment<4>(sidx::kThrust);
-  ASSERT_EQ(mpc->feedback(nominal_hover_state(), &out), MpcStatus::kOk);
-  EXPECT_LT((mpc->predicted_state(0).segment<4>(sidx::kThrust) - next).norm(), 1e-9);
-  // Non-finite thrusts are ignored.
-  mpc->set_measured_motor_thrust(Eigen::Vector4d::Constant(std::nan("")));
-  const Eigen::Vector4d kept = mpc->predicted_state(1).segment<4>(sidx::kThrust);
-  ASSERT_EQ(mpc->feedback(nominal_hover_state(), &out), MpcStatus::kOk);
-  EXPECT_LT((mpc->predicted_state(0).segment<4>(sidx::kThrust) - kept).norm(), 1e-9);
-  // Thrusts beyond the limits are clamped to them.
-  mpc->set_measured_motor_thrust(Eigen::Vector4d::Constant(p.limits.motor_thrust_max_n + 5.0));
-  EXPECT_TRUE(usable(mpc->feedback(nominal_hover_state(), &out)));
-  EXPECT_LT((mpc->predicted_state(0).segment<4>(sidx::kThrust) -
-             Eigen::Vector4d::Constant(p.limits.motor_thrust_max_n))
-                .norm(),
-            1e-9);
-  expect_output_finite(out);
-}
-
 TEST(TailsitterMpc, RecordedQpRoundTrips) {
   auto mpc = std::make_unique<TailsitterMpc>(MpcParams{});
   set_hover_references(mpc.get());
