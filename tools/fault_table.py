@@ -35,6 +35,11 @@ CASES = [
     (["mpc_overrun@8:5"], "MPC deadline overrun, 5 cycles"),
     (["link_loss@8:5"], "offboard link lost 5 s"),
     (["gust@8:6"], "6 m/s 1-cosine crosswind gust"),
+    (["gnss_drift@8:1"], "GNSS position drifting 1 m north over 10 s (multipath)"),
+    (["gnss_degrade@8:10"], "GNSS RTK float (0.5 m noise) for 10 s"),
+    (["baro_step@8:3"], "barometer step 3 m"),
+    (["mag_disturb@8:30"], "heading disturbed 30 deg for 5 s (nearby magnetic field)"),
+    (["imu_clip@8:4"], "accelerometer clipping at 4 g under vibration for 5 s"),
     (["gnss_spike@6:50", "gyro_spike@9:5", "gust@12:6", "accel_bias@15:0.3"],
      "four faults in one flight"),
 ]
@@ -58,6 +63,23 @@ def run_case(build, out_root, index, faults):
     except (OSError, json.JSONDecodeError):
         metrics = None
     return proc.returncode, metrics, proc.stdout + proc.stderr
+
+
+def estimator_response(f):
+    """The estimator's figure for a sensor fault (what the fault is judged on)."""
+    k = f["kind"]
+    if k in ("gnss_outage", "gnss_spike", "gnss_drift", "gnss_degrade"):
+        return f"position error max {f['max_error_m']:.2f} m"
+    if k == "baro_step":
+        return (f"height error max {f['max_height_error_m']:.2f} m, "
+                f"{f['rejected_samples']} samples rejected")
+    if k == "mag_disturb":
+        return (f"heading error max {f['max_heading_error_deg']:.1f} deg, "
+                f"{f['heading_error_at_watch_end_deg']:.1f} deg 2 s after")
+    if k == "imu_clip":
+        flagged = "flagged" if f["clipping_flagged"] else "**not flagged**"
+        return f"{f['clipped_samples']} clipped samples, {flagged}"
+    return "–"
 
 
 def describe(f):
@@ -108,6 +130,7 @@ def main():
             "<br>".join(f"`{f['kind']}@{f['at_s']:g}:{f['arg']:g}`" for f in fs),
             "<br>".join(f["expected"] for f in fs),
             "<br>".join(describe(f) for f in fs),
+            "<br>".join(estimator_response(f) for f in fs),
             verdict,
             "**yes**" if crashed else "no",
             f"{m['rmse_m']:.2f} / {m['maxae_m']:.2f}",
@@ -116,8 +139,8 @@ def main():
             print(f"fault_table: {' '.join(faults)}: exit {rc}\n{output}", file=sys.stderr)
 
     print("| fault | injected (`--fault`) | expected | observed (failsafe, after injection) "
-          "| as expected | crashed | RMSE / MaxAE m |")
-    print("|---|---|---|---|---|---|---|")
+          "| estimator | as expected | crashed | RMSE / MaxAE m |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         print("| " + " | ".join(r) + " |")
     print()

@@ -1,5 +1,6 @@
 #include "sensors/gnss.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace apflight::sitl::sensors {
@@ -41,15 +42,17 @@ std::optional<GnssSample> Gnss::update(const VehicleTruth& truth) {
     const bool fix =
         !outage_ && truth.position_ned_m.allFinite() && truth.velocity_ned_mps.allFinite();
     if (fix) {
+      const bool degraded = degraded_std_m_ > 0.0;
+      const double h_sigma = std::max(n.horizontal_position_sigma_m, degraded_std_m_);
+      const double v_sigma = std::max(n.vertical_position_sigma_m, degraded_std_m_);
       s.position_ned_m =
-          truth.position_ned_m + Eigen::Vector3d(rng_.normal(n.horizontal_position_sigma_m),
-                                                 rng_.normal(n.horizontal_position_sigma_m),
-                                                 rng_.normal(n.vertical_position_sigma_m));
+          truth.position_ned_m +
+          Eigen::Vector3d(rng_.normal(h_sigma), rng_.normal(h_sigma), rng_.normal(v_sigma));
       s.velocity_ned_mps = truth.velocity_ned_mps + rng_.normal3(n.velocity_sigma_mps);
-      s.fix_type = params_.fix_type;
+      s.fix_type = degraded ? GnssFixType::kRtkFloat : params_.fix_type;
       s.satellites_used = params_.satellites_used;
-      s.horizontal_accuracy_m = n.horizontal_position_sigma_m;
-      s.vertical_accuracy_m = n.vertical_position_sigma_m;
+      s.horizontal_accuracy_m = h_sigma;
+      s.vertical_accuracy_m = v_sigma;
       s.speed_accuracy_mps = n.velocity_sigma_mps;
     } else {
       s.fix_type = GnssFixType::kNoFix;

@@ -60,6 +60,9 @@ class Gnss {
   std::optional<GnssSample> update(const VehicleTruth& truth);
 
   void set_outage(bool outage) { outage_ = outage; }
+  // RTK float (fault injection): position noise and reported accuracy at least std_m, fix
+  // type kRtkFloat, while std_m > 0.
+  void set_degraded_position_std(double std_m) { degraded_std_m_ = std_m; }
   bool outage() const { return outage_; }
   const GnssParams& params() const { return params_; }
 
@@ -72,6 +75,7 @@ class Gnss {
   int head_ = 0;
   int count_ = 0;
   bool outage_ = false;
+  double degraded_std_m_ = 0.0;
 };
 
 }  // namespace apflight::sitl::sensors

@@ -5,6 +5,8 @@
 #include "aero/airframe_loader.hpp"
 #include "dshot/dshot_frame.hpp"
 #include "param/param.hpp"
+#include "sensors/saturate.hpp"
+#include "sensors/vibration.hpp"
 
 namespace apflight::sitl {
 
@@ -104,6 +106,26 @@ sensors::VehicleTruth SitlVehicle::truth(uint64_t t_us) {
   return t;
 }
 
+Eigen::Vector3d SitlVehicle::faulty_accel_mps2(const Eigen::Vector3d& accel_b_mps2, uint64_t t_us,
+                                               bool* clipped) const {
+  const Eigen::Vector3d a = accel_b_mps2 + faults_.accel_offset_mps2;
+  *clipped = false;
+  if (!(faults_.accel_vibration_mps2 > 0.0)) return a;
+  const double t_s = static_cast<double>(t_us) * 1e-6;
+  return sensors::saturate(a + sensors::vibration_mps2(t_s, faults_.accel_vibration_mps2),
+                           faults_.accel_range_mps2, clipped);
+}
+
+Eigen::Vector3d SitlVehicle::disturbed_field_gauss(const Eigen::Vector3d& field_b_gauss,
+                                                   const Eigen::Quaterniond& b_to_ned) const {
+  if (faults_.mag_heading_offset_rad == 0.0) return field_b_gauss;
+  // A nearby field that turns the measured one about the world vertical: a heading error of
+  // exactly the offset, whatever the attitude.
+  const Eigen::Quaterniond turn(
+      Eigen::AngleAxisd(faults_.mag_heading_offset_rad, Eigen::Vector3d::UnitZ()));
+  return b_to_ned.conjugate() * (turn * (b_to_ned * field_b_gauss));
+}
+
 void SitlVehicle::publish_sensors(uint64_t t_us) {
   const sensors::VehicleTruth tr = truth(t_us);
   const PlantOutputs& o = plant_->outputs();
@@ -140,21 +162,24 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
       gyro += faults_.gyro_spike_radps;
       faults_.gyro_spike_pending = false;
     }
-    const Eigen::Vector3d accel = s->accel_b_mps2 + faults_.accel_offset_mps2;
+    bool vibration_clipped = false;
+    const Eigen::Vector3d accel = faulty_accel_mps2(s->accel_b_mps2, t_us, &vibration_clipped);
     for (int i = 0; i < 3; ++i) {
       m.gyro_radps[i] = static_cast<float>(gyro[i]);
       m.accel_mps2[i] = static_cast<float>(accel[i]);
     }
-    m.clip_mask =
-        static_cast<uint8_t>((s->accel_clipped ? 0x07 : 0) | (s->gyro_clipped ? 0x38 : 0));
+    m.clip_mask = static_cast<uint8_t>((s->accel_clipped || vibration_clipped ? 0x07 : 0) |
+                                       (s->gyro_clipped ? 0x38 : 0));
     imu_pub_.publish(m);
   }
   gnss_->set_outage(faults_.gnss_outage);
+  gnss_->set_degraded_position_std(faults_.gnss_degraded_std_m);
   if (auto s = gnss_->update(tr)) {
     msg::SensorGnss m{};
     m.timestamp = t_us;
     m.timestamp_sample = s->time_of_validity_us;
     Eigen::Vector3d p = s->position_ned_m;
+    if (s->fix_type != sensors::GnssFixType::kNoFix) p += faults_.gnss_drift_m;
     if (faults_.gnss_spike_pending && s->fix_type != sensors::GnssFixType::kNoFix) {
       p += faults_.gnss_position_offset_m;
       faults_.gnss_spike_pending = false;
@@ -175,7 +200,7 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
     msg::SensorBaro m{};
     m.timestamp = t_us;
     m.timestamp_sample = s->timestamp_us;
-    m.altitude_m = static_cast<float>(s->altitude_m);
+    m.altitude_m = static_cast<float>(s->altitude_m + faults_.baro_offset_m);
     m.pressure_pa = static_cast<float>(s->pressure_pa);
     m.temperature_c = 15.0f;
     baro_pub_.publish(m);
@@ -184,7 +209,8 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
     msg::SensorMag m{};
     m.timestamp = t_us;
     m.timestamp_sample = s->timestamp_us;
-    for (int i = 0; i < 3; ++i) m.field_gauss[i] = static_cast<float>(s->field_b_gauss[i]);
+    const Eigen::Vector3d field = disturbed_field_gauss(s->field_b_gauss, tr.attitude_b_to_ned);
+    for (int i = 0; i < 3; ++i) m.field_gauss[i] = static_cast<float>(field[i]);
     mag_pub_.publish(m);
   }
   if (pitot_) {

@@ -53,6 +53,13 @@ struct SensorFaults {
   bool gyro_spike_pending = false;
   Eigen::Vector3d wind_offset_ned_mps = Eigen::Vector3d::Zero();  // added to the modelled wind
   sensors::AirspeedFault pitot = sensors::AirspeedFault::kNone;
+  Eigen::Vector3d gnss_drift_m = Eigen::Vector3d::Zero();  // added to every GNSS position
+  double gnss_degraded_std_m = 0.0;     // > 0: RTK float, position noise and accuracy this large
+  double baro_offset_m = 0.0;           // added to the barometric altitude
+  double mag_heading_offset_rad = 0.0;  // field rotated about the world vertical (nearby iron)
+  // Vibration on the accelerometer (peak per axis) and its range while > 0 (clipping).
+  double accel_vibration_mps2 = 0.0;
+  double accel_range_mps2 = 0.0;
 };
 
 struct SitlVehicleStats {
@@ -85,6 +92,12 @@ class SitlVehicle {
 
  private:
   sensors::VehicleTruth truth(uint64_t t_us);
+  // The IMU's specific force with the injected bias step, vibration and clipping.
+  Eigen::Vector3d faulty_accel_mps2(const Eigen::Vector3d& accel_b_mps2, uint64_t t_us,
+                                    bool* clipped) const;
+  // The magnetometer's field with the injected heading disturbance.
+  Eigen::Vector3d disturbed_field_gauss(const Eigen::Vector3d& field_b_gauss,
+                                        const Eigen::Quaterniond& b_to_ned) const;
 
   SitlVehicleConfig cfg_;
   std::unique_ptr<aero::AeroModel> aero_;

@@ -327,6 +327,8 @@ TEST(SitlFlight, BadInputIsRejectedWithExitCode2) {
   EXPECT_EQ(fly("bad4", "--wind 1,2").exit_code, 2);
   EXPECT_EQ(fly("bad5", "--fault gnss_outage@-1:5").exit_code, 2);
   EXPECT_EQ(fly("bad6", "--fault magnet_storm@3:1").exit_code, 2);
+  EXPECT_EQ(fly("bad7", "--fault imu_clip@3:0.5").exit_code, 2);
+  EXPECT_EQ(fly("bad8", "--fault mag_disturb@3:400").exit_code, 2);
 }
 
 // A malformed --wind or --turbulence value: exit 2 (not CLI11's own codes, e.g. 106 for a

@@ -107,6 +107,33 @@ TEST(Gnss, OutageReportsNoFix) {
   EXPECT_EQ(fix, 20);
 }
 
+// RTK float (fault injection): the position noise and the reported accuracy rise to the
+// degraded figure, the fix type says so, and both return to RTK fixed afterwards.
+TEST(Gnss, DegradedPositionReportsRtkFloatWithItsNoise) {
+  GnssParams p;
+  p.latency_s = 0.0;
+  p.rate_hz = 1000.0;
+  Gnss gnss(p);
+  gnss.set_degraded_position_std(0.5);
+  double sq = 0.0;
+  int n = 0;
+  for (std::uint64_t us = 0; us < 4000000; us += 1000) {
+    if (auto s = gnss.update(truth_at(us))) {
+      EXPECT_EQ(s->fix_type, GnssFixType::kRtkFloat);
+      EXPECT_DOUBLE_EQ(s->horizontal_accuracy_m, 0.5);
+      EXPECT_DOUBLE_EQ(s->vertical_accuracy_m, 0.5);
+      sq += (s->position_ned_m - truth_at(us).position_ned_m).squaredNorm();
+      n += 3;
+    }
+  }
+  EXPECT_NEAR(std::sqrt(sq / n), 0.5, 0.05);
+  gnss.set_degraded_position_std(0.0);
+  auto s = gnss.update(truth_at(4000000));
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->fix_type, GnssFixType::kRtkFixed);
+  EXPECT_DOUBLE_EQ(s->horizontal_accuracy_m, p.noise.horizontal_position_sigma_m);
+}
+
 TEST(Gnss, DeterministicForASeed) {
   GnssParams p;
   Gnss a(p), b(p);

@@ -7,6 +7,8 @@
 #include "apflight/msg/vehicle_command.hpp"
 #include "apflight_sitl/flight_operator.hpp"
 #include "commander/commander.hpp"
+#include "ekf/ekf_config.hpp"
+#include "ekf/ekf_models.hpp"
 #include "param/param.hpp"
 #include "wind/wind_model.hpp"
 
@@ -18,6 +20,13 @@ constexpr double kRecoveredErrorM = 0.15;
 constexpr double kWatchAfterS = 2.0;
 constexpr double kGustDurationS = 2.0;
 constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kGravityMps2 = 9.80665;
+constexpr double kDriftRampS = 10.0;          // gnss_drift reaches its offset in this time
+constexpr double kRtkFloatStdM = 0.5;         // gnss_degrade position noise and accuracy
+constexpr double kBaroWatchS = 10.0;          // baro_step: the response is watched this long
+constexpr double kMagDisturbS = 5.0;          // mag_disturb lasts this long
+constexpr double kVibrationS = 5.0;           // imu_clip lasts this long
+constexpr double kHeadingRecoveredDeg = 3.0;  // mag_disturb: heading error 2 s after the end
 
 struct KindName {
   FaultKind kind;
@@ -37,6 +46,11 @@ constexpr KindName kKinds[] = {
     {FaultKind::kPitotStuck, "pitot_stuck"},
     {FaultKind::kPitotBlocked, "pitot_blocked"},
     {FaultKind::kPitotNan, "pitot_nan"},
+    {FaultKind::kGnssDrift, "gnss_drift"},
+    {FaultKind::kGnssDegrade, "gnss_degrade"},
+    {FaultKind::kBaroStep, "baro_step"},
+    {FaultKind::kMagDisturb, "mag_disturb"},
+    {FaultKind::kImuClip, "imu_clip"},
 };
 
 bool is_pitot(FaultKind k) {
@@ -53,7 +67,12 @@ sitl::sensors::AirspeedFault pitot_fault(FaultKind k) {
 }
 
 bool is_gnss(FaultKind k) {
-  return k == FaultKind::kGnssOutage || k == FaultKind::kGnssSpike;
+  return k == FaultKind::kGnssOutage || k == FaultKind::kGnssSpike || k == FaultKind::kGnssDrift ||
+         k == FaultKind::kGnssDegrade;
+}
+
+bool is_sensor(FaultKind k) {
+  return k == FaultKind::kBaroStep || k == FaultKind::kMagDisturb || k == FaultKind::kImuClip;
 }
 
 // Seconds the fault lasts (0: an event at at_s).
@@ -64,8 +83,13 @@ double duration_s(const Fault& f) {
     case FaultKind::kLinkLoss:
     case FaultKind::kPitotStuck:
     case FaultKind::kPitotBlocked:
-    case FaultKind::kPitotNan: return f.arg;
+    case FaultKind::kPitotNan:
+    case FaultKind::kGnssDegrade: return f.arg;
     case FaultKind::kGust: return kGustDurationS;
+    case FaultKind::kGnssDrift: return kDriftRampS;
+    case FaultKind::kBaroStep: return kBaroWatchS;
+    case FaultKind::kMagDisturb: return kMagDisturbS;
+    case FaultKind::kImuClip: return kVibrationS;
     case FaultKind::kMpcFail:
     case FaultKind::kMpcOverrun: return f.arg * mpc_period_s;
     default: return 0.0;
@@ -146,6 +170,14 @@ bool parse_fault(const std::string& spec, Fault* f, std::string* error) {
     *error = "--fault " + spec + ": cycles must be a whole number up to 1e6";
     return false;
   }
+  if (f->kind == FaultKind::kImuClip && (f->arg < 1.0 || f->arg > 32.0)) {
+    *error = "--fault " + spec + ": accelerometer range must be 1..32 g (it has to hold gravity)";
+    return false;
+  }
+  if (f->kind == FaultKind::kMagDisturb && f->arg > 180.0) {
+    *error = "--fault " + spec + ": heading error must be up to 180 deg";
+    return false;
+  }
   if (f->kind == FaultKind::kMotorEfficiency && f->arg > 1.0) {
     *error = "--fault " + spec + ": efficiency must be in (0, 1]";
     return false;
@@ -180,6 +212,11 @@ SafeAction expected_action(const Fault& f) {
       }
       return SafeAction::kHold;
     }
+    case FaultKind::kGnssDegrade:
+      // Still fused (weighted by the reported accuracy): valid while the accuracy is below
+      // the EKF's position validity threshold, else the estimator goes invalid (land).
+      return kRtkFloatStdM < ekf::EkfConfig{}.position_valid_std_m ? SafeAction::kContinue
+                                                                   : SafeAction::kLand;
     default: return SafeAction::kContinue;
   }
 }
@@ -226,7 +263,73 @@ void FaultInjector::apply_start(Fault& f, const FaultObservation& obs, sitl::Sit
     case FaultKind::kLinkLoss: op->set_link_up(false); break;
     case FaultKind::kPitotStuck:
     case FaultKind::kPitotBlocked:
-    case FaultKind::kPitotNan: break;  // held every step below
+    case FaultKind::kPitotNan:
+    case FaultKind::kGnssDrift:
+    case FaultKind::kGnssDegrade:
+    case FaultKind::kBaroStep:
+    case FaultKind::kMagDisturb:
+    case FaultKind::kImuClip: break;  // held every step below
+  }
+  if (obs.have_estimator) {
+    f.count_at_start = f.kind == FaultKind::kBaroStep     ? obs.estimator.baro_rejected
+                       : f.kind == FaultKind::kMagDisturb ? obs.estimator.mag_rejected
+                                                          : obs.estimator.accel_clipped;
+  }
+}
+
+void FaultInjector::hold_sensor_faults(const FaultObservation& obs,
+                                       sitl::SitlVehicle* vehicle) const {
+  sitl::SensorFaults& sf = vehicle->faults();
+  sf.gnss_drift_m.setZero();
+  sf.gnss_degraded_std_m = 0.0;
+  sf.baro_offset_m = 0.0;
+  sf.mag_heading_offset_rad = 0.0;
+  sf.accel_vibration_mps2 = sf.accel_range_mps2 = 0.0;
+  for (const Fault& f : faults_) {
+    if (!f.started) continue;
+    const double since_s = obs.mission_s - f.at_s;
+    const bool active = since_s < duration_s(f);
+    switch (f.kind) {
+      case FaultKind::kGnssDrift:
+        sf.gnss_drift_m.x() += f.arg * std::min(since_s / kDriftRampS, 1.0);
+        break;
+      case FaultKind::kGnssDegrade:
+        if (active) sf.gnss_degraded_std_m = kRtkFloatStdM;
+        break;
+      case FaultKind::kBaroStep: sf.baro_offset_m += f.arg; break;  // stays
+      case FaultKind::kMagDisturb:
+        if (active) sf.mag_heading_offset_rad += f.arg * kDegToRad;
+        break;
+      case FaultKind::kImuClip:
+        if (active) sf.accel_range_mps2 = sf.accel_vibration_mps2 = f.arg * kGravityMps2;
+        break;
+      default: break;
+    }
+  }
+}
+
+void FaultInjector::track_sensor_fault(Fault& f, const FaultObservation& obs) {
+  const double end_s = f.at_s + duration_s(f);
+  if (obs.mission_s > end_s + kWatchAfterS || !obs.have_estimate) return;
+  const auto& est = obs.estimate;
+  f.valid_throughout &= est.position_valid && est.velocity_valid && est.attitude_valid;
+  f.max_height_error_m =
+      std::max(f.max_height_error_m, std::abs(est.position_m[2] - obs.true_position_m.z()));
+  // World-frame attitude error (the EKF's convention): its vertical part is the heading error.
+  const Eigen::Quaterniond q_est(est.q[0], est.q[1], est.q[2], est.q[3]);
+  const double heading_deg =
+      std::abs(ekf::quatLog(obs.true_attitude * q_est.normalized().conjugate()).z()) / kDegToRad;
+  f.max_heading_error_deg = std::max(f.max_heading_error_deg, heading_deg);
+  f.heading_error_at_watch_end_deg = heading_deg;  // the last value is at the watch end
+  if (!obs.have_estimator) return;
+  const msg::EstimatorStatus& es = obs.estimator;
+  f.bias_adapted |= es.bias_adapting;
+  if (f.kind == FaultKind::kImuClip) {
+    f.clipping_flagged |= es.accel_clipping;
+    f.clipped_samples = es.accel_clipped - f.count_at_start;
+  } else {
+    f.rejected =
+        (f.kind == FaultKind::kBaroStep ? es.baro_rejected : es.mag_rejected) - f.count_at_start;
   }
 }
 
@@ -281,11 +384,13 @@ void FaultInjector::step(const FaultObservation& obs, sitl::SitlVehicle* vehicle
     if (f.kind == FaultKind::kLinkLoss && active) link_down = true;
     if (is_pitot(f.kind) && active) pitot = pitot_fault(f.kind);
     if (is_gnss(f.kind) && obs.have_estimate) track_estimator(f, obs, err);
+    if (is_sensor(f.kind)) track_sensor_fault(f, obs);
     if (f.kind == FaultKind::kMpcFail && obs.mission_s <= end_s + 1.0)
       f.mpc_failed_cycles += obs.new_mpc_failed_statuses;
     if (f.kind == FaultKind::kMpcOverrun && obs.mission_s <= end_s + 1.0)
       f.longest_command_gap_s = std::max(f.longest_command_gap_s, obs.mpc_command_age_s);
   }
+  hold_sensor_faults(obs, vehicle);
   vehicle->faults().gnss_outage = outage;
   vehicle->faults().pitot = pitot;
   op->set_link_up(!link_down);
@@ -319,6 +424,15 @@ bool FaultInjector::as_expected(const Fault& f, bool flight_safe) const {
               f.error_at_end_m <= 2.0 && f.recovered_after_s >= 0.0 && f.recovered_after_s <= 2.0);
     case FaultKind::kGnssSpike:
       return f.valid_throughout && f.max_error_m - f.baseline_error_m <= 0.1;
+    // A slow drift cannot be told from motion without another absolute position reference:
+    // the estimate follows it (the fault acted if the error grew by half the offset).
+    case FaultKind::kGnssDrift: return f.valid_throughout && f.max_error_m >= 0.5 * f.arg;
+    case FaultKind::kGnssDegrade: return f.valid_throughout;
+    case FaultKind::kBaroStep: return f.valid_throughout && f.rejected > 0;
+    case FaultKind::kMagDisturb:
+      return f.valid_throughout && f.rejected > 0 && f.heading_error_at_watch_end_deg >= 0.0 &&
+             f.heading_error_at_watch_end_deg <= kHeadingRecoveredDeg;
+    case FaultKind::kImuClip: return f.clipping_flagged && f.clipped_samples > 0;
     case FaultKind::kMpcFail: return f.mpc_failed_cycles >= static_cast<long>(f.arg);
     case FaultKind::kMpcOverrun:
       return f.longest_command_gap_s >= f.arg * mpc_period_s;  // the outputs were missing
@@ -348,6 +462,19 @@ nlohmann::json FaultInjector::to_json(bool flight_safe) const {
       j["dead_reckoning_flagged"] = f.dead_reckoning_flagged;
       j["error_at_end_m"] = f.error_at_end_m;
       j["recovered_after_s"] = f.recovered_after_s;
+    }
+    if (is_sensor(f.kind)) {
+      j["valid_throughout"] = f.valid_throughout;
+      j["max_height_error_m"] = f.max_height_error_m;
+      j["max_heading_error_deg"] = f.max_heading_error_deg;
+      j["heading_error_at_watch_end_deg"] = f.heading_error_at_watch_end_deg;
+      j["bias_adapted"] = f.bias_adapted;
+      if (f.kind == FaultKind::kImuClip) {
+        j["clipping_flagged"] = f.clipping_flagged;
+        j["clipped_samples"] = f.clipped_samples;
+      } else {
+        j["rejected_samples"] = f.rejected;
+      }
     }
     if (f.kind == FaultKind::kMpcFail) j["mpc_failed_cycles"] = f.mpc_failed_cycles;
     if (f.kind == FaultKind::kMpcOverrun) j["longest_command_gap_s"] = f.longest_command_gap_s;

@@ -23,16 +23,30 @@
 //   pitot_blocked   duration [s]            pitot reads ~0 (total port)   dropped by the
 //   pitot_nan       duration [s]            pitot reads NaN               wind estimate)
 //                   (the pitot faults need SIM_PITOT_EN = 1)
+//   gnss_drift      offset [m]              GNSS position from T on, ramping continue (slower
+//                                           north to ARG over 10 s, then held than any gate:
+//                                           (multipath)                   followed)
+//   gnss_degrade    duration [s]            GNSS RTK float: 0.5 m noise   continue while 0.5 m
+//                                           and accuracy                  is below the EKF's
+//                                                                         position validity
+//   baro_step       offset [m]              barometer from T on           continue (offset
+//                                                                         re-referenced)
+//   mag_disturb     heading error [deg]     magnetometer, 5 s             continue (rejected)
+//   imu_clip        range [g]               accelerometer range ARG g and continue (flagged,
+//                                           a vibration of that peak, 5 s clipped samples
+//                                                                         de-weighted)
 // Firmware-side faults (mpc_*) go through vehicle_command CMD_INJECT_FAILURE with
 // SYS_FAILURE_EN set, like PX4's failure injection; the rest act in the simulator.
 // The observed behaviour is the most severe commander failsafe (vehicle_status) between the
 // fault's injection and the next fault's (or the end of the flight); GNSS faults also check
 // the estimator's response (error, validity, recovery).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "apflight/msg/estimator_status.hpp"
 #include "apflight/msg/vehicle_state.hpp"
 #include "apflight/msg/vehicle_status.hpp"
 #include "vehicle/sitl_vehicle.hpp"
@@ -55,6 +69,11 @@ enum class FaultKind {
   kPitotStuck,
   kPitotBlocked,
   kPitotNan,
+  kGnssDrift,
+  kGnssDegrade,
+  kBaroStep,
+  kMagDisturb,
+  kImuClip,
 };
 const char* to_string(FaultKind k);
 
@@ -83,6 +102,15 @@ struct Fault {
   double error_at_end_m = 0.0;      // outage: at the GNSS return
   double recovered_after_s = -1.0;  // outage: dead-reckoning cleared and error <= 0.15 m again
   double baseline_error_m = 0.0;    // error just before the fault
+  // Sensor faults: the estimator's response (fault to 2 s after its end)
+  double max_height_error_m = 0.0;  // |estimated - true| down position
+  double max_heading_error_deg = 0.0;
+  double heading_error_at_watch_end_deg = -1.0;  // 2 s after the end
+  bool clipping_flagged = false;                 // estimator_status.accel_clipping seen
+  std::uint32_t clipped_samples = 0;             // counted by the estimator during the fault
+  std::uint32_t count_at_start = 0;  // estimator counter at the start: rejections, clips
+  std::uint32_t rejected = 0;        // of the faulty sensor since the start
+  bool bias_adapted = false;         // estimator_status.bias_adapting seen
 };
 
 // Parses "gnss_outage@6:5"; false with *error on bad input.
@@ -100,6 +128,9 @@ struct FaultObservation {
   msg::VehicleStatus status{};
   Eigen::Vector3d true_position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d true_velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond true_attitude = Eigen::Quaterniond::Identity();  // body -> NED
+  msg::EstimatorStatus estimator{};
+  bool have_estimator = false;
   int new_mpc_failed_statuses = 0;  // STATUS_FAILED mpc_status messages this step
   double mpc_command_age_s = 0.0;   // now minus the newest mpc_command's timestamp
 };
@@ -119,6 +150,8 @@ class FaultInjector {
  private:
   bool as_expected(const Fault& f, bool flight_safe) const;
   void track_estimator(Fault& f, const FaultObservation& obs, double err);
+  void track_sensor_fault(Fault& f, const FaultObservation& obs);
+  void hold_sensor_faults(const FaultObservation& obs, sitl::SitlVehicle* vehicle) const;
   void apply_start(Fault& f, const FaultObservation& obs, sitl::SitlVehicle* vehicle,
                    FlightOperator* op);
 

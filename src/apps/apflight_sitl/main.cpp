@@ -194,7 +194,9 @@ int main(int argc, char** argv) {
                  "KIND@T:ARG, T s after mission start (repeatable): gnss_outage@T:S, "
                  "gnss_spike@T:M, gyro_bias@T:DEG_S, accel_bias@T:M_S2, gyro_spike@T:RAD_S, "
                  "motor_eff@T:E, gust@T:M_S, mpc_fail@T:CYCLES, mpc_overrun@T:CYCLES, "
-                 "link_loss@T:S, pitot_stuck@T:S, pitot_blocked@T:S, pitot_nan@T:S")
+                 "link_loss@T:S, pitot_stuck@T:S, pitot_blocked@T:S, pitot_nan@T:S, "
+                 "gnss_drift@T:M, gnss_degrade@T:S, baro_step@T:M, mag_disturb@T:DEG, "
+                 "imu_clip@T:G")
       ->take_all();
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
@@ -329,6 +331,7 @@ int main(int argc, char** argv) {
   bus::Subscription<msg::VehicleState> state_sub{0};
   bus::Subscription<msg::SimGroundTruth> truth_sub{0};
   bus::Subscription<msg::VehicleStatus> status_sub{0};
+  bus::Subscription<msg::EstimatorStatus> estimator_status_sub{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub{0};
   bus::Subscription<msg::WindEstimate> wind_sub{0};
   auto& mgr = wq::WorkQueueManager::instance();
@@ -410,6 +413,8 @@ int main(int argc, char** argv) {
       status_sub.copy(&fo.status);
       fo.true_position_m = ps.position_ned_m;
       fo.true_velocity_mps = ps.velocity_ned_mps;
+      fo.true_attitude = ps.attitude_b_to_ned;
+      fo.have_estimator = estimator_status_sub.copy(&fo.estimator);
       fo.new_mpc_failed_statuses = mpc_failed_now;
       msg::MpcCommand mc{};
       if (mpc_command_sub.copy(&mc))

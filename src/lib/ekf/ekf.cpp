@@ -93,6 +93,21 @@ const char* validate(const EkfConfig& c) {
     if (!std::isfinite(s) || s <= 0.0) return "initial/validity standard deviations must be > 0";
   }
   if (!std::isfinite(c.specific_force_lpf_hz)) return "specific_force_lpf_hz must be finite";
+  const double adapt[] = {c.bias_adapt_tau_s,
+                          c.bias_adapt_off,
+                          c.bias_adapt_nis_cap,
+                          c.gyro_bias_step_std_radps,
+                          c.accel_bias_step_std_mps2,
+                          c.gyro_bias_adapt_rw_radps2_rthz,
+                          c.accel_bias_adapt_rw_mps3_rthz,
+                          c.clipped_accel_noise_mps2_rthz,
+                          c.clipping_hold_s};
+  for (double a : adapt) {
+    if (!std::isfinite(a) || a <= 0.0) return "bias adaptation and clipping settings must be > 0";
+  }
+  if (!(c.bias_adapt_on > c.bias_adapt_off) || !std::isfinite(c.bias_adapt_on)) {
+    return "need bias_adapt_on > bias_adapt_off";
+  }
   return nullptr;
 }
 
@@ -130,6 +145,8 @@ void Ekf::reset() {
   fake_pos_ned_m_.setZero();
   lpf_initialised_ = false;
   specific_force_lpf_.setZero();
+  last_clip_us_ = 0;
+  adapting_gyro_bias_ = false;
 }
 
 Covariance Ekf::initialCovariance() const {
@@ -161,7 +178,14 @@ void Ekf::update(const ImuSample& imu) {
   }
   have_last_imu_ = true;
   last_imu_time_us_ = imu.time_us;
-  const ImuDelta delta{imu.time_us, imu.gyro_radps, imu.accel_mps2, dt};
+  const ImuDelta delta{imu.time_us, imu.gyro_radps, imu.accel_mps2, dt, imu.accel_clipped};
+  if (imu.accel_clipped) {
+    ++status_.accel_clipped;
+    last_clip_us_ = imu.time_us;
+  }
+  status_.accel_clipping =
+      status_.accel_clipped > 0 &&
+      static_cast<double>(imu.time_us - last_clip_us_) * 1e-6 <= config_.clipping_hold_s;
 
   if (!status_.initialized) {
     accumulateAlignment(delta);
@@ -244,9 +268,20 @@ void Ekf::predict(const ImuDelta& imu) {
   Covariance phi_p;
   phi_p.noalias() = phi * P_;
   P_.noalias() = phi_p * phi.transpose();
-  addProcessNoise(P_, imu.dt_s, config_.gyro_noise_radps_rthz, config_.accel_noise_mps2_rthz,
-                  config_.gyro_bias_rw_radps2_rthz, config_.accel_bias_rw_mps3_rthz,
-                  config_.baro_bias_rw_mps_rthz);
+  const auto& c = config_;
+  const double accel_noise =
+      imu.accel_clipped ? c.clipped_accel_noise_mps2_rthz : c.accel_noise_mps2_rthz;
+  // Independent random walks add in variance.
+  const bool gyro_adapt = status_.bias_adapting && adapting_gyro_bias_;
+  const bool accel_adapt = status_.bias_adapting && !adapting_gyro_bias_;
+  const double gyro_bias_rw =
+      gyro_adapt ? std::hypot(c.gyro_bias_rw_radps2_rthz, c.gyro_bias_adapt_rw_radps2_rthz)
+                 : c.gyro_bias_rw_radps2_rthz;
+  const double accel_bias_rw =
+      accel_adapt ? std::hypot(c.accel_bias_rw_mps3_rthz, c.accel_bias_adapt_rw_mps3_rthz)
+                  : c.accel_bias_rw_mps3_rthz;
+  addProcessNoise(P_, imu.dt_s, c.gyro_noise_radps_rthz, accel_noise, gyro_bias_rw, accel_bias_rw,
+                  c.baro_bias_rw_mps_rthz);
   conditionCovariance();
   status_.horizon_time_us = imu.time_us;
   horizon_gyro_radps_ = imu.gyro_radps;
@@ -325,6 +360,9 @@ bool Ekf::fuse(const Eigen::Matrix<double, M, kNumStates>& H, const Eigen::Matri
     stats->innovation = r;
     stats->innovation_var = S.diagonal();
     stats->test_ratio = nis / gate;
+    // Rejected samples count too (capped): a run of them is the clearest sign of a model
+    // that has become too confident, e.g. after a bias step.
+    monitorInnovation(nis / M, &stats->nis_lpf, &stats->nis_lpf_time_us);
   }
   if (!(nis <= gate)) {
     if (stats != nullptr) ++stats->rejected;
@@ -374,7 +412,8 @@ bool Ekf::fuseGnss(const GnssSample& s) {
     }
     if (!accepted &&
         (!gnss_aligned_ || secondsSince(last_gnss_pos_fused_us_) > config_.gnss_reset_timeout_s)) {
-      if (gnss_aligned_) reopenAccelBias();
+      // A reset after a rejection timeout: the likeliest cause is an accelerometer bias change.
+      if (gnss_aligned_) reopenBias(kAccelBias, config_.init_accel_bias_std_mps2);
       resetPosition(s.pos_ned_m - state_.att * lever, var);
       accepted = true;
     }
@@ -400,7 +439,8 @@ bool Ekf::fuseGnss(const GnssSample& s) {
     }
     if (!accepted &&
         (!gnss_aligned_ || secondsSince(last_gnss_vel_fused_us_) > config_.gnss_reset_timeout_s)) {
-      if (gnss_aligned_) reopenAccelBias();
+      // A reset after a rejection timeout: the likeliest cause is an accelerometer bias change.
+      if (gnss_aligned_) reopenBias(kAccelBias, config_.init_accel_bias_std_mps2);
       resetVelocity(s.vel_ned_mps - (m.predicted - state_.vel_ned_mps), var);
       accepted = true;
     }
@@ -462,14 +502,14 @@ bool Ekf::fuseBaro(const BaroSample& s) {
   return false;
 }
 
-void Ekf::reopenAccelBias() {
-  // A reset after a rejection timeout means the filter was confidently wrong; the likeliest
-  // cause is an accelerometer bias change it believed impossible. Give the bias states their
-  // initial uncertainty back so the next measurements can correct them.
-  P_.middleRows<3>(kAccelBias).setZero();
-  P_.middleCols<3>(kAccelBias).setZero();
-  const double var = config_.init_accel_bias_std_mps2 * config_.init_accel_bias_std_mps2;
-  P_.block<3, 3>(kAccelBias, kAccelBias) = Eigen::Matrix3d::Identity() * var;
+void Ekf::reopenBias(int first_state, double std) {
+  // Forget what the filter believed about this bias (it was confidently wrong) and give it
+  // the uncertainty of a step, so the next measurements can correct it. Dropping the
+  // cross-covariances and raising the diagonal keeps P positive semi-definite.
+  const double var = std::max(std * std, P_.diagonal().segment<3>(first_state).maxCoeff());
+  P_.middleRows<3>(first_state).setZero();
+  P_.middleCols<3>(first_state).setZero();
+  P_.block<3, 3>(first_state, first_state) = Eigen::Matrix3d::Identity() * var;
 }
 
 bool Ekf::fuseMag(const MagSample& s) {
@@ -520,6 +560,53 @@ void Ekf::conditionCovariance() {
   }
 }
 
+void Ekf::monitorInnovation(double nis_per_dof, double* lpf, std::uint64_t* lpf_time_us) {
+  const std::uint64_t now = status_.horizon_time_us;
+  const double dt_s = *lpf_time_us == 0 || now < *lpf_time_us
+                          ? 0.0
+                          : static_cast<double>(now - *lpf_time_us) * 1e-6;
+  const double alpha = std::min(dt_s / config_.bias_adapt_tau_s, 1.0);
+  *lpf += alpha * (std::min(nis_per_dof, config_.bias_adapt_nis_cap) - *lpf);
+  *lpf_time_us = now;
+}
+
+void Ekf::updateBiasAdaptation() {
+  const EkfStatus& s = status_;
+  const double gnss = std::max(s.gnss_pos.nis_lpf, s.gnss_vel.nis_lpf);
+  const double mag = s.mag.nis_lpf;
+  status_.innovation_nis_lpf = std::max({gnss, mag, s.baro.nis_lpf});
+  // A bias step corrupts the prediction, so it shows in the GNSS innovations; one sensor
+  // inconsistent alone (heading or baro, GNSS consistent) is that sensor's fault, which its
+  // gate handles. Tilt errors from an accelerometer bias barely show in the heading, while a
+  // gyro bias turns the attitude and the heading innovation (with its inclination coupling to
+  // tilt) grows: the heading monitor tells which bias stepped. Opening both would let the
+  // accelerometer bias absorb the velocity innovations of a gyro-driven tilt error.
+  const double on = config_.bias_adapt_on, off = config_.bias_adapt_off;
+  if (!s.bias_adapting && (gnss > on || (mag > on && gnss > off))) {
+    status_.bias_adapting = true;
+    ++status_.bias_adaptations;
+    adapting_gyro_bias_ = mag > off;
+    if (adapting_gyro_bias_) {
+      reopenBias(kGyroBias, config_.gyro_bias_step_std_radps);
+    } else {
+      reopenBias(kAccelBias, config_.accel_bias_step_std_mps2);
+    }
+  } else if (s.bias_adapting && std::max(gnss, mag) < off) {
+    status_.bias_adapting = false;
+  }
+}
+
+EkfHealth Ekf::health() const {
+  const EkfStatus& s = status_;
+  if (!s.initialized || !s.attitude_valid || !s.velocity_valid || !s.position_valid) {
+    return EkfHealth::kInvalid;
+  }
+  const bool rejecting = s.gnss_pos.test_ratio > 1.0 || s.gnss_vel.test_ratio > 1.0 ||
+                         s.baro.test_ratio > 1.0 || s.mag.test_ratio > 1.0;
+  return rejecting || s.dead_reckoning || s.accel_clipping || s.bias_adapting ? EkfHealth::kDegraded
+                                                                              : EkfHealth::kOk;
+}
+
 void Ekf::updateStatusFlags() {
   const auto& c = config_;
   status_.time_since_gnss_s = gnss_aligned_ ? secondsSince(last_gnss_fused_us_) : kNeverS;
@@ -535,6 +622,8 @@ void Ekf::updateStatusFlags() {
       status_.attitude_valid && aided_recently && vel_sd <= c.velocity_valid_std_mps;
   status_.position_valid = status_.velocity_valid && pos_sd <= c.position_valid_std_m;
   status_.dead_reckoning = aided_recently && status_.time_since_gnss_s > c.gnss_timeout_s;
+  updateBiasAdaptation();
+  status_.health = health();
 }
 
 void Ekf::writeOutput(const ImuDelta& newest) {

@@ -63,7 +63,7 @@ class Ekf {
   bool fuseDueMeasurements();
   bool fuseGnss(const GnssSample& sample);
   bool fuseBaro(const BaroSample& sample);
-  void reopenAccelBias();
+  void reopenBias(int first_state, double std);
   bool fuseMag(const MagSample& sample);
   void fuseFakePosition();
   template <int M>
@@ -76,6 +76,10 @@ class Ekf {
   bool isStale(std::uint64_t time_us) const;
   double secondsSince(std::uint64_t then_us) const;
   void updateStatusFlags();
+  // Low-pass of one sensor's NIS per dof (see EkfConfig::bias_adapt_*).
+  void monitorInnovation(double nis_per_dof, double* lpf, std::uint64_t* lpf_time_us);
+  void updateBiasAdaptation();
+  EkfHealth health() const;
   void writeOutput(const ImuDelta& newest);
 
   EkfConfig config_;
@@ -119,6 +123,8 @@ class Ekf {
   bool on_ground_ = false;
   bool lpf_initialised_ = false;
   Eigen::Vector3d specific_force_lpf_ = Eigen::Vector3d::Zero();
+  std::uint64_t last_clip_us_ = 0;   // newest clipped IMU sample
+  bool adapting_gyro_bias_ = false;  // while status_.bias_adapting: gyro, else accel bias
 };
 
 }  // namespace apflight::ekf

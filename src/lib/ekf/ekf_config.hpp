@@ -42,6 +42,32 @@ struct EkfConfig {
   double baro_gate = 10.83;      // 1 dof, 99.9 %
   double mag_gate = 10.83;       // 1 dof, 99.9 %
 
+  // --- innovation-driven bias adaptation ---------------------------------------------
+  // The bias random walks above describe slow drift; a step (a knock, a temperature jump)
+  // is far outside that model and would take minutes to learn. Each sensor's NIS per degree
+  // of freedom averages 1 while the model holds. When the low-pass of the GNSS ones (time
+  // constant bias_adapt_tau_s, each sample capped at bias_adapt_nis_cap) exceeds
+  // bias_adapt_on (or the heading's does, GNSS above bias_adapt_off), the bias the heading
+  // monitor points to (Ekf::updateBiasAdaptation) gets the uncertainty of a step
+  // (*_bias_step_std) and the extra random walks below until it falls below bias_adapt_off:
+  // the covariance is inflated only while the data shows it is too small, so the filter stays
+  // consistent in nominal flight.
+  double bias_adapt_tau_s = 0.5;
+  double bias_adapt_on = 2.5;
+  double bias_adapt_off = 1.5;
+  double bias_adapt_nis_cap = 5.0;
+  double gyro_bias_step_std_radps = 0.05;  // ~3 deg/s
+  double accel_bias_step_std_mps2 = 0.5;
+  double gyro_bias_adapt_rw_radps2_rthz = 3.0e-2;
+  double accel_bias_adapt_rw_mps3_rthz = 0.5;
+
+  // --- accelerometer clipping ------------------------------------------------------------
+  // A sample the IMU driver flags as clipped (some axis at its range) has a wrong specific
+  // force, by up to the vibration amplitude: it is propagated with this velocity random walk
+  // instead of accel_noise_mps2_rthz, so the GNSS corrections take over (as PX4's EKF2 does).
+  double clipped_accel_noise_mps2_rthz = 1.0;
+  double clipping_hold_s = 0.5;  // status().accel_clipping stays set this long after a clip
+
   // --- timing -----------------------------------------------------------------------
   // Fusion horizon: the filter runs this far behind the newest IMU sample so that every
   // measurement with latency <= fusion_delay_s is fused at its time of validity.

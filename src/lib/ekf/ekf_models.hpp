@@ -18,6 +18,7 @@ struct ImuDelta {
   Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();
   double dt_s = 0.0;
+  bool accel_clipped = false;
 };
 
 // x (+) dx and a (-) b with the world-frame attitude error convention (R = Exp(dth) R_est).

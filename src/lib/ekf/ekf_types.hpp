@@ -25,6 +25,7 @@ struct ImuSample {
   std::uint64_t time_us = 0;
   Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  // specific force
+  bool accel_clipped = false;  // some accelerometer axis at its range (driver's clip flag)
 };
 
 // GNSS fix in the local NED frame (the caller converts lat/lon/alt to the local origin).
@@ -82,6 +83,18 @@ struct FusionStats {
   Eigen::Matrix<double, M, 1> innovation = Eigen::Matrix<double, M, 1>::Zero();
   Eigen::Matrix<double, M, 1> innovation_var = Eigen::Matrix<double, M, 1>::Zero();
   double test_ratio = 0.0;  // NIS / gate of the latest sample; > 1 means rejected
+  // Low-pass (EkfConfig::bias_adapt_tau_s) of the NIS per dof of the gated samples, each
+  // capped at bias_adapt_nis_cap: ~1 while the filter's model holds.
+  double nis_lpf = 1.0;
+  std::uint64_t nis_lpf_time_us = 0;  // horizon time of its last update (0: none yet)
+};
+
+// Summary of the filter's state for the commander and the log, in increasing severity.
+enum class EkfHealth : std::uint8_t {
+  kOk = 0,        // aided, every sensor fused, model consistent
+  kDegraded = 1,  // valid, but a sensor is being rejected, the IMU clips, the bias model is
+                  // being adapted or the filter dead-reckons
+  kInvalid = 2,   // not initialised, or position/velocity/attitude not valid
 };
 
 struct EkfStatus {
@@ -109,6 +122,15 @@ struct EkfStatus {
   std::uint32_t covariance_fixes = 0;   // floors/ceilings applied
   std::uint32_t covariance_resets = 0;  // non-finite covariance -> reinitialised
   std::uint32_t numeric_errors = 0;     // update skipped (singular S, non-finite correction)
+
+  // Innovation-driven bias adaptation (EkfConfig::bias_adapt_*).
+  double innovation_nis_lpf = 1.0;     // worst sensor's FusionStats::nis_lpf
+  bool bias_adapting = false;          // the extra bias random walks are applied
+  std::uint32_t bias_adaptations = 0;  // times adaptation switched on
+  // Accelerometer clipping (ImuSample::accel_clipped).
+  std::uint32_t accel_clipped = 0;  // clipped samples
+  bool accel_clipping = false;      // a clipped sample within clipping_hold_s
+  EkfHealth health = EkfHealth::kInvalid;
 };
 
 }  // namespace apflight::ekf

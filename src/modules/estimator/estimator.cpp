@@ -59,6 +59,12 @@ wind_estimator::WindEstimatorParams wind_params_from_params(double imu_rate_hz) 
   return p;
 }
 
+constexpr std::uint8_t kAccelClipBits = 0x07;  // sensor_imu clip_mask: accelerometer x, y, z
+static_assert(msg::EstimatorStatus::HEALTH_OK == static_cast<int>(ekf::EkfHealth::kOk) &&
+              msg::EstimatorStatus::HEALTH_DEGRADED ==
+                  static_cast<int>(ekf::EkfHealth::kDegraded) &&
+              msg::EstimatorStatus::HEALTH_INVALID == static_cast<int>(ekf::EkfHealth::kInvalid));
+
 Eigen::Vector3d vec3(const double* a) {
   return Eigen::Vector3d(a[0], a[1], a[2]);
 }
@@ -123,6 +129,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
             Eigen::Vector3f(imu.gyro_radps[0], imu.gyro_radps[1], imu.gyro_radps[2]).cast<double>();
         s.accel_mps2 =
             Eigen::Vector3f(imu.accel_mps2[0], imu.accel_mps2[1], imu.accel_mps2[2]).cast<double>();
+        s.accel_clipped = (imu.clip_mask & kAccelClipBits) != 0;
         // Aiding samples that arrived since the last IMU sample go in first (time-ordered buffers).
         push_aiding();
         ekf_.update(s);
@@ -283,6 +290,18 @@ class Estimator final : public module::Module, public wq::WorkItem {
     es.mag_accepted = st.mag.accepted;
     es.mag_rejected = st.mag.rejected;
     es.imu_rejected = st.imu_rejected_nan + st.imu_rejected_time;
+    es.innovation_nis_lpf = static_cast<float>(st.innovation_nis_lpf);
+    const ekf::NominalState& x = ekf_.horizonState();
+    put3f(x.gyro_bias_radps, es.gyro_bias_radps);
+    put3f(x.accel_bias_mps2, es.accel_bias_mps2);
+    es.baro_bias_m = static_cast<float>(x.baro_bias_m);
+    es.accel_clipped = st.accel_clipped;
+    es.bias_adaptations = st.bias_adaptations;
+    es.gnss_resets = st.gnss_resets;
+    es.baro_resets = st.baro_resets;
+    es.health = static_cast<std::uint8_t>(st.health);
+    es.bias_adapting = st.bias_adapting;
+    es.accel_clipping = st.accel_clipping;
     es.initialised = st.initialized;
     es.dead_reckoning = st.dead_reckoning;
     status_pub_.publish(es);

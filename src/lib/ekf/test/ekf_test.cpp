@@ -294,6 +294,129 @@ TEST(Ekf, ReReferencesABarometerLockedOutByAnOffsetStep) {
   EXPECT_LE(max_height_error_m, 0.5);
 }
 
+struct BiasStepResult {
+  double max_att_err_deg = 0.0;      // from the step on
+  double max_pos_err_m = 0.0;        // from the step on
+  double gyro_bias_err_radps = 0.0;  // |estimate - truth| at the end
+  double accel_bias_err_mps2 = 0.0;
+  std::uint32_t adaptations = 0;
+};
+
+// The circle with both IMU biases stepping at 25 s in level flight; the truth biases are
+// reconstructed as estimate minus the error the filter would have had without the step.
+BiasStepResult flyBiasStep(const EkfConfig& config, const Vector3d& gyro_step_radps,
+                           const Vector3d& accel_step_mps2, double end_s) {
+  SimConfig sim;
+  sim.seed = 3;
+  sim.duration_s = end_s;
+  sim.imu_bias_step_time_s = 25.0;
+  sim.gyro_bias_step_radps = gyro_step_radps;
+  sim.accel_bias_step_mps2 = accel_step_mps2;
+  SimConfig nominal = sim;
+  nominal.imu_bias_step_time_s = -1.0;
+  Ekf ekf(config);
+  Ekf reference(config);  // same noise, no step: its bias estimate carries the rest
+  Scenario scenario(sim);
+  Scenario reference_scenario(nominal);
+  BiasStepResult r;
+  while (scenario.step(ekf) && reference_scenario.step(reference)) {
+    if (scenario.timeS() < 25.0) continue;
+    r.max_att_err_deg =
+        std::max(r.max_att_err_deg,
+                 test::attitudeErrorRad(ekf.output().att, scenario.truthNow().att) * kRadToDeg);
+    r.max_pos_err_m =
+        std::max(r.max_pos_err_m, (ekf.output().pos_ned_m - scenario.truthNow().pos_ned_m).norm());
+  }
+  const NominalState& x = ekf.horizonState();
+  const NominalState& x0 = reference.horizonState();
+  r.gyro_bias_err_radps = (x.gyro_bias_radps - x0.gyro_bias_radps - gyro_step_radps).norm();
+  r.accel_bias_err_mps2 = (x.accel_bias_mps2 - x0.accel_bias_mps2 - accel_step_mps2).norm();
+  r.adaptations = ekf.status().bias_adaptations;
+  return r;
+}
+
+// A 2 deg/s gyro bias step on all axes in level flight: the innovation monitor opens the bias
+// covariance and the filter learns the step within seconds; with the adaptation disabled the
+// bias random walk alone needs far longer and the attitude error grows twice as large.
+TEST(Ekf, LearnsAGyroBiasStepWithinSecondsByInnovationDrivenAdaptation) {
+  const Vector3d step = Vector3d::Constant(2.0 / kRadToDeg);
+  SimConfig sim;
+  EkfConfig adaptive = test::matchedEkfConfig(sim);
+  EkfConfig fixed = adaptive;
+  fixed.bias_adapt_on = 1e9;  // never
+  const BiasStepResult a = flyBiasStep(adaptive, step, Vector3d::Zero(), 30.0);
+  const BiasStepResult f = flyBiasStep(fixed, step, Vector3d::Zero(), 30.0);
+  std::printf(
+      "[gyro bias step 2 deg/s, 5 s after] adaptive: att err max %.2f deg, pos err max %.3f m, "
+      "bias err %.4f rad/s, %u adaptations; fixed: att %.2f deg, pos %.3f m, bias err %.4f\n",
+      a.max_att_err_deg, a.max_pos_err_m, a.gyro_bias_err_radps, a.adaptations, f.max_att_err_deg,
+      f.max_pos_err_m, f.gyro_bias_err_radps);
+  EXPECT_GE(a.adaptations, 1u);
+  EXPECT_LE(a.gyro_bias_err_radps, 0.1 * step.norm());
+  EXPECT_GT(f.gyro_bias_err_radps, 0.3 * step.norm());
+  EXPECT_LT(a.max_att_err_deg, 0.5 * f.max_att_err_deg);
+}
+
+TEST(Ekf, LearnsAnAccelerometerBiasStepWithinSecondsByInnovationDrivenAdaptation) {
+  const Vector3d step = Vector3d::Constant(0.5);
+  SimConfig sim;
+  EkfConfig adaptive = test::matchedEkfConfig(sim);
+  EkfConfig fixed = adaptive;
+  fixed.bias_adapt_on = 1e9;
+  const BiasStepResult a = flyBiasStep(adaptive, Vector3d::Zero(), step, 30.0);
+  const BiasStepResult f = flyBiasStep(fixed, Vector3d::Zero(), step, 30.0);
+  std::printf(
+      "[accel bias step 0.5 m/s^2, 5 s after] adaptive: pos err max %.3f m, bias err %.3f m/s^2, "
+      "%u adaptations; fixed: pos err max %.3f m, bias err %.3f m/s^2\n",
+      a.max_pos_err_m, a.accel_bias_err_mps2, a.adaptations, f.max_pos_err_m,
+      f.accel_bias_err_mps2);
+  EXPECT_GE(a.adaptations, 1u);
+  EXPECT_LE(a.accel_bias_err_mps2, 0.2 * step.norm());
+  EXPECT_GT(f.accel_bias_err_mps2, step.norm());
+  EXPECT_LT(a.max_pos_err_m, 0.25 * f.max_pos_err_m);
+}
+
+// Clipped accelerometer samples (a vibration burst) are counted, flagged for clipping_hold_s
+// and propagated with the clipped-sample noise: the velocity covariance ends far larger than
+// after the same samples unclipped, so GNSS takes over; the health shows degraded.
+TEST(Ekf, FlagsAndDeweightsClippedAccelerometerSamples) {
+  SimConfig sim;
+  sim.seed = 5;
+  sim.duration_s = 20.0;
+  const EkfConfig config = test::matchedEkfConfig(sim);
+  Ekf clean(config);
+  Ekf clipped(config);
+  Scenario a(sim);
+  Scenario b(sim);
+  while (a.step(clean) && b.step(clipped)) {
+  }
+  ASSERT_EQ(clipped.status().health, EkfHealth::kOk);
+  EXPECT_FALSE(clipped.status().accel_clipping);
+  // 0.3 s of samples, clipped in one filter only (0.18 s of them reach the fusion horizon).
+  ImuSample s;
+  const std::uint64_t t0 = clipped.output().time_us + 2500;
+  for (int i = 0; i < 120; ++i) {
+    s.time_us = t0 + static_cast<std::uint64_t>(i) * 2500;
+    s.accel_mps2 = Vector3d(9.80665, 0.0, 0.0);
+    s.accel_clipped = false;
+    clean.update(s);
+    s.accel_clipped = true;
+    clipped.update(s);
+  }
+  EXPECT_EQ(clipped.status().accel_clipped, 120u);
+  EXPECT_EQ(clean.status().accel_clipped, 0u);
+  EXPECT_TRUE(clipped.status().accel_clipping);
+  EXPECT_EQ(clipped.status().health, EkfHealth::kDegraded);
+  EXPECT_GT(clipped.covariance()(kVel, kVel), 10.0 * clean.covariance()(kVel, kVel));
+  // Unclipped again: the flag clears after clipping_hold_s.
+  for (int i = 120; i < 120 + 400; ++i) {
+    s.time_us = t0 + static_cast<std::uint64_t>(i) * 2500;
+    s.accel_clipped = false;
+    clipped.update(s);
+  }
+  EXPECT_FALSE(clipped.status().accel_clipping);
+}
+
 // Wilson-Hilferty approximation of the chi-square quantile (dof k, standard normal z).
 double chiSquareQuantile(double k, double z) {
   const double a = 2.0 / (9.0 * k);
@@ -306,6 +429,7 @@ TEST(Ekf, NeesOfPositionVelocityAttitudeIsConsistentOverMonteCarloSeeds) {
   const int n_samples = static_cast<int>((kEnd - kStart) / kEvery) + 1;
   std::vector<double> nees_sum(n_samples, 0.0);
   double worst_pos_rms = 0.0, worst_vel_rms = 0.0, worst_att_rms = 0.0;
+  int seeds_adapting = 0;
   for (int seed = 0; seed < kSeeds; ++seed) {
     SimConfig sim;
     sim.seed = 100 + seed;
@@ -327,12 +451,15 @@ TEST(Ekf, NeesOfPositionVelocityAttitudeIsConsistentOverMonteCarloSeeds) {
       ++next;
     });
     ASSERT_EQ(next, n_samples);
+    seeds_adapting += ekf.status().bias_adaptations > 0 ? 1 : 0;
     worst_pos_rms = std::max(worst_pos_rms, out_err.posRms());
     worst_vel_rms = std::max(worst_vel_rms, out_err.velRms());
     worst_att_rms = std::max(worst_att_rms, out_err.attRmsDeg());
   }
-  std::printf("[%d seeds, 15-40 s] worst output RMS: pos %.4f m, vel %.4f m/s, att %.3f deg\n",
-              kSeeds, worst_pos_rms, worst_vel_rms, worst_att_rms);
+  std::printf(
+      "[%d seeds, 15-40 s] worst output RMS: pos %.4f m, vel %.4f m/s, att %.3f deg; bias "
+      "adaptation on in %d seeds\n",
+      kSeeds, worst_pos_rms, worst_vel_rms, worst_att_rms, seeds_adapting);
   EXPECT_LE(worst_pos_rms, 0.05);
   EXPECT_LE(worst_vel_rms, 0.05);
   EXPECT_LE(worst_att_rms, 1.0);
@@ -353,6 +480,9 @@ TEST(Ekf, NeesOfPositionVelocityAttitudeIsConsistentOverMonteCarloSeeds) {
   // Samples 0.25 s apart are correlated, so the time average is judged against the per-time
   // band (wider than the band of an average of independent samples, whose lower end is
   // grand_lo) and most individual times must lie inside the band.
+  // The bias adaptation is for model breaks, not for nominal noise: no more than one false
+  // alarm in the 20 nominal flights.
+  EXPECT_LE(seeds_adapting, 1);
   EXPECT_GT(grand_lo, lo);
   EXPECT_GE(grand, lo);
   EXPECT_LE(grand, hi);

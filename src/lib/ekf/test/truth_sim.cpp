@@ -192,6 +192,12 @@ bool Scenario::step(Ekf& ekf) {
   gyro_bias_ += config_.gyro_bias_rw_radps2_rthz * std::sqrt(dt) * gauss3();
   accel_bias_ += config_.accel_bias_rw_mps3_rthz * std::sqrt(dt) * gauss3();
   baro_bias_m_ += config_.baro_bias_rw_mps_rthz * std::sqrt(dt) * gauss();
+  if (!imu_bias_step_done_ && config_.imu_bias_step_time_s >= 0.0 &&
+      t >= config_.imu_bias_step_time_s) {
+    gyro_bias_ += config_.gyro_bias_step_radps;
+    accel_bias_ += config_.accel_bias_step_mps2;
+    imu_bias_step_done_ = true;
+  }
   ImuSample imu;
   imu.time_us = us(t);
   imu.gyro_radps = traj_.meanRate(t0, t) + gyro_bias_ +

@@ -58,6 +58,9 @@ struct SimConfig {
   double gnss_spike_time_s = -1.0;  // the fix closest to this time gets a position spike
   double baro_step_time_s = -1.0;   // < 0: none; else the baro offset jumps by baro_step_m
   double baro_step_m = 0.0;
+  double imu_bias_step_time_s = -1.0;  // < 0: none; else the IMU biases jump by these steps
+  Eigen::Vector3d gyro_bias_step_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_step_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d gnss_spike_m = Eigen::Vector3d(50.0, 0.0, 0.0);
   bool gnss_stamp_at_arrival = false;  // wrong time stamp (latency ignored)
   // Baro
@@ -113,6 +116,7 @@ class Scenario {
   std::uint32_t gnss_delivered_ = 0;
   bool spike_done_ = false;
   bool baro_step_done_ = false;
+  bool imu_bias_step_done_ = false;
 };
 
 // Attitude error angle between two quaternions, rad.
