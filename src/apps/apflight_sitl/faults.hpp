@@ -23,8 +23,8 @@
 //   pitot_blocked   duration [s]            pitot reads ~0 (total port)   dropped by the
 //   pitot_nan       duration [s]            pitot reads NaN               wind estimate)
 //                   (the pitot faults need SIM_PITOT_EN = 1)
-//   gnss_drift      offset [m]              GNSS position from T on, ramping continue (slower
-//                                           north to ARG over 10 s, then held than any gate:
+//   gnss_drift      offset [m]              GNSS position, north, ramping continue (slower
+//                                           to ARG over 10 s, then held   than any gate:
 //                                           (multipath)                   followed)
 //   gnss_degrade    duration [s]            GNSS RTK float: 0.5 m noise   continue while 0.5 m
 //                                           and accuracy                  is below the EKF's
@@ -32,14 +32,14 @@
 //   baro_step       offset [m]              barometer from T on           continue (offset
 //                                                                         re-referenced)
 //   mag_disturb     heading error [deg]     magnetometer, 5 s             continue (rejected)
-//   imu_clip        range [g]               accelerometer range ARG g and continue (flagged,
-//                                           a vibration of that peak, 5 s clipped samples
+//   imu_clip        range [g]               accelerometer: range ARG g,   continue (flagged,
+//                                           vibration of that peak, 5 s   clipped samples
 //                                                                         de-weighted)
 // Firmware-side faults (mpc_*) go through vehicle_command CMD_INJECT_FAILURE with
 // SYS_FAILURE_EN set, like PX4's failure injection; the rest act in the simulator.
 // The observed behaviour is the most severe commander failsafe (vehicle_status) between the
-// fault's injection and the next fault's (or the end of the flight); GNSS faults also check
-// the estimator's response (error, validity, recovery).
+// fault's injection and the next fault's (or the end of the flight); GNSS and the other sensor
+// faults also check the estimator's response (error, validity, rejection, recovery, flags).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
