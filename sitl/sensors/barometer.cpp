@@ -53,7 +53,7 @@ BaroSample Barometer::measure(std::uint64_t time_us, double true_altitude_m) {
   BaroSample s;
   s.timestamp_us = time_us;
   const double h = std::isfinite(true_altitude_m) ? true_altitude_m : 0.0;
-  s.altitude_m = h + drift_m_ + rng_.normal(params_.noise.height_sigma_m);
+  s.altitude_m = h + drift_m_ + offset_m_ + rng_.normal(params_.noise.height_sigma_m);
   s.pressure_pa =
       isa_pressure_pa(s.altitude_m, params_.origin_pressure_pa, params_.origin_temperature_k);
   return s;

@@ -37,12 +37,16 @@ class Barometer {
   std::optional<BaroSample> update(const VehicleTruth& truth);
   BaroSample measure(std::uint64_t time_us, double true_altitude_m);
   double drift_m() const { return drift_m_; }
+  // A step in the reading (fault injection: a pressure step, a knocked static port); the
+  // pressure is that of the offset altitude, so both fields agree.
+  void set_offset_m(double offset_m) { offset_m_ = offset_m; }
 
  private:
   BaroParams params_;
   GaussianRng rng_;
   SampleClock clock_;
   double drift_m_ = 0.0;
+  double offset_m_ = 0.0;
   std::uint64_t last_us_ = 0;
   bool has_last_ = false;
 };

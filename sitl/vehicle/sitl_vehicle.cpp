@@ -196,11 +196,12 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
     m.satellites_used = s->satellites_used;
     gnss_pub_.publish(m);
   }
+  baro_->set_offset_m(faults_.baro_offset_m);
   if (auto s = baro_->update(tr)) {
     msg::SensorBaro m{};
     m.timestamp = t_us;
     m.timestamp_sample = s->timestamp_us;
-    m.altitude_m = static_cast<float>(s->altitude_m + faults_.baro_offset_m);
+    m.altitude_m = static_cast<float>(s->altitude_m);
     m.pressure_pa = static_cast<float>(s->pressure_pa);
     m.temperature_c = 15.0f;
     baro_pub_.publish(m);

@@ -47,6 +47,19 @@ TEST(Barometer, WhiteNoiseStdAndIdealPreset) {
   EXPECT_NEAR(s->pressure_pa, isa_pressure_pa(35.0, 101325.0, 288.15), 1e-9);
 }
 
+// A step fault moves the altitude and the pressure together (a consumer of either sees it).
+TEST(Barometer, OffsetStepMovesAltitudeAndPressureTogether) {
+  BaroParams p;
+  p.noise = BaroNoise::ideal();
+  Barometer baro(p);
+  baro.set_offset_m(3.0);
+  const BaroSample s = baro.measure(1000, 20.0);
+  EXPECT_DOUBLE_EQ(s.altitude_m, 23.0);
+  EXPECT_NEAR(s.pressure_pa, isa_pressure_pa(23.0, 101325.0, 288.15), 1e-9);
+  baro.set_offset_m(0.0);
+  EXPECT_DOUBLE_EQ(baro.measure(2000, 20.0).altitude_m, 20.0);
+}
+
 TEST(Barometer, DriftIsARandomWalkOfTheGivenRate) {
   BaroParams p;
   p.noise = BaroNoise::ideal();
