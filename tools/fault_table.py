@@ -76,6 +76,8 @@ def estimator_response(f):
     if k == "mag_disturb":
         return (f"heading error max {f['max_heading_error_deg']:.1f} deg, "
                 f"{f['heading_error_at_watch_end_deg']:.1f} deg 2 s after")
+    if k in ("gyro_bias", "accel_bias"):
+        return "bias adaptation " + ("on" if f["bias_adapted"] else "**off**")
     if k == "imu_clip":
         flagged = "flagged" if f["clipping_flagged"] else "**not flagged**"
         return f"{f['clipped_samples']} clipped samples, {flagged}"

@@ -71,6 +71,10 @@ bool is_gnss(FaultKind k) {
          k == FaultKind::kGnssDegrade;
 }
 
+bool is_imu_bias(FaultKind k) {
+  return k == FaultKind::kGyroBias || k == FaultKind::kAccelBias;
+}
+
 bool is_sensor(FaultKind k) {
   return k == FaultKind::kBaroStep || k == FaultKind::kMagDisturb || k == FaultKind::kImuClip;
 }
@@ -385,6 +389,8 @@ void FaultInjector::step(const FaultObservation& obs, sitl::SitlVehicle* vehicle
     if (is_pitot(f.kind) && active) pitot = pitot_fault(f.kind);
     if (is_gnss(f.kind) && obs.have_estimate) track_estimator(f, obs, err);
     if (is_sensor(f.kind)) track_sensor_fault(f, obs);
+    if (is_imu_bias(f.kind) && obs.have_estimator && obs.mission_s <= end_s + kWatchAfterS)
+      f.bias_adapted |= obs.estimator.bias_adapting;
     if (f.kind == FaultKind::kMpcFail && obs.mission_s <= end_s + 1.0)
       f.mpc_failed_cycles += obs.new_mpc_failed_statuses;
     if (f.kind == FaultKind::kMpcOverrun && obs.mission_s <= end_s + 1.0)
@@ -476,6 +482,7 @@ nlohmann::json FaultInjector::to_json(bool flight_safe) const {
         j["rejected_samples"] = f.rejected;
       }
     }
+    if (is_imu_bias(f.kind)) j["bias_adapted"] = f.bias_adapted;
     if (f.kind == FaultKind::kMpcFail) j["mpc_failed_cycles"] = f.mpc_failed_cycles;
     if (f.kind == FaultKind::kMpcOverrun) j["longest_command_gap_s"] = f.longest_command_gap_s;
     j["as_expected"] = as_expected(f, flight_safe);

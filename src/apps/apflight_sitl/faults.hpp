@@ -110,7 +110,7 @@ struct Fault {
   std::uint32_t clipped_samples = 0;             // counted by the estimator during the fault
   std::uint32_t count_at_start = 0;  // estimator counter at the start: rejections, clips
   std::uint32_t rejected = 0;        // of the faulty sensor since the start
-  bool bias_adapted = false;         // estimator_status.bias_adapting seen
+  bool bias_adapted = false;         // estimator_status.bias_adapting seen (IMU bias faults too)
 };
 
 // Parses "gnss_outage@6:5"; false with *error on bad input.
