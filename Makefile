@@ -1,7 +1,7 @@
 # apflight, PX4 habit: `make sitl` flies, `make test` tests. Everything sets itself up.
 #
-#   make sitl            set-up, build build/sitl_default, fly the default SITL flight
-#   make test            set-up, build, run every test (ctest)
+#   make sitl            flight-only set-up, build the two programs it runs, fly the default flight
+#   make test            full set-up (tests, benchmarks, CI), build everything, run every test
 #   make bench           the Google Benchmark suite (JSON in build/sitl_default/bench.json)
 #   make experiments     the paper's experiments (benchmark, wind, transition) into docs/results
 #   make format          clang-format the tree
@@ -25,15 +25,30 @@ BOARD_TARGETS := $(subst /,_,$(BOARDS))
 # installed (CI installs it: tools/setup.d/cross.sh).
 CROSS_BOARD ?= companion/aarch64
 
-.PHONY: all setup configure build test sitl bench experiments format clean configure-sanitize test-sanitize fuzz $(BOARD_TARGETS)
+# What `make sitl` builds: the SITL program and the ULog tool its figures are made with.
+SITL_TARGETS := apflight_sitl apflight_ulog_tool
+
+.PHONY: all setup setup-flight configure configure-sitl build test sitl bench experiments format clean configure-sanitize test-sanitize fuzz $(BOARD_TARGETS)
 
 all: build
 
 setup:
-	@APFLIGHT_BOARD_ARCH=$(BOARD_ARCH) bash tools/setup.sh
+	@APFLIGHT_BOARD_ARCH=$(BOARD_ARCH) bash tools/setup.sh test
 
+setup-flight:
+	@APFLIGHT_BOARD_ARCH=$(BOARD_ARCH) bash tools/setup.sh flight
+
+# The tests are switched (back) on and the benchmarks reset to their per-board default, in case
+# `make sitl` configured this tree first without them.
 configure: setup
-	@cmake -S . -B $(BUILD_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) -DAPFLIGHT_WERROR=$(WERROR) $(CMAKE_ARGS) >/dev/null
+	@cmake -S . -B $(BUILD_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) -DAPFLIGHT_WERROR=$(WERROR) \
+	  -DAPFLIGHT_BUILD_TESTS=ON -UAPFLIGHT_BUILD_BENCHMARKS $(CMAKE_ARGS) >/dev/null
+
+# A new tree is configured without tests and benchmarks (GoogleTest and Google Benchmark are not
+# installed by the flight set-up); a tree `make test` configured keeps them.
+configure-sitl: setup-flight
+	@if [ -f $(BUILD_DIR)/CMakeCache.txt ]; then lean=; else lean="-DAPFLIGHT_BUILD_TESTS=OFF -DAPFLIGHT_BUILD_BENCHMARKS=OFF"; fi; \
+	  cmake -S . -B $(BUILD_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) -DAPFLIGHT_WERROR=$(WERROR) $$lean $(CMAKE_ARGS) >/dev/null
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
@@ -59,7 +74,8 @@ $(subst /,_,$(1)):
 endef
 $(foreach b,$(BOARDS),$(eval $(call board_rule,$(b))))
 
-sitl: build
+sitl: configure-sitl
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target $(SITL_TARGETS)
 	@bash tools/run_sitl.sh $(BUILD_DIR) $(SITL_ARGS)
 
 bench: build

@@ -12,7 +12,6 @@ if(CMAKE_CROSSCOMPILING AND APFLIGHT_CROSS_SYSROOT AND EXISTS "${APFLIGHT_CROSS_
     IMPORTED_SONAME_NONE "")
 endif()
 find_package(CLI11 REQUIRED)
-find_package(fmt REQUIRED)
 # DDS offboard link: Cyclone DDS (C API) and its IDL compiler.
 find_package(CycloneDDS 0.10 REQUIRED)
 find_program(APFLIGHT_IDLC idlc REQUIRED)

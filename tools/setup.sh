@@ -2,21 +2,33 @@
 # Installs what apflight needs on Debian 12. Idempotent: when everything is
 # present it only runs a few dpkg queries (well under a second).
 #
+#   tools/setup.sh flight   what building and flying the SITL needs (`make sitl`)
+#   tools/setup.sh [test]   that plus what the tests, benchmarks and CI need (`make test`):
+#                           GoogleTest, Google Benchmark, the npm ULog reader, clang-format
+#                           and the tools/setup.d fragments (Fast DDS, clang, cross toolchain)
+#
 # SUNDIALS: Debian's libsundials-dev depends on MPI, PETSc, hypre and gfortran
 # (~570 MB). We only need CVODE + the serial N_Vector, both shipped as static
 # libraries inside the libsundials-dev .deb itself, so we download that one
 # package and unpack it into a project-local sysroot (build/deps/sundials).
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+profile="${1:-test}"
+case "$profile" in
+  flight | test) ;;
+  *) echo "setup: unknown profile '$profile' (expected flight or test)" >&2; exit 2 ;;
+esac
 
-packages=(
+# The SITL flight: compiler and build tools, the libraries the flight binaries link, the
+# generators (Kconfig, msg, params) and matplotlib for the flight figures.
+flight_packages=(
   cmake ninja-build g++ pkg-config python3 git
-  libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-  cyclonedds-dev cyclonedds-tools
-  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
+  libeigen3-dev cyclonedds-dev cyclonedds-tools
+  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
   python3-kconfiglib python3-matplotlib python3-numpy python3-yaml
-  clang-format
 )
+# Only the tests, the benchmarks and `make format`.
+test_packages=(libgtest-dev libbenchmark-dev clang-format)
 
 apt_updated=0
 apt_update_once() {
@@ -42,9 +54,7 @@ install_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-install_packages "${packages[@]}"
-# Node.js/npm: the machine image may ship its own; only fall back to Debian's.
-command -v npm >/dev/null 2>&1 || install_packages nodejs npm
+install_packages "${flight_packages[@]}"
 
 # Project-local SUNDIALS sysroot.
 sundials_root="$top/build/deps/sundials"
@@ -58,15 +68,23 @@ if [ ! -f "$sundials_root/usr/lib/x86_64-linux-gnu/libsundials_cvode.a" ]; then
   rm -rf "$tmp"
 fi
 
-# The independent ULog reader used by the logger compatibility test.
+[ "$profile" = flight ] && exit 0
+
+install_packages "${test_packages[@]}"
+# Node.js/npm: the machine image may ship its own; only fall back to Debian's.
+command -v npm >/dev/null 2>&1 || install_packages nodejs npm
+
+# The independent ULog reader used by the logger compatibility tests, at the versions in the
+# committed package-lock.json (npm ci); reinstalled when the lock changes.
+ulog_src="$top/tools/ulog_reader"
 ulog_dir="$top/build/deps/ulog_reader"
-if [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ]; then
-  echo "setup: installing @foxglove/ulog into $ulog_dir"
+if [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ] ||
+   ! cmp -s "$ulog_src/package-lock.json" "$ulog_dir/package-lock.json"; then
+  echo "setup: installing @foxglove/ulog into $ulog_dir (npm ci)"
   mkdir -p "$ulog_dir"
-  cp "$top/tools/ulog_reader/package.json" "$ulog_dir/"
-  [ -f "$top/tools/ulog_reader/package-lock.json" ] && cp "$top/tools/ulog_reader/package-lock.json" "$ulog_dir/"
-  ( cd "$ulog_dir" && npm install --no-audit --no-fund --loglevel=error --cache "$ulog_dir/.npm-cache" >/dev/null ) ||
-    echo "setup: warning: npm install of @foxglove/ulog failed; the ULog compatibility test will fail" >&2
+  cp "$ulog_src/package.json" "$ulog_src/package-lock.json" "$ulog_dir/"
+  ( cd "$ulog_dir" && npm ci --no-audit --no-fund --loglevel=error --cache "$ulog_dir/.npm-cache" >/dev/null ) ||
+    echo "setup: warning: npm ci of @foxglove/ulog failed; the ULog compatibility tests will fail" >&2
 fi
 
 # Feature areas add their own set-up (DDS interop peers, cross toolchain, fuzzing, ...): each

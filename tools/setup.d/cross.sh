@@ -32,7 +32,7 @@ cross_unpack() {
 }
 
 if cross_wanted; then
-  cross_arm64_dev=(libfmt-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64 cyclonedds-dev:arm64)
+  cross_arm64_dev=(libgtest-dev:arm64 cyclonedds-dev:arm64)
   if ! dpkg --print-foreign-architectures | grep -qx arm64; then
     echo "setup: enabling the arm64 architecture (multiarch)"
     dpkg --add-architecture arm64
