@@ -1,7 +1,8 @@
-# Per-motor thrust demands from the allocator.
-uint64 timestamp            # [us]
-float32[4] thrust_n         # [N]
-float32[4] wrench_achieved     # achieved (thrust [N], Mx, My, Mz [N m]) after desaturation
-uint8 saturation_mask       # bit 0 thrust, 1 x, 2 y, 3 z moment saturated
-bool armed
-bool fallback_active        # low-level hover fallback in control (MPC stale or failed)
+# PX4's actuator_motors, filled by px4_topics from motor_thrust: each motor's thrust demand
+# normalized by its full-throttle thrust (VEH_MOT_MAX_N), NaN for a disarmed motor and for the
+# unused channels, as PX4 does.
+uint64 timestamp            # time since system start [us]
+uint64 timestamp_sample     # time of the data the demand is based on [us]
+float32[12] control         # normalized thrust [0, 1] [@nan] NaN: stopped
+uint16 reversible_flags     # bit per reversible motor (none)
+uint8 NUM_CONTROLS = 12

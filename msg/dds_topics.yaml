@@ -11,7 +11,7 @@
 # rate_hz: the most samples per second (vehicle time) written to DDS; 0 writes every message.
 publications:
   - {topic: vehicle_state, rate_hz: 50, qos: telemetry}
-  - {topic: vehicle_status, rate_hz: 10, qos: telemetry}
+  - {topic: commander_status, rate_hz: 10, qos: telemetry}
   - {topic: estimator_status, rate_hz: 5, qos: telemetry}
   - {topic: aero_estimate, rate_hz: 10, qos: telemetry}
   - {topic: wind_estimate, rate_hz: 10, qos: telemetry}

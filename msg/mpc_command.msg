@@ -4,4 +4,5 @@ uint64 timestamp_sample     # time of the state estimate the solution started fr
 float64[3] angular_velocity_radps  # body-rate setpoint in B [rad/s]
 float64 thrust_acc_mps2     # thrust-axis acceleration setpoint a_T (along x_b) [m/s^2]
 float64[4] motor_thrust_n   # predicted motor thrusts f_c at the next stage [N]
+float64[4] q_predicted      # predicted attitude at the next stage, body->world (w, x, y, z)
 bool valid

@@ -1,35 +1,27 @@
-# Commander state: arming, navigation state, failsafes, and what the control stack should fly.
-# Published on every change and at 5 Hz.
-uint64 timestamp            # [us]
-uint64 state_entered_us     # when the current nav_state was entered [us]
-uint64 mission_start_us     # trajectory time zero of the active mission [us]
-float64[3] hold_position_m  # NED position held in NAV_HOLD (MPC hover reference) [m]
-float32 vertical_speed_down_mps  # CONTROL_HOVER with VERTICAL_SPEED: commanded descent rate (+ down) [m/s]
-float32 takeoff_target_down_m    # NED down coordinate the take-off climbs to [m]
-float32 home_down_m              # NED down coordinate of the take-off point (latched at arming) [m]
-uint32 transition_count
-uint32 trajectory_id        # id of the trajectory the mission flies
-uint8 nav_state             # NAV_* below
-uint8 previous_nav_state
-uint8 last_reason           # commander TransitionReason of the last transition
-uint8 failsafe              # FAILSAFE_* bits active
-uint8 control_source        # CONTROL_* below
-uint8 vertical_mode         # VERTICAL_* below (CONTROL_HOVER only)
-bool armed
-bool trajectory_loaded
-bool mission_complete
-uint8 NAV_DISARMED = 0
-uint8 NAV_ARMED = 1
-uint8 NAV_TAKEOFF = 2
-uint8 NAV_HOLD = 3
-uint8 NAV_MISSION = 4
-uint8 NAV_LAND = 5
-uint8 FAILSAFE_MPC = 1
-uint8 FAILSAFE_ESTIMATOR = 2
-uint8 FAILSAFE_LINK = 4
-uint8 CONTROL_MOTORS_OFF = 0
-uint8 CONTROL_IDLE = 1
-uint8 CONTROL_HOVER = 2
-uint8 CONTROL_MPC = 3
-uint8 VERTICAL_HOLD_ALTITUDE = 0
-uint8 VERTICAL_SPEED = 1
+# PX4's vehicle_status (the fields Flight Review reads), filled by px4_topics from
+# commander_status and trajectory_reference, with PX4's mode numbers and VTOL flags.
+uint64 timestamp            # time since system start [us]
+uint64 armed_time           # arming time [us] (0: not armed)
+uint64 takeoff_time         # take-off time [us] (0: not taken off)
+uint64 nav_state_timestamp  # time the current nav_state was entered [us]
+uint8 arming_state          # ARMING_STATE_*
+uint8 nav_state             # NAVIGATION_STATE_*
+uint8 nav_state_user_intention
+uint8 vehicle_type          # VEHICLE_TYPE_*: rotary wing in hover and transition to FW, else fixed wing
+uint8 system_type           # MAVLink MAV_TYPE
+uint8 system_id
+uint8 component_id
+bool failsafe
+bool is_vtol
+bool is_vtol_tailsitter
+bool in_transition_mode
+bool in_transition_to_fw
+uint8 ARMING_STATE_DISARMED = 1
+uint8 ARMING_STATE_ARMED = 2
+uint8 NAVIGATION_STATE_AUTO_MISSION = 3
+uint8 NAVIGATION_STATE_AUTO_LOITER = 4
+uint8 NAVIGATION_STATE_AUTO_TAKEOFF = 17
+uint8 NAVIGATION_STATE_AUTO_LAND = 18
+uint8 VEHICLE_TYPE_ROTARY_WING = 1
+uint8 VEHICLE_TYPE_FIXED_WING = 2
+uint8 MAV_TYPE_VTOL_TAILSITTER_QUADROTOR = 20

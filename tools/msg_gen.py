@@ -257,7 +257,9 @@ def gen_all_finite(msgs) -> str:
            "#include <cmath>", "#include <cstring>", "", '#include "apflight/msg/topics.hpp"', "",
            "namespace apflight::msg {", ""]
     for m in msgs:
-        floats = [fl for fl in m["fields"] if fl["type"] in ("float32", "float64")]
+        # A field documented with [@nan] uses NaN as a value (PX4's actuator_motors: motor stopped).
+        floats = [fl for fl in m["fields"]
+                  if fl["type"] in ("float32", "float64") and "[@nan]" not in fl["doc"]]
         arg = " m" if floats else ""
         out.append(f"inline const char* first_non_finite(const {m['type']}&{arg}) {{")
         for fl in floats:

@@ -27,9 +27,9 @@ extern char** environ;
 namespace fs = std::filesystem;
 using apflight::gcs::GcsLink;
 using apflight::gcs::monotonic_us;
+using apflight::msg::CommanderStatus;
 using apflight::msg::DdsBridgeStatus;
 using apflight::msg::VehicleCommand;
-using apflight::msg::VehicleStatus;
 namespace ov = apflight::offboard_validation;
 
 namespace {
@@ -186,7 +186,7 @@ TEST(DdsFlight, MalformedInboundSamplesAreRejectedAndTheVehicleKeepsFlying) {
   ASSERT_TRUE(link.wait_answer(link.send_command(VehicleCommand::CMD_TAKEOFF, 4.0), 10.0, &text))
       << text;
   ASSERT_TRUE(
-      poll_until(link, 30.0, [&] { return link.status.nav_state == VehicleStatus::NAV_HOLD; }));
+      poll_until(link, 30.0, [&] { return link.status.nav_state == CommanderStatus::NAV_HOLD; }));
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Commands: unknown code, NaN parameter, out-of-range take-off height.
@@ -236,7 +236,7 @@ TEST(DdsFlight, MalformedInboundSamplesAreRejectedAndTheVehicleKeepsFlying) {
   }
   EXPECT_EQ(link.bridge.rejected_in, 7u);
   // Still hovering, armed, where it was; and a valid upload is still accepted.
-  EXPECT_EQ(link.status.nav_state, VehicleStatus::NAV_HOLD);
+  EXPECT_EQ(link.status.nav_state, CommanderStatus::NAV_HOLD);
   EXPECT_TRUE(link.status.armed);
   EXPECT_LT(std::fabs(link.state.position_m[2] - p[2]), 0.5);
   ASSERT_TRUE(link.send_trajectory(hover_at(p, 15)));

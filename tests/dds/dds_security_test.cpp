@@ -67,9 +67,9 @@ TEST(DdsSecurity, OnlyAnAuthorisedGroundStationCommandsTheVehicle) {
     dds_delete_qos(qos);
     return r;
   };
-  const dds_entity_t status_reader = reader_of("vehicle_status", dds::Direction::kOut);
+  const dds_entity_t status_reader = reader_of("commander_status", dds::Direction::kOut);
   ASSERT_GT(status_reader, 0);
-  apflight::msg::VehicleStatus status{};
+  apflight::msg::CommanderStatus status{};
   bool have_status = false;
   auto read_status = [&] {
     void* samples[1] = {&status};

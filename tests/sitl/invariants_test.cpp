@@ -29,13 +29,13 @@ bool mentions(const InvariantMonitor& m, const std::string& needle) {
 
 TEST(SitlInvariants, CleanTrafficPassesAndEachViolationIsCaught) {
   apflight::bus::Publication<msg::SensorBaro> baro{0};
-  apflight::bus::Publication<msg::ActuatorMotors> motors{0};
+  apflight::bus::Publication<msg::MotorThrust> motors{0};
   apflight::bus::Publication<msg::DshotFrames> dshot{0};
   apflight::bus::Publication<msg::SensorImu> imu{0};
-  apflight::bus::Publication<msg::VehicleStatus> status{0};
+  apflight::bus::Publication<msg::CommanderStatus> status{0};
   InvariantMonitor mon(12.0);
 
-  msg::VehicleStatus st{};
+  msg::CommanderStatus st{};
   st.armed = true;
   status.publish(st);
   msg::SensorBaro b{};
@@ -43,7 +43,7 @@ TEST(SitlInvariants, CleanTrafficPassesAndEachViolationIsCaught) {
   baro.publish(b);
   msg::SensorImu s{};
   imu.publish(s);
-  msg::ActuatorMotors am{};
+  msg::MotorThrust am{};
   for (float& f : am.thrust_n) f = 3.0f;
   motors.publish(am);
   msg::DshotFrames df{};
@@ -55,11 +55,11 @@ TEST(SitlInvariants, CleanTrafficPassesAndEachViolationIsCaught) {
 
   b.altitude_m = std::numeric_limits<float>::quiet_NaN();  // non-finite field
   baro.publish(b);
-  imu.publish(s);  // armed IMU sample without actuator_motors
+  imu.publish(s);  // armed IMU sample without motor_thrust
   mon.step(2000);
   EXPECT_FALSE(mon.ok());
   EXPECT_TRUE(mentions(mon, "non-finite sensor_baro.altitude_m"));
-  EXPECT_TRUE(mentions(mon, "IMU sample without actuator_motors"));
+  EXPECT_TRUE(mentions(mon, "IMU sample without motor_thrust"));
 
   am.thrust_n[2] = 12.5f;  // above the motor maximum
   motors.publish(am);

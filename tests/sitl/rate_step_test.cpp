@@ -3,7 +3,7 @@
 // airframe. In-process lockstep: the SITL vehicle (CVODE plant, sensors, DShot decoding) and
 // the firmware's estimator (ground-truth mode: this tests the rate loop, not the EKF),
 // rate_control and dshot_output modules; the test stands in for the commander and the MPC by
-// publishing vehicle_status and mpc_command. Each TEST runs in its own process (ctest), since
+// publishing commander_status and mpc_command. Each TEST runs in its own process (ctest), since
 // modules are process-wide singletons.
 #include <gtest/gtest.h>
 
@@ -32,10 +32,10 @@ struct StepResult {
 struct CommandSource final : wq::WorkItem {
   CommandSource() : WorkItem("test_cmd", wq::QueueId::kMpc) {}
   void Run() override {
-    msg::VehicleStatus s{};
+    msg::CommanderStatus s{};
     s.timestamp = time::now_us();
-    s.nav_state = msg::VehicleStatus::NAV_MISSION;
-    s.control_source = msg::VehicleStatus::CONTROL_MPC;
+    s.nav_state = msg::CommanderStatus::NAV_MISSION;
+    s.control_source = msg::CommanderStatus::CONTROL_MPC;
     s.armed = true;
     status.publish(s);
     msg::MpcCommand c{};
@@ -48,7 +48,7 @@ struct CommandSource final : wq::WorkItem {
   }
   int axis = 0;
   uint64_t step_us = 0;
-  bus::Publication<msg::VehicleStatus> status{0};
+  bus::Publication<msg::CommanderStatus> status{0};
   bus::Publication<msg::MpcCommand> cmd{0};
 };
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env node
 // Independent ULog check: parses a log with @foxglove/ulog (the reader Foxglove Studio uses)
 // and prints a JSON summary: info, parameters, subscriptions with field names, sample counts
-// and the first and last sample of every subscription. Used by the logger compatibility test.
+// and the first and last sample of every subscription; with --samples a,b every sample of the
+// topics named. Used by the logger compatibility tests.
+//   node dump_ulog.js [--samples TOPIC[,TOPIC...]] FILE.ulg
 "use strict";
 const path = require("path");
 const modules = process.env.APFLIGHT_ULOG_READER_DIR
@@ -23,7 +25,16 @@ function plain(v) {
 }
 
 async function main() {
-  const file = process.argv[2];
+  const args = process.argv.slice(2);
+  let sampled = new Set();
+  const i = args.indexOf("--samples");
+  if (i >= 0) {
+    if (i + 1 >= args.length) throw new Error("--samples needs a comma-separated topic list");
+    sampled = new Set(args[i + 1].split(","));
+    args.splice(i, 2);
+  }
+  if (args.length !== 1) throw new Error("usage: dump_ulog.js [--samples TOPIC[,TOPIC...]] FILE.ulg");
+  const file = args[0];
   const ulog = new ULog(new FileReader(file));
   await ulog.open();
   const out = { info: {}, parameters: {}, subscriptions: {}, logs: [] };
@@ -38,6 +49,7 @@ async function main() {
       first: null,
       last: null,
     };
+    if (sampled.has(sub.name)) out.subscriptions[id].samples = [];
   }
   for await (const msg of ulog.readMessages()) {
     if (msg.type === 68 /* 'D' */) {
@@ -45,6 +57,7 @@ async function main() {
       s.count += 1;
       if (s.first === null) s.first = plain(msg.value);
       s.last = plain(msg.value);
+      if (s.samples) s.samples.push(s.last);
     } else if (msg.type === 76 /* 'L' */) {
       out.logs.push({ level: msg.logLevel, message: msg.message });
     }

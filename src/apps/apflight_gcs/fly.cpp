@@ -14,8 +14,8 @@ namespace apflight::gcs {
 
 namespace {
 
+using msg::CommanderStatus;
 using msg::VehicleCommand;
-using msg::VehicleStatus;
 
 // Telemetry continuity of vehicle_state in vehicle time: samples, largest gap, gaps over 1.5
 // periods of the configured rate.
@@ -127,7 +127,7 @@ class Flight {
     if (r.entry->id != msg::TopicId::vehicle_state) return;
     const auto* s = static_cast<const msg::VehicleState*>(r.data);
     state_stats_.add(s->timestamp);
-    if (link_.status.nav_state == VehicleStatus::NAV_MISSION &&
+    if (link_.status.nav_state == CommanderStatus::NAV_MISSION &&
         link_.status.mission_start_us != 0 && s->timestamp >= link_.status.mission_start_us) {
       const double t = static_cast<double>(s->timestamp - link_.status.mission_start_us) * 1e-6;
       if (t <= flown_.total_duration_s()) {
@@ -164,7 +164,7 @@ class Flight {
     if (!wait_for(
             [&] {
               return link_.state.position_valid &&
-                     link_.received[static_cast<int>(msg::TopicId::vehicle_status)] > 0;
+                     link_.received[static_cast<int>(msg::TopicId::commander_status)] > 0;
             },
             60.0, "a valid state estimate"))
       return false;
@@ -172,7 +172,7 @@ class Flight {
     const double height_m = std::max(1.0, -traj_.position(0.0).z() + link_.state.position_m[2]);
     if (!command(VehicleCommand::CMD_ARM, 0.0, "arm")) return false;
     if (!command(VehicleCommand::CMD_TAKEOFF, height_m, "take-off")) return false;
-    if (!wait_for([&] { return link_.status.nav_state == VehicleStatus::NAV_HOLD; }, 60.0,
+    if (!wait_for([&] { return link_.status.nav_state == CommanderStatus::NAV_HOLD; }, 60.0,
                   "the end of the take-off"))
       return false;
     say("holding after take-off");
@@ -206,10 +206,10 @@ class Flight {
     }
     say("trajectory accepted");
     if (!command(VehicleCommand::CMD_MISSION_START, 0.0, "mission start")) return false;
-    if (!wait_for([&] { return link_.status.nav_state == VehicleStatus::NAV_MISSION; }, 5.0,
+    if (!wait_for([&] { return link_.status.nav_state == CommanderStatus::NAV_MISSION; }, 5.0,
                   "the mission to begin"))
       return false;
-    if (!wait_for([&] { return link_.status.nav_state != VehicleStatus::NAV_MISSION; },
+    if (!wait_for([&] { return link_.status.nav_state != CommanderStatus::NAV_MISSION; },
                   flown_.total_duration_s() + 30.0, "the end of the mission"))
       return false;
     summary_["mission_complete"] = static_cast<bool>(link_.status.mission_complete);

@@ -111,7 +111,7 @@ void GcsLink::keep(const dds::TopicEntry& e, const void* data) {
   ++received[static_cast<std::size_t>(e.id)];
   switch (e.id) {
     case msg::TopicId::vehicle_state: std::memcpy(&state, data, sizeof(state)); break;
-    case msg::TopicId::vehicle_status: std::memcpy(&status, data, sizeof(status)); break;
+    case msg::TopicId::commander_status: std::memcpy(&status, data, sizeof(status)); break;
     case msg::TopicId::estimator_status: std::memcpy(&estimator, data, sizeof(estimator)); break;
     case msg::TopicId::aero_estimate: std::memcpy(&aero, data, sizeof(aero)); break;
     case msg::TopicId::wind_estimate: std::memcpy(&wind, data, sizeof(wind)); break;

@@ -61,7 +61,7 @@ class GcsLink {
 
   // Newest telemetry (zero until received) and receive counts per topic.
   msg::VehicleState state{};
-  msg::VehicleStatus status{};
+  msg::CommanderStatus status{};
   msg::EstimatorStatus estimator{};
   msg::AeroEstimate aero{};
   msg::WindEstimate wind{};

@@ -16,12 +16,12 @@ namespace {
 
 const char* nav_name(uint8_t s) {
   switch (s) {
-    case msg::VehicleStatus::NAV_DISARMED: return "DISARMED";
-    case msg::VehicleStatus::NAV_ARMED: return "ARMED";
-    case msg::VehicleStatus::NAV_TAKEOFF: return "TAKEOFF";
-    case msg::VehicleStatus::NAV_HOLD: return "HOLD";
-    case msg::VehicleStatus::NAV_MISSION: return "MISSION";
-    case msg::VehicleStatus::NAV_LAND: return "LAND";
+    case msg::CommanderStatus::NAV_DISARMED: return "DISARMED";
+    case msg::CommanderStatus::NAV_ARMED: return "ARMED";
+    case msg::CommanderStatus::NAV_TAKEOFF: return "TAKEOFF";
+    case msg::CommanderStatus::NAV_HOLD: return "HOLD";
+    case msg::CommanderStatus::NAV_MISSION: return "MISSION";
+    case msg::CommanderStatus::NAV_LAND: return "LAND";
   }
   return "?";
 }
@@ -115,7 +115,7 @@ std::string to_json_line(const Received& r) {
 
 void print_page(const GcsLink& link, std::FILE* out) {
   const msg::VehicleState& s = link.state;
-  const msg::VehicleStatus& st = link.status;
+  const msg::CommanderStatus& st = link.status;
   // Thrust-axis attitude: nose elevation above the horizon and heading of the body x axis.
   const double w = s.q[0], x = s.q[1], y = s.q[2], z = s.q[3];
   const double bx_n = 1 - 2 * (y * y + z * z), bx_e = 2 * (x * y + w * z),

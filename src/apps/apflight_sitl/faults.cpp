@@ -295,8 +295,8 @@ void FaultInjector::step(const FaultObservation& obs, sitl::SitlVehicle* vehicle
                 {gust_start_s_, kGustDurationS, gust_axis_ * gust_peak_mps_}, obs.mission_s)
           : Eigen::Vector3d::Zero();
   if (latest != nullptr && new_transition && failsafe_reason(obs.status.last_reason)) {
-    const SafeAction a = obs.status.nav_state == msg::VehicleStatus::NAV_LAND ? SafeAction::kLand
-                         : obs.status.nav_state == msg::VehicleStatus::NAV_HOLD
+    const SafeAction a = obs.status.nav_state == msg::CommanderStatus::NAV_LAND ? SafeAction::kLand
+                         : obs.status.nav_state == msg::CommanderStatus::NAV_HOLD
                              ? SafeAction::kHold
                              : SafeAction::kContinue;
     if (static_cast<int>(a) > static_cast<int>(latest->observed)) {

@@ -25,7 +25,7 @@
 //                   (the pitot faults need SIM_PITOT_EN = 1)
 // Firmware-side faults (mpc_*) go through vehicle_command CMD_INJECT_FAILURE with
 // SYS_FAILURE_EN set, like PX4's failure injection; the rest act in the simulator.
-// The observed behaviour is the most severe commander failsafe (vehicle_status) between the
+// The observed behaviour is the most severe commander failsafe (commander_status) between the
 // fault's injection and the next fault's (or the end of the flight); GNSS faults also check
 // the estimator's response (error, validity, recovery).
 #include <Eigen/Core>
@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
+#include "apflight/msg/commander_status.hpp"
 #include "apflight/msg/vehicle_state.hpp"
-#include "apflight/msg/vehicle_status.hpp"
 #include "vehicle/sitl_vehicle.hpp"
 
 namespace apflight::sitl_app {
@@ -97,7 +97,7 @@ struct FaultObservation {
   double mission_s = 0.0;
   msg::VehicleState estimate{};
   bool have_estimate = false;
-  msg::VehicleStatus status{};
+  msg::CommanderStatus status{};
   Eigen::Vector3d true_position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d true_velocity_mps = Eigen::Vector3d::Zero();
   int new_mpc_failed_statuses = 0;  // STATUS_FAILED mpc_status messages this step

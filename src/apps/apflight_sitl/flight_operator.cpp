@@ -17,7 +17,7 @@ constexpr uint64_t kTakeoffTimeoutUs = 60000000;
 constexpr uint64_t kLandTimeoutUs = 90000000;
 constexpr int kMaxRetries = 10;
 constexpr uint64_t kHeartbeatPeriodUs = 500000;
-using VS = msg::VehicleStatus;
+using VS = msg::CommanderStatus;
 }  // namespace
 
 const char* to_string(OperatorPhase p) {

@@ -67,8 +67,8 @@ class FlightOperator {
   uint64_t last_heartbeat_us_ = 0;
   std::string failure_;
   std::string last_refusal_;  // of the pending command; a failure once the retries run out
-  msg::VehicleStatus status_{};
-  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  msg::CommanderStatus status_{};
+  bus::Subscription<msg::CommanderStatus> status_sub_{0};
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::VehicleCommandAck> ack_sub_{0};
   bus::Publication<msg::VehicleCommand> command_pub_{0};

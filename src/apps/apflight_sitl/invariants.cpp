@@ -55,20 +55,20 @@ void InvariantMonitor::check_topics(uint64_t t_us) {
 
 void InvariantMonitor::step(uint64_t t_us) {
   check_topics(t_us);
-  msg::VehicleStatus st{};
+  msg::CommanderStatus st{};
   const bool armed = status_sub_.copy(&st) && st.armed;
 
   msg::SensorImu imu{};
   bool imu_now = false;
   while (imu_sub_.update(&imu)) imu_now = true;
-  msg::ActuatorMotors am{};
+  msg::MotorThrust am{};
   bool motors_now = false;
   while (motors_sub_.update(&am)) {
     motors_now = true;
     for (float f : am.thrust_n) {
       if (!(f >= 0.0f && static_cast<double>(f) <= motor_max_thrust_n_ + 1e-6)) {
         ++motor_out_of_range_;
-        violation(t_us, "actuator_motors thrust " + std::to_string(f) + " N out of range");
+        violation(t_us, "motor_thrust thrust " + std::to_string(f) + " N out of range");
       }
     }
   }
@@ -76,7 +76,7 @@ void InvariantMonitor::step(uint64_t t_us) {
     ++rate_cycles_;
     if (!motors_now) {
       ++rate_misses_;
-      violation(t_us, "IMU sample without actuator_motors before the next physics step");
+      violation(t_us, "IMU sample without motor_thrust before the next physics step");
     }
   }
   msg::DshotFrames df{};

@@ -3,10 +3,10 @@
 // violation fails the run):
 //   - every message published on any topic has only finite floating-point fields (generated
 //     check, apflight/msg/all_finite.hpp), read generation by generation from the bus;
-//   - motor commands in range: actuator_motors thrusts in [0, motor maximum], DShot frames with
+//   - motor commands in range: motor_thrust thrusts in [0, motor maximum], DShot frames with
 //     a valid CRC and a stop or throttle value, no demand clamped by dshot_output;
 //   - the 400 Hz loop meets its deadline in lockstep: while armed, every IMU sample yields an
-//     actuator_motors message before the plant integrates the next physics step, and neither
+//     motor_thrust message before the plant integrates the next physics step, and neither
 //     the rate_ctrl nor the estimator queue records a missed period.
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -46,9 +46,9 @@ class InvariantMonitor {
   uint64_t queue_misses_ = 0;
   std::vector<std::string> first_violations_;
   bus::Subscription<msg::SensorImu> imu_sub_{0};
-  bus::Subscription<msg::ActuatorMotors> motors_sub_{0};
+  bus::Subscription<msg::MotorThrust> motors_sub_{0};
   bus::Subscription<msg::DshotFrames> dshot_sub_{0};
-  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  bus::Subscription<msg::CommanderStatus> status_sub_{0};
 };
 
 }  // namespace apflight::sitl_app

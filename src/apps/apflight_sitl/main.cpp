@@ -328,7 +328,7 @@ int main(int argc, char** argv) {
   bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
   bus::Subscription<msg::VehicleState> state_sub{0};
   bus::Subscription<msg::SimGroundTruth> truth_sub{0};
-  bus::Subscription<msg::VehicleStatus> status_sub{0};
+  bus::Subscription<msg::CommanderStatus> status_sub{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub{0};
   bus::Subscription<msg::WindEstimate> wind_sub{0};
   auto& mgr = wq::WorkQueueManager::instance();

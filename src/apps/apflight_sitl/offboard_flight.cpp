@@ -27,8 +27,8 @@ int run_offboard(const OffboardOptions& o, sitl::SitlVehicle& vehicle) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   auto& mgr = wq::WorkQueueManager::instance();
-  bus::Subscription<msg::VehicleStatus> status_sub{0};
-  msg::VehicleStatus status{};
+  bus::Subscription<msg::CommanderStatus> status_sub{0};
+  msg::CommanderStatus status{};
   const uint64_t dt_us = vehicle.step_us();
   const uint64_t max_us = static_cast<uint64_t>(o.max_sim_s * 1e6);
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
@@ -56,8 +56,8 @@ int run_offboard(const OffboardOptions& o, sitl::SitlVehicle& vehicle) {
     vehicle.apply_actuators(t_us);
     status_sub.copy(&status);
     flown = flown || status.armed;
-    const bool airborne = status.nav_state == msg::VehicleStatus::NAV_HOLD ||
-                          status.nav_state == msg::VehicleStatus::NAV_MISSION;
+    const bool airborne = status.nav_state == msg::CommanderStatus::NAV_HOLD ||
+                          status.nav_state == msg::CommanderStatus::NAV_MISSION;
     crash = crash_reason(vehicle.plant().state(), vehicle.outputs(), airborne);
     if (crash == nullptr && !vehicle.step()) crash = "plant integration failed";
     if (crash != nullptr) {

@@ -9,7 +9,7 @@ double elapsed_s(std::uint64_t since_us, std::uint64_t now_us) {
   return now_us > since_us ? static_cast<double>(now_us - since_us) * 1e-6 : 0.0;
 }
 
-bool estimate_usable(const VehicleStatus& s) {
+bool estimate_usable(const CommanderStatus& s) {
   return s.estimate_valid && s.position_ned_m.allFinite();
 }
 
@@ -117,7 +117,7 @@ CommandResult Commander::refuse(RefuseReason reason) const {
   return r;
 }
 
-CommandResult Commander::handle_command(const Command& cmd, const VehicleStatus& s) {
+CommandResult Commander::handle_command(const Command& cmd, const CommanderStatus& s) {
   const auto accept = [&](State to, TransitionReason why = TransitionReason::kCommand) {
     CommandResult r;
     r.accepted = true;
@@ -176,7 +176,7 @@ CommandResult Commander::handle_command(const Command& cmd, const VehicleStatus&
   return refuse(RefuseReason::kNone);  // unreachable: every command type is handled above
 }
 
-std::optional<TransitionEvent> Commander::update(const VehicleStatus& s) {
+std::optional<TransitionEvent> Commander::update(const CommanderStatus& s) {
   const std::uint64_t now = s.time_us;
   track(dead_reckoning_since_us_, s.dead_reckoning, now);
   track(landed_since_us_, s.landed, now);

@@ -78,7 +78,7 @@ struct TransitionEvent {
   std::uint64_t time_us = 0;
 };
 
-struct VehicleStatus {
+struct CommanderStatus {
   std::uint64_t time_us = 0;  // monotonic
   bool estimate_valid = false;
   bool dead_reckoning = false;  // position integrated without an absolute reference
@@ -137,9 +137,9 @@ class Commander {
   // False (configuration unchanged) for negative or non-finite values.
   bool configure(const CommanderConfig& config);
 
-  CommandResult handle_command(const Command& command, const VehicleStatus& status);
+  CommandResult handle_command(const Command& command, const CommanderStatus& status);
   // Phase completion and failsafes; returns the transition it made, if any.
-  std::optional<TransitionEvent> update(const VehicleStatus& status);
+  std::optional<TransitionEvent> update(const CommanderStatus& status);
 
   State state() const { return state_; }
   ControlRequest control_request() const;

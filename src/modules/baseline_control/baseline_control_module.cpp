@@ -343,8 +343,8 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
   trajectory::TrajectorySample ref_;
   Eigen::Vector3d ref_yb_ = Eigen::Vector3d::UnitY();
   double ref_alpha_ = 0.0, ref_t_ = -1.0;
-  msg::VehicleStatus status_{};
-  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  msg::CommanderStatus status_{};
+  bus::Subscription<msg::CommanderStatus> status_sub_{0};
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};

@@ -1,5 +1,5 @@
 // commander module: the vehicle state machine on the lp_default queue. Runs on every
-// vehicle_command and at 50 Hz; publishes vehicle_status (what to fly), command acks and a
+// vehicle_command and at 50 Hz; publishes commander_status (what to fly), command acks and a
 // log_message for every transition.
 #include <cmath>
 #include <cstdio>
@@ -28,14 +28,14 @@ constexpr double kLandedSpeedMps = 0.3;
 
 uint8_t nav_state(State s) {
   switch (s) {
-    case State::kDisarmed: return msg::VehicleStatus::NAV_DISARMED;
-    case State::kArmed: return msg::VehicleStatus::NAV_ARMED;
-    case State::kTakeoff: return msg::VehicleStatus::NAV_TAKEOFF;
-    case State::kHold: return msg::VehicleStatus::NAV_HOLD;
-    case State::kMission: return msg::VehicleStatus::NAV_MISSION;
-    case State::kLand: return msg::VehicleStatus::NAV_LAND;
+    case State::kDisarmed: return msg::CommanderStatus::NAV_DISARMED;
+    case State::kArmed: return msg::CommanderStatus::NAV_ARMED;
+    case State::kTakeoff: return msg::CommanderStatus::NAV_TAKEOFF;
+    case State::kHold: return msg::CommanderStatus::NAV_HOLD;
+    case State::kMission: return msg::CommanderStatus::NAV_MISSION;
+    case State::kLand: return msg::CommanderStatus::NAV_LAND;
   }
-  return msg::VehicleStatus::NAV_DISARMED;
+  return msg::CommanderStatus::NAV_DISARMED;
 }
 
 commander::CommanderConfig config_from_params() {
@@ -80,7 +80,7 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
  private:
   void Run() override {
     const uint64_t now = time::now_us();
-    commander::VehicleStatus s = snapshot(now);
+    commander::CommanderStatus s = snapshot(now);
     msg::VehicleCommand cmd{};
     while (command_sub_.update(&cmd)) handle(cmd, s);
     s = snapshot(now);
@@ -98,8 +98,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     if (changed_ || now - last_status_us_ >= kStatusPeriodUs) publish_status(now);
   }
 
-  commander::VehicleStatus snapshot(uint64_t now) {
-    commander::VehicleStatus s;
+  commander::CommanderStatus snapshot(uint64_t now) {
+    commander::CommanderStatus s;
     s.time_us = now;
     state_sub_.copy(&state_);
     const bool have_state = state_.timestamp != 0 && time::age_us(state_.timestamp, now) < 100000;
@@ -140,7 +140,7 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     return s;
   }
 
-  void handle(const msg::VehicleCommand& c, const commander::VehicleStatus& s) {
+  void handle(const msg::VehicleCommand& c, const commander::CommanderStatus& s) {
     if (c.source == msg::VehicleCommand::SOURCE_OFFBOARD) {
       link_seen_ = true;
       last_heartbeat_us_ = time::now_us();
@@ -181,7 +181,7 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     if (r.event) on_transition(*r.event, s);
   }
 
-  void on_transition(const commander::TransitionEvent& ev, const commander::VehicleStatus& s) {
+  void on_transition(const commander::TransitionEvent& ev, const commander::CommanderStatus& s) {
     ++transitions_;
     changed_ = true;
     previous_ = ev.from;
@@ -226,7 +226,7 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
   }
 
   void publish_status(uint64_t now) {
-    msg::VehicleStatus v{};
+    msg::CommanderStatus v{};
     v.timestamp = now;
     v.state_entered_us = entered_us_;
     v.mission_start_us = mission_start_us_;
@@ -239,8 +239,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     const commander::ControlRequest r = commander_.control_request();
     v.control_source = static_cast<uint8_t>(r.source);  // same numbering as CONTROL_*
     v.vertical_mode = r.vertical == commander::HoverVertical::kVerticalSpeed
-                          ? msg::VehicleStatus::VERTICAL_SPEED
-                          : msg::VehicleStatus::VERTICAL_HOLD_ALTITUDE;
+                          ? msg::CommanderStatus::VERTICAL_SPEED
+                          : msg::CommanderStatus::VERTICAL_HOLD_ALTITUDE;
     v.vertical_speed_down_mps = static_cast<float>(r.vertical_speed_down_mps);
     v.takeoff_target_down_m = static_cast<float>(commander_.takeoff_target_down_m());
     v.home_down_m = static_cast<float>(home_down_m_);
@@ -277,18 +277,19 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::MpcStatus> mpc_status_sub_{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};
-  bus::Publication<msg::VehicleStatus> status_pub_{0};
+  bus::Publication<msg::CommanderStatus> status_pub_{0};
   bus::Publication<msg::VehicleCommandAck> ack_pub_{0};
   bus::Publication<msg::LogMessage> log_pub_{0};
 };
 
 static_assert(static_cast<int>(commander::ControlSource::kMotorsOff) ==
-              msg::VehicleStatus::CONTROL_MOTORS_OFF);
+              msg::CommanderStatus::CONTROL_MOTORS_OFF);
 static_assert(static_cast<int>(commander::ControlSource::kIdle) ==
-              msg::VehicleStatus::CONTROL_IDLE);
+              msg::CommanderStatus::CONTROL_IDLE);
 static_assert(static_cast<int>(commander::ControlSource::kHover) ==
-              msg::VehicleStatus::CONTROL_HOVER);
-static_assert(static_cast<int>(commander::ControlSource::kMpc) == msg::VehicleStatus::CONTROL_MPC);
+              msg::CommanderStatus::CONTROL_HOVER);
+static_assert(static_cast<int>(commander::ControlSource::kMpc) ==
+              msg::CommanderStatus::CONTROL_MPC);
 
 }  // namespace apflight::commander_module
 

@@ -1,4 +1,4 @@
-// dshot_output: actuator_motors -> DShot600 frames, on the rate_ctrl queue at the same instant.
+// dshot_output: motor_thrust -> DShot600 frames, on the rate_ctrl queue at the same instant.
 // The SITL backend publishes the frames on dshot_frames for the plant; a board backend hands
 // dshot::encode_spi_bitstream() output to its DMA.
 #include "apflight/msg/topics.hpp"
@@ -24,7 +24,7 @@ class DshotOutput final : public module::Module, public wq::WorkItem {
       std::fprintf(stderr, "dshot_output: invalid motor curve or idle throttle\n");
       return false;
     }
-    return ScheduleOnPublish(bus::topic_storage<msg::ActuatorMotors>(), 0);
+    return ScheduleOnPublish(bus::topic_storage<msg::MotorThrust>(), 0);
   }
 
   void print_status(std::FILE* out) const override {
@@ -33,7 +33,7 @@ class DshotOutput final : public module::Module, public wq::WorkItem {
 
  private:
   void Run() override {
-    msg::ActuatorMotors am{};
+    msg::MotorThrust am{};
     if (!motors_sub_.update(&am)) return;
     std::array<double, dshot::kNumMotors> thrust{};
     for (int i = 0; i < dshot::kNumMotors; ++i) thrust[i] = static_cast<double>(am.thrust_n[i]);
@@ -48,7 +48,7 @@ class DshotOutput final : public module::Module, public wq::WorkItem {
 
   dshot::MotorOutput output_;
   uint32_t clamped_ = 0;
-  bus::Subscription<msg::ActuatorMotors> motors_sub_{0};
+  bus::Subscription<msg::MotorThrust> motors_sub_{0};
   bus::Publication<msg::DshotFrames> frames_pub_{0};
 };
 

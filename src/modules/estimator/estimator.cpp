@@ -129,11 +129,11 @@ class Estimator final : public module::Module, public wq::WorkItem {
       }
     }
     if (!got_imu) return;
-    msg::VehicleStatus vs{};
+    msg::CommanderStatus vs{};
     if (status_sub_.copy(&vs)) {
       // On the ground before take-off and after landing: lets the EKF hold position tightly.
-      ekf_.setOnGround(vs.nav_state == msg::VehicleStatus::NAV_DISARMED ||
-                       vs.nav_state == msg::VehicleStatus::NAV_ARMED);
+      ekf_.setOnGround(vs.nav_state == msg::CommanderStatus::NAV_DISARMED ||
+                       vs.nav_state == msg::CommanderStatus::NAV_ARMED);
     }
     if (use_truth_) {
       publish_truth(imu);
@@ -320,7 +320,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::SensorBaro> baro_sub_{0};
   bus::Subscription<msg::SensorMag> mag_sub_{0};
   bus::Subscription<msg::SimGroundTruth> truth_sub_{0};
-  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  bus::Subscription<msg::CommanderStatus> status_sub_{0};
   bus::Publication<msg::VehicleState> state_pub_{0};
   bus::Publication<msg::EstimatorStatus> status_pub_{0};
 };

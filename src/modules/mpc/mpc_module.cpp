@@ -178,7 +178,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     const bool mpc_in_control =
         setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;
     if (!mpc_.initialized() || !mpc_in_control) {
-      msg::ActuatorMotors am{};
+      msg::MotorThrust am{};
       Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * 9.80665 / 4.0);
       if (motors_sub_.copy(&am) && am.armed)
         f = Eigen::Vector4f(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3])
@@ -310,6 +310,9 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     for (int i = 0; i < 3; ++i) c.angular_velocity_radps[i] = ok ? out.body_rate_radps[i] : 0.0;
     c.thrust_acc_mps2 = ok ? out.thrust_accel_mps2 : 0.0;
     for (int i = 0; i < 4; ++i) c.motor_thrust_n[i] = ok ? out.motor_thrust_n[i] : 0.0;
+    const auto q_next = out.predicted_state[1].segment<4>(mpc::sidx::kQuat);
+    const bool q_ok = ok && q_next.allFinite();
+    for (int i = 0; i < 4; ++i) c.q_predicted[i] = q_ok ? q_next[i] : (i == 0 ? 1.0 : 0.0);
     c.valid = ok;
     if (!ok) ++failures_;
     command_pub_.publish(c);
@@ -375,15 +378,15 @@ class MpcModule final : public module::Module, public wq::WorkItem {
                   ref_a_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d ref_yb_ = Eigen::Vector3d::UnitY();
   double ref_alpha_ = 0.0, ref_t_ = -1.0;
-  msg::VehicleStatus status_{};
-  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  msg::CommanderStatus status_{};
+  bus::Subscription<msg::CommanderStatus> status_sub_{0};
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::AeroEstimate> aero_sub_{0};
   bus::Subscription<msg::WindEstimate> wind_sub_{0};
   Eigen::Vector3d wind_ned_ = Eigen::Vector3d::Zero();  // the model's, this cycle
   bool kappa_from_slope_ = false;
   aero_estimator::KappaSchedule kappa_schedule_;
-  bus::Subscription<msg::ActuatorMotors> motors_sub_{0};
+  bus::Subscription<msg::MotorThrust> motors_sub_{0};
   bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};
   bus::Subscription<msg::VehicleCommand> command_sub_{0};

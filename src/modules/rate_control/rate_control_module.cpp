@@ -1,7 +1,7 @@
 // rate_control: the 400 Hz inner loop on the rate_ctrl queue, run on every vehicle_state
 // (one per IMU sample). Tracks the MPC's body-rate and thrust-axis acceleration commands;
 // falls back to the nose-up hover controller when they are stale or the commander asks for
-// hover (take-off, landing, MPC failure). Publishes actuator_motors and rate_setpoint.
+// hover (take-off, landing, MPC failure). Publishes motor_thrust and rate_setpoint.
 #include <cmath>
 
 #include "apflight/msg/topics.hpp"
@@ -20,7 +20,7 @@
 
 namespace apflight::rate_control_module {
 
-using msg::VehicleStatus;
+using msg::CommanderStatus;
 
 class RateControlModule final : public module::Module, public wq::WorkItem {
  public:
@@ -93,10 +93,10 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     uint8_t source = msg::RateSetpoint::SOURCE_IDLE;
     bool fallback = false;
     switch (status_.control_source) {
-      case VehicleStatus::CONTROL_MOTORS_OFF: mode = Mode::kOff; break;
-      case VehicleStatus::CONTROL_IDLE: mode = Mode::kIdle; break;
-      case VehicleStatus::CONTROL_HOVER: mode = Mode::kHover; break;
-      case VehicleStatus::CONTROL_MPC:
+      case CommanderStatus::CONTROL_MOTORS_OFF: mode = Mode::kOff; break;
+      case CommanderStatus::CONTROL_IDLE: mode = Mode::kIdle; break;
+      case CommanderStatus::CONTROL_HOVER: mode = Mode::kHover; break;
+      case CommanderStatus::CONTROL_MPC:
         mode = mpc_fresh ? Mode::kMpc : Mode::kHover;
         fallback = !mpc_fresh;
         break;
@@ -116,11 +116,11 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
           Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
       hi.position_down_m = s.position_m[2];
       if (s.position_valid) hi.position_ne_m = Eigen::Vector2d(s.position_m[0], s.position_m[1]);
-      hi.mode = status_.vertical_mode == VehicleStatus::VERTICAL_SPEED
+      hi.mode = status_.vertical_mode == CommanderStatus::VERTICAL_SPEED
                     ? rate_control::VerticalMode::kVerticalSpeed
                     : rate_control::VerticalMode::kHoldAltitude;
       hi.vertical_speed_down_sp_mps = static_cast<double>(status_.vertical_speed_down_mps);
-      hi.near_ground = status_.nav_state == VehicleStatus::NAV_LAND && in_ground_band(s);
+      hi.near_ground = status_.nav_state == CommanderStatus::NAV_LAND && in_ground_band(s);
       const rate_control::HoverOutput ho = hover_.update(hi);
       rate_sp = ho.rate_sp_rad_s;
       thrust_acc_sp = ho.thrust_accel_sp_mps2;
@@ -151,8 +151,8 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       // Near the ground in take-off and landing the observer is held at zero: a vehicle resting
       // on its tail does not turn, so the moment it would learn is the ground's reaction, which
       // disappears at lift-off (measured: -1.5 N m after a touchdown).
-      const bool near_ground = (status_.nav_state == VehicleStatus::NAV_TAKEOFF ||
-                                status_.nav_state == VehicleStatus::NAV_LAND) &&
+      const bool near_ground = (status_.nav_state == CommanderStatus::NAV_TAKEOFF ||
+                                status_.nav_state == CommanderStatus::NAV_LAND) &&
                                in_ground_band(s);
       if (near_ground) observer_.reset();
       ri.external_moment_nm =
@@ -177,7 +177,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     last_mode_ = mode;
     motor_moment_nm_ = out.achieved.tail<3>();
 
-    msg::ActuatorMotors am{};
+    msg::MotorThrust am{};
     am.timestamp = now;
     for (int i = 0; i < 4; ++i) {
       am.thrust_n[i] = static_cast<float>(out.thrust_n[i]);
@@ -224,12 +224,12 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
   Mode last_mode_ = Mode::kOff;
   uint64_t fallback_cycles_ = 0;
   uint64_t invalid_inputs_ = 0;
-  msg::VehicleStatus status_{};
+  msg::CommanderStatus status_{};
   msg::MpcCommand cmd_{};
   bus::Subscription<msg::VehicleState> state_sub_{0};
-  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  bus::Subscription<msg::CommanderStatus> status_sub_{0};
   bus::Subscription<msg::MpcCommand> mpc_sub_{0};
-  bus::Publication<msg::ActuatorMotors> motors_pub_{0};
+  bus::Publication<msg::MotorThrust> motors_pub_{0};
   bus::Publication<msg::RateSetpoint> setpoint_pub_{0};
 };
 

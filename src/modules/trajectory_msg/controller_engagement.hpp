@@ -3,8 +3,8 @@
 // navigation states the commander hands to it, and only on a fresh, fully valid state estimate.
 #include <cstdint>
 
+#include "apflight/msg/commander_status.hpp"
 #include "apflight/msg/vehicle_state.hpp"
-#include "apflight/msg/vehicle_status.hpp"
 #include "time/clock.hpp"
 
 namespace apflight::trajectory_msg {
@@ -14,11 +14,11 @@ inline constexpr uint64_t kStateMaxAgeUs = 50000;
 
 // Take-off, hold, mission and landing: the states in which the trajectory controller flies (or,
 // in take-off and landing, runs warm beside the hover controller).
-inline bool controller_engaged(const msg::VehicleStatus& status) {
-  return status.nav_state == msg::VehicleStatus::NAV_TAKEOFF ||
-         status.nav_state == msg::VehicleStatus::NAV_HOLD ||
-         status.nav_state == msg::VehicleStatus::NAV_MISSION ||
-         status.nav_state == msg::VehicleStatus::NAV_LAND;
+inline bool controller_engaged(const msg::CommanderStatus& status) {
+  return status.nav_state == msg::CommanderStatus::NAV_TAKEOFF ||
+         status.nav_state == msg::CommanderStatus::NAV_HOLD ||
+         status.nav_state == msg::CommanderStatus::NAV_MISSION ||
+         status.nav_state == msg::CommanderStatus::NAV_LAND;
 }
 
 // Attitude, velocity and position valid, and the sample fresh at now_us.

@@ -17,12 +17,12 @@ bool MissionTrajectory::take(const msg::Trajectory& m) {
   return true;
 }
 
-bool MissionTrajectory::active(const msg::VehicleStatus& status) const {
-  return status.nav_state == msg::VehicleStatus::NAV_MISSION && !trajectory_.empty() &&
+bool MissionTrajectory::active(const msg::CommanderStatus& status) const {
+  return status.nav_state == msg::CommanderStatus::NAV_MISSION && !trajectory_.empty() &&
          status.trajectory_id == trajectory_id_ && status.mission_start_us != 0;
 }
 
-double MissionTrajectory::mission_time_s(const msg::VehicleStatus& status, uint64_t now_us) {
+double MissionTrajectory::mission_time_s(const msg::CommanderStatus& status, uint64_t now_us) {
   return static_cast<double>(static_cast<int64_t>(now_us - status.mission_start_us)) * 1e-6;
 }
 
@@ -40,8 +40,8 @@ uint8_t MissionTrajectory::phase_at(double t_s) const {
       trajectory::flight_phase_at(phases_, trajectory_.total_duration_s(), t_s));
 }
 
-Eigen::Vector3d hold_point_m(const msg::VehicleStatus& status, const Eigen::Vector3d& current_m) {
-  if (status.nav_state != msg::VehicleStatus::NAV_HOLD) return current_m;
+Eigen::Vector3d hold_point_m(const msg::CommanderStatus& status, const Eigen::Vector3d& current_m) {
+  if (status.nav_state != msg::CommanderStatus::NAV_HOLD) return current_m;
   return Eigen::Vector3d(status.hold_position_m[0], status.hold_position_m[1],
                          status.hold_position_m[2]);
 }

@@ -6,8 +6,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "apflight/msg/commander_status.hpp"
 #include "apflight/msg/trajectory.hpp"
-#include "apflight/msg/vehicle_status.hpp"
 #include "trajectory/flight_phases.hpp"
 #include "trajectory/poly_trajectory.hpp"
 
@@ -22,10 +22,10 @@ class MissionTrajectory {
   bool empty() const { return trajectory_.empty(); }
 
   // The commander flies this trajectory now: a started mission with its id.
-  bool active(const msg::VehicleStatus& status) const;
+  bool active(const msg::CommanderStatus& status) const;
 
   // Seconds since the mission start at now_us (negative before it).
-  static double mission_time_s(const msg::VehicleStatus& status, uint64_t now_us);
+  static double mission_time_s(const msg::CommanderStatus& status, uint64_t now_us);
 
   // The direction the trajectory departs in (its first second), so that a hover reference
   // agrees with how the vehicle will leave; false if it departs vertically or is empty.
@@ -44,6 +44,6 @@ class MissionTrajectory {
 
 // The point to hold outside a mission: the commander's hold point in NAV_HOLD, else (take-off,
 // landing) the current position.
-Eigen::Vector3d hold_point_m(const msg::VehicleStatus& status, const Eigen::Vector3d& current_m);
+Eigen::Vector3d hold_point_m(const msg::CommanderStatus& status, const Eigen::Vector3d& current_m);
 
 }  // namespace apflight::trajectory_msg

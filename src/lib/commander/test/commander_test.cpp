@@ -12,8 +12,8 @@ namespace {
 
 constexpr std::uint64_t kSecond = 1'000'000;
 
-VehicleStatus nominal(std::uint64_t t_us = 0) {
-  VehicleStatus s;
+CommanderStatus nominal(std::uint64_t t_us = 0) {
+  CommanderStatus s;
   s.time_us = t_us;
   s.estimate_valid = true;
   s.position_ned_m = {0.0, 0.0, 0.0};
@@ -35,8 +35,8 @@ void expect_event(const std::optional<TransitionEvent>& e, State from, State to,
 }
 
 // Drives a commander to `target` through the nominal sequence; returns the status used last.
-VehicleStatus drive_to(Commander& c, State target) {
-  VehicleStatus s = nominal();
+CommanderStatus drive_to(Commander& c, State target) {
+  CommanderStatus s = nominal();
   if (target == State::kDisarmed) return s;
   EXPECT_TRUE(c.handle_command({CommandType::kArm}, s).accepted);
   if (target == State::kArmed) return s;
@@ -59,7 +59,7 @@ VehicleStatus drive_to(Commander& c, State target) {
 
 TEST(Commander, NominalFlightSequence) {
   Commander c;
-  VehicleStatus s = nominal();
+  CommanderStatus s = nominal();
   EXPECT_EQ(c.control_request().source, ControlSource::kMotorsOff);
   auto r = c.handle_command({CommandType::kArm}, s);
   ASSERT_TRUE(r.accepted);
@@ -110,24 +110,24 @@ struct RefusalCase {
   const char* name;
   State state;
   CommandType command;
-  std::function<void(VehicleStatus&)> tweak;
+  std::function<void(CommanderStatus&)> tweak;
   RefuseReason expected;
 };
 
 TEST(Commander, EveryRefusedCommand) {
-  const auto none = [](VehicleStatus&) {};
+  const auto none = [](CommanderStatus&) {};
   const std::vector<RefusalCase> cases = {
       {"arm when armed", State::kArmed, CommandType::kArm, none, RefuseReason::kAlreadyArmed},
       {"arm in flight", State::kHold, CommandType::kArm, none, RefuseReason::kAlreadyArmed},
       {"arm invalid estimate", State::kDisarmed, CommandType::kArm,
-       [](VehicleStatus& s) { s.estimate_valid = false; }, RefuseReason::kEstimateInvalid},
+       [](CommanderStatus& s) { s.estimate_valid = false; }, RefuseReason::kEstimateInvalid},
       {"arm NaN position", State::kDisarmed, CommandType::kArm,
-       [](VehicleStatus& s) { s.position_ned_m.x() = std::numeric_limits<double>::quiet_NaN(); },
+       [](CommanderStatus& s) { s.position_ned_m.x() = std::numeric_limits<double>::quiet_NaN(); },
        RefuseReason::kEstimateInvalid},
       {"arm dead reckoning", State::kDisarmed, CommandType::kArm,
-       [](VehicleStatus& s) { s.dead_reckoning = true; }, RefuseReason::kDeadReckoning},
+       [](CommanderStatus& s) { s.dead_reckoning = true; }, RefuseReason::kDeadReckoning},
       {"arm not landed", State::kDisarmed, CommandType::kArm,
-       [](VehicleStatus& s) { s.landed = false; }, RefuseReason::kNotLanded},
+       [](CommanderStatus& s) { s.landed = false; }, RefuseReason::kNotLanded},
       {"disarm when disarmed", State::kDisarmed, CommandType::kDisarm, none,
        RefuseReason::kAlreadyDisarmed},
       {"disarm in takeoff", State::kTakeoff, CommandType::kDisarm, none, RefuseReason::kInFlight},
@@ -141,9 +141,9 @@ TEST(Commander, EveryRefusedCommand) {
       {"takeoff in takeoff", State::kTakeoff, CommandType::kTakeoff, none,
        RefuseReason::kAlreadyAirborne},
       {"takeoff invalid estimate", State::kArmed, CommandType::kTakeoff,
-       [](VehicleStatus& s) { s.estimate_valid = false; }, RefuseReason::kEstimateInvalid},
+       [](CommanderStatus& s) { s.estimate_valid = false; }, RefuseReason::kEstimateInvalid},
       {"takeoff dead reckoning", State::kArmed, CommandType::kTakeoff,
-       [](VehicleStatus& s) { s.dead_reckoning = true; }, RefuseReason::kDeadReckoning},
+       [](CommanderStatus& s) { s.dead_reckoning = true; }, RefuseReason::kDeadReckoning},
       {"mission disarmed", State::kDisarmed, CommandType::kMissionStart, none,
        RefuseReason::kNotAirborne},
       {"mission armed", State::kArmed, CommandType::kMissionStart, none,
@@ -154,35 +154,35 @@ TEST(Commander, EveryRefusedCommand) {
       {"mission in mission", State::kMission, CommandType::kMissionStart, none,
        RefuseReason::kAlreadyInState},
       {"mission no trajectory", State::kHold, CommandType::kMissionStart,
-       [](VehicleStatus& s) { s.trajectory_loaded = false; }, RefuseReason::kNoTrajectory},
+       [](CommanderStatus& s) { s.trajectory_loaded = false; }, RefuseReason::kNoTrajectory},
       {"mission start too far", State::kHold, CommandType::kMissionStart,
-       [](VehicleStatus& s) {
+       [](CommanderStatus& s) {
          s.trajectory_start_ned_m = {0.0, 1.2, -2.0};
        },
        RefuseReason::kTrajectoryTooFar},
       {"mission NaN start", State::kHold, CommandType::kMissionStart,
-       [](VehicleStatus& s) {
+       [](CommanderStatus& s) {
          s.trajectory_start_ned_m.z() = std::numeric_limits<double>::quiet_NaN();
        },
        RefuseReason::kTrajectoryTooFar},
       {"mission dead reckoning", State::kHold, CommandType::kMissionStart,
-       [](VehicleStatus& s) { s.dead_reckoning = true; }, RefuseReason::kDeadReckoning},
+       [](CommanderStatus& s) { s.dead_reckoning = true; }, RefuseReason::kDeadReckoning},
       {"mission invalid estimate", State::kHold, CommandType::kMissionStart,
-       [](VehicleStatus& s) { s.estimate_valid = false; }, RefuseReason::kEstimateInvalid},
+       [](CommanderStatus& s) { s.estimate_valid = false; }, RefuseReason::kEstimateInvalid},
       {"mission MPC not ready", State::kHold, CommandType::kMissionStart,
-       [](VehicleStatus& s) { s.mpc_ok = false; }, RefuseReason::kMpcNotReady},
+       [](CommanderStatus& s) { s.mpc_ok = false; }, RefuseReason::kMpcNotReady},
       {"hold disarmed", State::kDisarmed, CommandType::kHold, none, RefuseReason::kNotAirborne},
       {"hold armed", State::kArmed, CommandType::kHold, none, RefuseReason::kNotAirborne},
       {"hold in hold", State::kHold, CommandType::kHold, none, RefuseReason::kAlreadyInState},
       {"hold from land, invalid estimate", State::kLand, CommandType::kHold,
-       [](VehicleStatus& s) { s.estimate_valid = false; }, RefuseReason::kEstimateInvalid},
+       [](CommanderStatus& s) { s.estimate_valid = false; }, RefuseReason::kEstimateInvalid},
       {"land disarmed", State::kDisarmed, CommandType::kLand, none, RefuseReason::kNotAirborne},
       {"land armed", State::kArmed, CommandType::kLand, none, RefuseReason::kNotAirborne},
       {"land in land", State::kLand, CommandType::kLand, none, RefuseReason::kAlreadyInState},
   };
   for (const auto& tc : cases) {
     Commander c;
-    VehicleStatus s = drive_to(c, tc.state);
+    CommanderStatus s = drive_to(c, tc.state);
     ASSERT_EQ(c.state(), tc.state) << tc.name;
     tc.tweak(s);
     const auto r = c.handle_command({tc.command}, s);
@@ -211,7 +211,7 @@ TEST(Commander, AcceptedCommandsFromEveryState) {
   };
   for (const auto& tc : cases) {
     Commander c;
-    const VehicleStatus s = drive_to(c, tc.from);
+    const CommanderStatus s = drive_to(c, tc.from);
     const auto r = c.handle_command({tc.cmd}, s);
     ASSERT_TRUE(r.accepted) << to_string(tc.from) << " -> " << to_string(tc.to) << ": "
                             << r.message;
@@ -219,7 +219,7 @@ TEST(Commander, AcceptedCommandsFromEveryState) {
   }
   // disarm when landed in land; forced disarm in flight
   Commander c;
-  VehicleStatus s = drive_to(c, State::kLand);
+  CommanderStatus s = drive_to(c, State::kLand);
   s.landed = true;
   expect_event(c.handle_command({CommandType::kDisarm}, s).event, State::kLand, State::kDisarmed,
                TransitionReason::kCommand);
@@ -231,7 +231,7 @@ TEST(Commander, AcceptedCommandsFromEveryState) {
 
 TEST(Commander, MpcFailureHoldsThenLandsAfterTimeout) {
   Commander c;
-  VehicleStatus s = drive_to(c, State::kMission);
+  CommanderStatus s = drive_to(c, State::kMission);
   s.mpc_ok = false;
   s.time_us = 5 * kSecond;
   expect_event(c.update(s), State::kMission, State::kHold, TransitionReason::kMpcFailure);
@@ -244,7 +244,7 @@ TEST(Commander, MpcFailureHoldsThenLandsAfterTimeout) {
 
 TEST(Commander, MpcRecoveryInHoldCancelsTheLandTimeout) {
   Commander c;
-  VehicleStatus s = drive_to(c, State::kMission);
+  CommanderStatus s = drive_to(c, State::kMission);
   s.mpc_command_fresh = false;
   s.time_us = 5 * kSecond;
   expect_event(c.update(s), State::kMission, State::kHold, TransitionReason::kMpcStale);
@@ -267,12 +267,12 @@ TEST(Commander, MpcRecoveryInHoldCancelsTheLandTimeout) {
 TEST(Commander, EstimatorInvalidLandsFromEveryAirborneState) {
   for (State st : {State::kTakeoff, State::kHold, State::kMission}) {
     Commander c;
-    VehicleStatus s = drive_to(c, st);
+    CommanderStatus s = drive_to(c, st);
     s.estimate_valid = false;
     expect_event(c.update(s), st, State::kLand, TransitionReason::kEstimatorInvalid);
   }
   Commander c;
-  VehicleStatus s = drive_to(c, State::kHold);
+  CommanderStatus s = drive_to(c, State::kHold);
   s.position_ned_m.z() = std::numeric_limits<double>::infinity();
   expect_event(c.update(s), State::kHold, State::kLand, TransitionReason::kEstimatorInvalid);
   EXPECT_FALSE(c.update(s).has_value());  // already landing: stays
@@ -285,7 +285,7 @@ TEST(Commander, EstimatorInvalidLandsFromEveryAirborneState) {
 
 TEST(Commander, DeadReckoningContinuesThenHoldsThenLands) {
   Commander c;
-  VehicleStatus s = drive_to(c, State::kMission);
+  CommanderStatus s = drive_to(c, State::kMission);
   s.dead_reckoning = true;
   s.time_us = 3 * kSecond;
   EXPECT_FALSE(c.update(s).has_value());  // a short outage does not end the mission
@@ -301,7 +301,7 @@ TEST(Commander, DeadReckoningContinuesThenHoldsThenLands) {
 
 TEST(Commander, GnssReturnBeforeTheTimeoutKeepsTheMission) {
   Commander c;
-  VehicleStatus s = drive_to(c, State::kMission);
+  CommanderStatus s = drive_to(c, State::kMission);
   s.dead_reckoning = true;
   s.time_us = 5 * kSecond;
   EXPECT_FALSE(c.update(s).has_value());
@@ -325,7 +325,7 @@ TEST(Commander, OffboardLinkLossFollowsTheParameter) {
     CommanderConfig cfg;
     cfg.link_loss_action = action;
     ASSERT_TRUE(c.configure(cfg));
-    VehicleStatus s = drive_to(c, State::kMission);
+    CommanderStatus s = drive_to(c, State::kMission);
     s.offboard_link_alive = false;
     const auto e = c.update(s);
     EXPECT_EQ(c.state(), expected);
@@ -337,7 +337,7 @@ TEST(Commander, OffboardLinkLossFollowsTheParameter) {
   }
   // outside a mission the link does not matter
   Commander h;
-  VehicleStatus s = drive_to(h, State::kHold);
+  CommanderStatus s = drive_to(h, State::kHold);
   s.offboard_link_alive = false;
   EXPECT_FALSE(h.update(s).has_value());
 }
@@ -348,7 +348,7 @@ TEST(Commander, OffboardLinkLossFollowsTheParameter) {
 TEST(Commander, HoldAtCruiseSpeedIsFlownByTheHoverControllerUntilBraked) {
   {
     Commander c;
-    VehicleStatus s = drive_to(c, State::kMission);
+    CommanderStatus s = drive_to(c, State::kMission);
     s.velocity_ned_mps = {12.0, 0.0, 0.0};
     ASSERT_FALSE(c.update(s).has_value());
     s.offboard_link_alive = false;
@@ -366,7 +366,7 @@ TEST(Commander, HoldAtCruiseSpeedIsFlownByTheHoverControllerUntilBraked) {
   }
   {
     Commander c;
-    VehicleStatus s = drive_to(c, State::kMission);
+    CommanderStatus s = drive_to(c, State::kMission);
     s.velocity_ned_mps = {0.0, 12.0, 0.0};
     s.mpc_ok = false;
     s.time_us = 5 * kSecond;
@@ -383,7 +383,7 @@ TEST(Commander, HoldAtCruiseSpeedIsFlownByTheHoverControllerUntilBraked) {
   {
     // The mission's end (at rest) and a hold at low speed stay with the MPC.
     Commander c;
-    VehicleStatus s = drive_to(c, State::kMission);
+    CommanderStatus s = drive_to(c, State::kMission);
     s.velocity_ned_mps = {0.5, 0.0, 0.0};
     s.trajectory_complete = true;
     expect_event(c.update(s), State::kMission, State::kHold, TransitionReason::kMissionComplete);
@@ -393,7 +393,7 @@ TEST(Commander, HoldAtCruiseSpeedIsFlownByTheHoverControllerUntilBraked) {
 
 TEST(Commander, FailsafePriorityOneTransitionPerUpdate) {
   Commander c;
-  VehicleStatus s = drive_to(c, State::kMission);
+  CommanderStatus s = drive_to(c, State::kMission);
   s.estimate_valid = false;  // the estimator outranks the MPC and the link
   s.mpc_ok = false;
   s.offboard_link_alive = false;
@@ -408,7 +408,7 @@ TEST(Commander, FailsafePriorityOneTransitionPerUpdate) {
 
 TEST(Commander, ArmedIdleTimeoutDisarms) {
   Commander c;
-  VehicleStatus s = drive_to(c, State::kArmed);
+  CommanderStatus s = drive_to(c, State::kArmed);
   s.time_us = 9 * kSecond;
   EXPECT_FALSE(c.update(s).has_value());
   s.time_us = 10 * kSecond;
@@ -424,7 +424,7 @@ TEST(Commander, ArmedIdleTimeoutDisarms) {
 
 TEST(Commander, LandedMustPersistForAutoDisarm) {
   Commander c;
-  VehicleStatus s = drive_to(c, State::kLand);
+  CommanderStatus s = drive_to(c, State::kLand);
   s.landed = true;
   s.time_us = 20 * kSecond;
   EXPECT_FALSE(c.update(s).has_value());

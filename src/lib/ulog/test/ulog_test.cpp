@@ -35,7 +35,7 @@ std::vector<uint8_t> make_log() {
   w.header(1000);
   w.flag_bits();
   const auto& vs = msg::kTopicMeta[static_cast<int>(msg::TopicId::vehicle_state)];
-  const auto& am = msg::kTopicMeta[static_cast<int>(msg::TopicId::actuator_motors)];
+  const auto& am = msg::kTopicMeta[static_cast<int>(msg::TopicId::motor_thrust)];
   w.format(vs.name, vs.ulog_format);
   w.format(am.name, am.ulog_format);
   w.info_string("sys_name", "apflight");
@@ -51,7 +51,7 @@ std::vector<uint8_t> make_log() {
     s.q[0] = 1.0;
     s.position_valid = (i % 2) == 0;
     w.data(0, &s, vs.size_no_padding);
-    msg::ActuatorMotors m{};
+    msg::MotorThrust m{};
     m.timestamp = s.timestamp;
     for (int k = 0; k < 4; ++k) m.thrust_n[k] = 4.9f + 0.1f * static_cast<float>(k);
     m.armed = true;
@@ -142,7 +142,7 @@ TEST(Ulog, FoxgloveReaderParsesOurLog) {
   EXPECT_EQ(vs["last"]["position_m"][0].get<double>(), 13.5);
   EXPECT_EQ(vs["last"]["timestamp"].get<double>(), 2000.0 + 2500.0 * 9);
   const auto& am = j["subscriptions"]["1"];
-  EXPECT_EQ(am["name"], "actuator_motors");
+  EXPECT_EQ(am["name"], "motor_thrust");
   EXPECT_NEAR(am["first"]["thrust_n"][3].get<double>(), 5.2, 1e-6);
   EXPECT_EQ(am["first"]["armed"].get<bool>(), true);
   ASSERT_EQ(j["logs"].size(), 1u);

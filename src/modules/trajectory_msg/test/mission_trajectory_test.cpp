@@ -23,9 +23,9 @@ msg::Trajectory line_message(uint32_t id = 7) {
   return m;
 }
 
-msg::VehicleStatus in_mission(uint32_t id, uint64_t start_us) {
-  msg::VehicleStatus s{};
-  s.nav_state = msg::VehicleStatus::NAV_MISSION;
+msg::CommanderStatus in_mission(uint32_t id, uint64_t start_us) {
+  msg::CommanderStatus s{};
+  s.nav_state = msg::CommanderStatus::NAV_MISSION;
   s.trajectory_id = id;
   s.mission_start_us = start_us;
   return s;
@@ -39,8 +39,8 @@ TEST(MissionTrajectory, ActiveOnlyForTheCommandersStartedMission) {
   EXPECT_TRUE(mt.active(in_mission(7, 1000)));
   EXPECT_FALSE(mt.active(in_mission(8, 1000)));  // the commander flies another trajectory
   EXPECT_FALSE(mt.active(in_mission(7, 0)));     // not started
-  msg::VehicleStatus hold = in_mission(7, 1000);
-  hold.nav_state = msg::VehicleStatus::NAV_HOLD;
+  msg::CommanderStatus hold = in_mission(7, 1000);
+  hold.nav_state = msg::CommanderStatus::NAV_HOLD;
   EXPECT_FALSE(mt.active(hold));
 }
 
@@ -56,7 +56,7 @@ TEST(MissionTrajectory, KeepsThePreviousTrajectoryOnABadMessage) {
 }
 
 TEST(MissionTrajectory, ClockHeadingAndPhases) {
-  const msg::VehicleStatus s = in_mission(7, 2'000'000);
+  const msg::CommanderStatus s = in_mission(7, 2'000'000);
   EXPECT_NEAR(MissionTrajectory::mission_time_s(s, 3'500'000), 1.5, 1e-12);
   EXPECT_NEAR(MissionTrajectory::mission_time_s(s, 1'000'000), -1.0, 1e-12);  // before the start
   MissionTrajectory mt;
@@ -72,25 +72,25 @@ TEST(MissionTrajectory, ClockHeadingAndPhases) {
 }
 
 TEST(MissionTrajectory, HoldPointIsTheCommandersInHold) {
-  msg::VehicleStatus s{};
-  s.nav_state = msg::VehicleStatus::NAV_HOLD;
+  msg::CommanderStatus s{};
+  s.nav_state = msg::CommanderStatus::NAV_HOLD;
   s.hold_position_m[0] = 1.0;
   s.hold_position_m[1] = 2.0;
   s.hold_position_m[2] = -3.0;
   const Eigen::Vector3d here(5.0, 5.0, -1.0);
   EXPECT_EQ(hold_point_m(s, here), Eigen::Vector3d(1.0, 2.0, -3.0));
-  s.nav_state = msg::VehicleStatus::NAV_TAKEOFF;
+  s.nav_state = msg::CommanderStatus::NAV_TAKEOFF;
   EXPECT_EQ(hold_point_m(s, here), here);
 }
 
 TEST(ControllerEngagement, StatesAndFreshValidEstimates) {
-  msg::VehicleStatus st{};
-  for (const uint8_t n : {msg::VehicleStatus::NAV_TAKEOFF, msg::VehicleStatus::NAV_HOLD,
-                          msg::VehicleStatus::NAV_MISSION, msg::VehicleStatus::NAV_LAND}) {
+  msg::CommanderStatus st{};
+  for (const uint8_t n : {msg::CommanderStatus::NAV_TAKEOFF, msg::CommanderStatus::NAV_HOLD,
+                          msg::CommanderStatus::NAV_MISSION, msg::CommanderStatus::NAV_LAND}) {
     st.nav_state = n;
     EXPECT_TRUE(controller_engaged(st)) << int(n);
   }
-  for (const uint8_t n : {msg::VehicleStatus::NAV_DISARMED, msg::VehicleStatus::NAV_ARMED}) {
+  for (const uint8_t n : {msg::CommanderStatus::NAV_DISARMED, msg::CommanderStatus::NAV_ARMED}) {
     st.nav_state = n;
     EXPECT_FALSE(controller_engaged(st)) << int(n);
   }
