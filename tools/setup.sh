@@ -6,6 +6,9 @@
 #   tools/setup.sh [test]   that plus what the tests, benchmarks and CI need (`make test`):
 #                           GoogleTest, Google Benchmark, the npm ULog reader, clang-format
 #                           and the tools/setup.d fragments (Fast DDS, clang, cross toolchain)
+#   APFLIGHT_SETUP_LIST=1 tools/setup.sh PROFILE
+#                           prints the Debian packages the profile installs, installs nothing
+#                           (tools/setup_cost.sh measures their size)
 #
 # SUNDIALS: Debian's libsundials-dev depends on MPI, PETSc, hypre and gfortran
 # (~570 MB). We only need CVODE + the serial N_Vector, both shipped as static
@@ -40,6 +43,10 @@ apt_update_once() {
 
 # install_packages PKG...: installs the Debian packages among PKG that are missing.
 install_packages() {
+  if [ "${APFLIGHT_SETUP_LIST:-}" = 1 ]; then
+    printf '%s\n' "$@"
+    return 0
+  fi
   local missing=() p
   for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -55,10 +62,11 @@ install_packages() {
 }
 
 install_packages "${flight_packages[@]}"
+listing() { [ "${APFLIGHT_SETUP_LIST:-}" = 1 ]; }
 
 # Project-local SUNDIALS sysroot.
 sundials_root="$top/build/deps/sundials"
-if [ ! -f "$sundials_root/usr/lib/x86_64-linux-gnu/libsundials_cvode.a" ]; then
+if ! listing && [ ! -f "$sundials_root/usr/lib/x86_64-linux-gnu/libsundials_cvode.a" ]; then
   echo "setup: unpacking libsundials-dev into $sundials_root"
   tmp="$(mktemp -d)"
   chmod 777 "$tmp"
@@ -72,13 +80,15 @@ fi
 
 install_packages "${test_packages[@]}"
 # Node.js/npm: the machine image may ship its own; only fall back to Debian's.
-command -v npm >/dev/null 2>&1 || install_packages nodejs npm
+if listing || ! command -v npm >/dev/null 2>&1; then install_packages nodejs npm; fi
 
 # The independent ULog reader used by the logger compatibility tests, at the versions in the
 # committed package-lock.json (npm ci); reinstalled when the lock changes.
 ulog_src="$top/tools/ulog_reader"
 ulog_dir="$top/build/deps/ulog_reader"
-if [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ] ||
+if listing; then
+  :
+elif [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ] ||
    ! cmp -s "$ulog_src/package-lock.json" "$ulog_dir/package-lock.json"; then
   echo "setup: installing @foxglove/ulog into $ulog_dir (npm ci)"
   mkdir -p "$ulog_dir"

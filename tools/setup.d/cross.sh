@@ -31,7 +31,7 @@ cross_unpack() {
   rm -rf "$tmp"
 }
 
-if cross_wanted; then
+if cross_wanted && [ "${APFLIGHT_SETUP_LIST:-}" != 1 ]; then  # not listed: CI only
   cross_arm64_dev=(libgtest-dev:arm64 cyclonedds-dev:arm64)
   if ! dpkg --print-foreign-architectures | grep -qx arm64; then
     echo "setup: enabling the arm64 architecture (multiarch)"
