@@ -37,7 +37,7 @@
 //                                                                         de-weighted)
 // Firmware-side faults (mpc_*) go through vehicle_command CMD_INJECT_FAILURE with
 // SYS_FAILURE_EN set, like PX4's failure injection; the rest act in the simulator.
-// The observed behaviour is the most severe commander failsafe (vehicle_status) between the
+// The observed behaviour is the most severe commander failsafe (commander_status) between the
 // fault's injection and the next fault's (or the end of the flight); GNSS and the other sensor
 // faults also check the estimator's response (error, validity, rejection, recovery, flags).
 #include <Eigen/Core>
@@ -46,9 +46,9 @@
 #include <string>
 #include <vector>
 
+#include "apflight/msg/commander_status.hpp"
 #include "apflight/msg/estimator_status.hpp"
 #include "apflight/msg/vehicle_state.hpp"
-#include "apflight/msg/vehicle_status.hpp"
 #include "vehicle/sitl_vehicle.hpp"
 
 namespace apflight::sitl_app {
@@ -125,7 +125,7 @@ struct FaultObservation {
   double mission_s = 0.0;
   msg::VehicleState estimate{};
   bool have_estimate = false;
-  msg::VehicleStatus status{};
+  msg::CommanderStatus status{};
   Eigen::Vector3d true_position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d true_velocity_mps = Eigen::Vector3d::Zero();
   Eigen::Quaterniond true_attitude = Eigen::Quaterniond::Identity();  // body -> NED
