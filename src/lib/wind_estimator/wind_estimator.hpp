@@ -42,7 +42,7 @@ struct WindEstimatorParams {
   double gain_log_random_walk_rts = 0.02;
   double lateral_bias_std_mps2 = 0.1;  // prior 1-sigma of b_y (IMU turn-on bias class)
   double lateral_bias_random_walk_mps2_rts = 0.001;
-  double min_airspeed_mps = 4.0;       // fuse above this ground or air speed (WND_V_MIN)
+  double min_airspeed_mps = 7.0;       // fuse only in wing-borne flight (ground or air speed above)
   double valid_std_mps = 0.7;          // valid when both horizontal 1-sigmas are below this
   double max_wind_mps = 20.0;          // a larger estimate is not believed: reset
   double innovation_gate_sigma = 5.0;  // a sample beyond this many sigma is rejected

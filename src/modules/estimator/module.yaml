@@ -76,11 +76,11 @@ parameters:
     description: Initial guess of the side-force gain k (f_y = -k V_a v_a,y); learnt in flight, only the convergence speed depends on it.
   WND_V_MIN:
     type: float
-    default: 4.0
+    default: 7.0
     min: 1.0
     max: 50.0
     unit: m/s
-    description: "Ground or air speed above which the lateral force is fused. Low enough that the estimate is in use before the forward transition ends, so the vehicle enters level flight coordinated with the air (docs/wind.md); the side-force gain and the innovation gate absorb the weaker signal of slow flight."
+    description: Airspeed above which the lateral force is fused (wing-borne flight).
   WND_STD_OK:
     type: float
     default: 0.7
