@@ -49,6 +49,11 @@ const char* type_name(Type t) {
 // "NAME: out of range (VALUE, allowed MIN .. MAX UNIT)": what a user needs to mend a value.
 std::string rejection(const Def& d, SetResult r, const std::string& value_text) {
   std::ostringstream os;
+  if (r == SetResult::kNotInFlight) {
+    os << d.name << ": " << to_string(r) << " (" << value_text
+       << "; only parameters declared in_flight in module.yaml change while airborne)";
+    return os.str();
+  }
   os << d.name << ": " << to_string(r) << " (" << value_text << ", allowed " << d.min << " .. "
      << d.max;
   if (d.unit != nullptr && d.unit[0] != '\0') os << " " << d.unit;
@@ -97,6 +102,7 @@ const char* to_string(SetResult r) {
     case SetResult::kOutOfRange: return "out of range";
     case SetResult::kWrongType: return "wrong type";
     case SetResult::kNotFinite: return "not a finite number";
+    case SetResult::kNotInFlight: return "cannot change in flight";
   }
   return "?";
 }
@@ -156,6 +162,21 @@ bool set_from_assignment(std::string_view assignment, std::string* error) {
   const SetResult r = set(id, v);
   if (r != SetResult::kOk && error) *error = rejection(d, r, text);
   return r == SetResult::kOk;
+}
+
+SetResult set_at_runtime(Id id, double value, bool airborne, std::string* error) {
+  if (!valid(id)) {
+    if (error) *error = "unknown parameter";
+    return SetResult::kUnknown;
+  }
+  const Def& d = kDefs[static_cast<int>(id)];
+  const SetResult r = airborne && !d.in_flight ? SetResult::kNotInFlight : set(id, value);
+  if (r != SetResult::kOk && error) {
+    std::ostringstream v;
+    v << value;
+    *error = rejection(d, r, v.str());
+  }
+  return r;
 }
 
 bool load_string(std::string_view yaml_text, const std::string& origin, std::string* error) {

@@ -23,7 +23,14 @@ inline bool get_bool(Id id) {
   return get(id) != 0.0;
 }
 
-enum class SetResult : uint8_t { kOk, kUnknown, kOutOfRange, kWrongType, kNotFinite };
+enum class SetResult : uint8_t {
+  kOk,
+  kUnknown,
+  kOutOfRange,
+  kWrongType,
+  kNotFinite,
+  kNotInFlight,  // a run-time change in the air of a parameter not declared in_flight
+};
 const char* to_string(SetResult r);
 
 // Validates type and range; the value is left unchanged on any failure.
@@ -32,6 +39,10 @@ bool find(std::string_view name, Id* id);
 // "NAME=VALUE" (a command-line override). On any problem nothing changes, false, and *error
 // says what is wrong: the unknown name, or the value with the allowed range, unit and type.
 bool set_from_assignment(std::string_view assignment, std::string* error);
+// A change at run time (ground station, DDS): as set(), and while airborne a parameter whose
+// module.yaml does not declare it in_flight is refused. On refusal *error (if not null) holds
+// the same one-line reason set_from_assignment gives, or why it cannot change in flight.
+SetResult set_at_runtime(Id id, double value, bool airborne, std::string* error);
 const Def* definition(Id id);
 // Incremented by every successful change (modules compare it to re-read their cache).
 uint32_t change_count();

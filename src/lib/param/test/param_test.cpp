@@ -96,3 +96,26 @@ TEST_F(Params, LoadFileReportsMissingFile) {
   EXPECT_DOUBLE_EQ(get(Id::LOG_RATE_HZ), 25.5);
   std::remove(path.c_str());
 }
+
+// A run-time change (ground station): the range and type rules of set_from_assignment with its
+// messages, and in the air only the parameters module.yaml declares in_flight.
+TEST_F(Params, RuntimeSetRefusesParametersNotDeclaredInFlightWhileAirborne) {
+  ASSERT_TRUE(definition(Id::MAV_RATE_ATT)->in_flight);
+  ASSERT_FALSE(definition(Id::LOG_RATE_HZ)->in_flight);
+  std::string err;
+  EXPECT_EQ(set_at_runtime(Id::MAV_RATE_ATT, 5.0, true, &err), SetResult::kOk);
+  EXPECT_DOUBLE_EQ(get(Id::MAV_RATE_ATT), 5.0);
+  EXPECT_EQ(set_at_runtime(Id::LOG_RATE_HZ, 50.0, true, &err), SetResult::kNotInFlight);
+  EXPECT_NE(err.find("LOG_RATE_HZ: cannot change in flight"), std::string::npos) << err;
+  EXPECT_DOUBLE_EQ(get(Id::LOG_RATE_HZ), 100.0);
+  EXPECT_EQ(set_at_runtime(Id::LOG_RATE_HZ, 50.0, false, &err), SetResult::kOk);
+  EXPECT_DOUBLE_EQ(get(Id::LOG_RATE_HZ), 50.0);
+  // Range: the command-line message, word for word.
+  std::string cli_err;
+  EXPECT_FALSE(set_from_assignment("LOG_RATE_HZ=1000", &cli_err));
+  EXPECT_EQ(set_at_runtime(Id::LOG_RATE_HZ, 1000.0, false, &err), SetResult::kOutOfRange);
+  EXPECT_EQ(err, cli_err);
+  EXPECT_EQ(set_at_runtime(Id::LOG_BUFFER_KB, 1.5, false, &err), SetResult::kWrongType);
+  EXPECT_NE(err.find("int32"), std::string::npos) << err;
+  EXPECT_EQ(set_at_runtime(Id::kInvalid, 1.0, false, &err), SetResult::kUnknown);
+}
