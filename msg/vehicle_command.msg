@@ -1,5 +1,8 @@
 # A command to the vehicle (from the ground station over DDS, the CLI or the simulator script).
 # QUEUE_LENGTH 4
+# MAX_INSTANCES 2
+# One instance per link that sends commands (the DDS bridge, the MAVLink link), each claimed
+# on first publish; the CLI and the simulator script publish on instance 0 when no link runs.
 uint64 timestamp            # [us]
 float64[4] param            # command parameters (meaning per command)
 uint32 sequence             # echoed in vehicle_command_ack

@@ -8,7 +8,8 @@
 // Plans (or loads) the trajectory, then flies: arm, take off, hover, the full-envelope
 // trajectory, hover, land, disarm. Writes DIR/metrics.json, the ULog, the trajectory and the
 // figures; prints a metrics table. Exit status: 0 flown, 1 crashed or failed, 2 bad input.
-// With --offboard there is no script: the DDS bridge runs and a ground station flies it.
+// With --offboard there is no script: the DDS bridge and the MAVLink link run and a ground
+// station flies it.
 #include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
@@ -199,7 +200,8 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
   app.add_flag("--offboard", o.offboard,
-               "no scripted operator: run the DDS bridge and wait to be flown over DDS");
+               "no scripted operator: run the DDS bridge and the MAVLink link (UDP, MAV_UDP_PORT) "
+               "and wait to be flown over DDS or MAVLink");
   app.add_option("--time-factor", o.offboard_options.time_factor,
                  "--offboard: simulated seconds per wall-clock second")
       ->check(CLI::Range(0.1, 20.0));
@@ -211,6 +213,9 @@ int main(int argc, char** argv) {
 
   // ---- parameters
   std::string err;
+  // MAVLink: on with --offboard; a scripted flight runs it only when asked (--param MAV_EN=1),
+  // for a ground station to watch (commands stay the script's).
+  param::set(param::Id::MAV_EN, 0.0);
   if (!o.params_file.empty() && !param::load_file(o.params_file, &err)) return fail_input(err);
   for (const std::string& kv : o.param_overrides) {
     if (!param::set_from_assignment(kv, &err)) return fail_input("--param " + kv + ": " + err);
@@ -222,6 +227,7 @@ int main(int argc, char** argv) {
   // The offboard link runs only when something outside is to fly the vehicle: scripted
   // flights stay deterministic and off the network.
   param::set(param::Id::DDS_EN, o.offboard ? 1.0 : 0.0);
+  if (o.offboard) param::set(param::Id::MAV_EN, 1.0);
   // SITL stays on loopback unless told otherwise (CYCLONEDDS_URI).
   if (o.offboard && std::getenv("CYCLONEDDS_URI") == nullptr) {
     const std::string uri =

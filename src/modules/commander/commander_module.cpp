@@ -60,16 +60,15 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
   const char* name() const override { return "commander"; }
 
   bool start(const module::StartContext&) override {
-    config_ = config_from_params();
-    if (!commander_.configure(config_)) {
+    if (!reconfigure()) {
       std::fprintf(stderr, "commander: invalid parameters\n");
       return false;
     }
-    mpc_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_MPC_TOUT) * 1e6);
-    link_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_LINK_TOUT) * 1e6);
     publish_status(time::now_us());
-    return ScheduleOnPublish(bus::topic_storage<msg::VehicleCommand>(), 0) &&
-           ScheduleOnInterval(kIntervalUs);
+    for (int i = 0; i < kCommandInstances; ++i) {
+      if (!ScheduleOnPublish(bus::topic_storage<msg::VehicleCommand>(), i)) return false;
+    }
+    return ScheduleOnInterval(kIntervalUs);
   }
 
   void print_status(std::FILE* out) const override {
@@ -82,7 +81,12 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     const uint64_t now = time::now_us();
     commander::VehicleStatus s = snapshot(now);
     msg::VehicleCommand cmd{};
-    while (command_sub_.update(&cmd)) handle(cmd, s);
+    for (auto& sub : command_subs_) {
+      while (sub.update(&cmd)) handle(cmd, s);
+    }
+    if (commander_.state() == State::kDisarmed && param::change_count() != param_changes_seen_) {
+      reconfigure();  // parameters changed at run time take effect on the ground
+    }
     s = snapshot(now);
     const commander::ControlSource source_before = commander_.control_request().source;
     const std::optional<commander::TransitionEvent> ev = commander_.update(s);
@@ -96,6 +100,14 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
       changed_ = true;
     }
     if (changed_ || now - last_status_us_ >= kStatusPeriodUs) publish_status(now);
+  }
+
+  bool reconfigure() {
+    param_changes_seen_ = param::change_count();
+    config_ = config_from_params();
+    mpc_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_MPC_TOUT) * 1e6);
+    link_timeout_us_ = static_cast<uint64_t>(param::get(param::Id::COM_LINK_TOUT) * 1e6);
+    return commander_.configure(config_);
   }
 
   commander::VehicleStatus snapshot(uint64_t now) {
@@ -272,7 +284,11 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
   uint64_t last_status_us_ = 0;
   msg::VehicleState state_{};
   msg::Trajectory trajectory_{};
-  bus::Subscription<msg::VehicleCommand> command_sub_{0};
+  static constexpr int kCommandInstances = msg::TopicTraits<msg::VehicleCommand>::kMaxInstances;
+  static_assert(kCommandInstances == 2, "one subscription per vehicle_command instance");
+  bus::Subscription<msg::VehicleCommand> command_subs_[kCommandInstances]{
+      bus::Subscription<msg::VehicleCommand>{0}, bus::Subscription<msg::VehicleCommand>{1}};
+  uint32_t param_changes_seen_ = 0;
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::MpcStatus> mpc_status_sub_{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub_{0};

@@ -1,0 +1,75 @@
+#include "mavlink/vehicle_view.hpp"
+
+#include <cmath>
+
+#include "time/clock.hpp"
+#include "vehicle/vehicle_params.hpp"
+
+namespace apflight::mavlink_module {
+
+namespace {
+
+constexpr uint64_t kFreshUs = 500000;  // older samples count as absent
+
+bool fresh(uint64_t stamp_us, uint64_t now_us) {
+  return stamp_us != 0 && time::age_us(stamp_us, now_us) < kFreshUs;
+}
+
+// The commander's nav_state numbers are its State values (commander module).
+static_assert(msg::VehicleStatus::NAV_DISARMED == static_cast<int>(commander::State::kDisarmed));
+static_assert(msg::VehicleStatus::NAV_ARMED == static_cast<int>(commander::State::kArmed));
+static_assert(msg::VehicleStatus::NAV_TAKEOFF == static_cast<int>(commander::State::kTakeoff));
+static_assert(msg::VehicleStatus::NAV_HOLD == static_cast<int>(commander::State::kHold));
+static_assert(msg::VehicleStatus::NAV_MISSION == static_cast<int>(commander::State::kMission));
+static_assert(msg::VehicleStatus::NAV_LAND == static_cast<int>(commander::State::kLand));
+
+}  // namespace
+
+void VehicleViewReader::read(uint64_t now_us, mavlink::VehicleView* v) {
+  status_sub_.copy(&status_);
+  state_sub_.copy(&state_);
+  v->time_us = now_us;
+  v->state = status_.nav_state <= msg::VehicleStatus::NAV_LAND
+                 ? static_cast<commander::State>(status_.nav_state)
+                 : commander::State::kDisarmed;
+  v->failsafe_bits = status_.failsafe;
+  const bool have_state = fresh(state_.timestamp, now_us);
+  v->state_valid = have_state && state_.attitude_valid && state_.position_valid;
+  if (have_state) {
+    v->position_ned_m =
+        Eigen::Vector3d(state_.position_m[0], state_.position_m[1], state_.position_m[2]);
+    v->velocity_ned_mps =
+        Eigen::Vector3d(state_.velocity_mps[0], state_.velocity_mps[1], state_.velocity_mps[2]);
+    const Eigen::Quaterniond q(state_.q[0], state_.q[1], state_.q[2], state_.q[3]);
+    if (std::isfinite(q.norm()) && q.norm() > 0.5) v->body_to_ned = q.normalized();
+    v->rates_body_radps =
+        Eigen::Vector3d(state_.angular_velocity_radps[0], state_.angular_velocity_radps[1],
+                        state_.angular_velocity_radps[2]);
+  }
+  gnss_sub_.copy(&gnss_);
+  v->gnss.present = fresh(gnss_.timestamp, now_us);
+  v->gnss.fix_type = gnss_.fix_type;
+  v->gnss.satellites = gnss_.satellites_used;
+  v->gnss.sample_us = gnss_.timestamp_sample;
+  v->gnss.position_ned_m =
+      Eigen::Vector3d(gnss_.position_m[0], gnss_.position_m[1], gnss_.position_m[2]);
+  v->gnss.velocity_ned_mps =
+      Eigen::Vector3d(gnss_.velocity_mps[0], gnss_.velocity_mps[1], gnss_.velocity_mps[2]);
+  v->gnss.position_std_m = gnss_.position_std_m;
+  airspeed_sub_.copy(&airspeed_);
+  v->airspeed_present = fresh(airspeed_.timestamp, now_us);
+  v->airspeed_mps = airspeed_.indicated_airspeed_mps;
+  motors_sub_.copy(&motors_);
+  double thrust_n = 0.0;
+  for (float t : motors_.thrust_n) thrust_n += std::isfinite(t) ? static_cast<double>(t) : 0.0;
+  const double max_n = 4.0 * vehicle::motor_curve().max_thrust_n;
+  v->throttle_fraction = fresh(motors_.timestamp, now_us) && max_n > 0.0 ? thrust_n / max_n : 0.0;
+}
+
+bool VehicleViewReader::airborne() const {
+  const uint8_t s = status_.nav_state;
+  return s == msg::VehicleStatus::NAV_TAKEOFF || s == msg::VehicleStatus::NAV_HOLD ||
+         s == msg::VehicleStatus::NAV_MISSION || s == msg::VehicleStatus::NAV_LAND;
+}
+
+}  // namespace apflight::mavlink_module
