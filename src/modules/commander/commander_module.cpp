@@ -184,11 +184,13 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
       if (std::isfinite(c.param[0]) && c.param[0] > 0.0) cfg.takeoff_height_m = c.param[0];
       commander_.configure(cfg);
     }
-    if (cmd.type == commander::CommandType::kArm) {
+    const commander::CommandResult r = commander_.handle_command(cmd, s);
+    if (r.accepted && cmd.type == commander::CommandType::kArm) {
+      // The take-off point, latched by an accepted arm only: a refused arm in the air must not
+      // move it (the landed detector measures height above it).
       home_ = s.position_ned_m;
       home_down_m_ = home_.z();
     }
-    const commander::CommandResult r = commander_.handle_command(cmd, s);
     ack(c, r.accepted, static_cast<uint8_t>(r.reason), r.accepted ? "accepted" : r.message);
     if (r.event) on_transition(*r.event, s);
   }
