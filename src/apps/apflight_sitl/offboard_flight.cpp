@@ -34,7 +34,7 @@ int run_offboard(const OffboardOptions& o, sitl::SitlVehicle& vehicle) {
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
   const auto wall0 = std::chrono::steady_clock::now();
   const char* crash = nullptr;
-  bool flown = false;  // armed at some point
+  bool flown = false;  // took off at some point (an arm and disarm on the ground is no flight)
   const char* stop_reason = "time limit";
   uint64_t t_us = 0;
   uint64_t next_progress_us = 0;
@@ -42,8 +42,9 @@ int run_offboard(const OffboardOptions& o, sitl::SitlVehicle& vehicle) {
   auto pace0 = wall0;
   uint64_t pace0_us = 0;
   if (!o.quiet) {
-    std::printf("apflight-sitl: offboard, %.1fx real time, waiting for commands over DDS\n",
-                o.time_factor);
+    std::printf(
+        "apflight-sitl: offboard, %.1fx real time, waiting for commands over DDS or MAVLink\n",
+        o.time_factor);
     std::fflush(stdout);
   }
   for (; t_us <= max_us; t_us += dt_us) {
@@ -55,7 +56,7 @@ int run_offboard(const OffboardOptions& o, sitl::SitlVehicle& vehicle) {
     mgr.advance_to(t_us);
     vehicle.apply_actuators(t_us);
     status_sub.copy(&status);
-    flown = flown || status.armed;
+    flown = flown || (status.armed && status.nav_state != msg::VehicleStatus::NAV_ARMED);
     const bool airborne = status.nav_state == msg::VehicleStatus::NAV_HOLD ||
                           status.nav_state == msg::VehicleStatus::NAV_MISSION;
     crash = crash_reason(vehicle.plant().state(), vehicle.outputs(), airborne);

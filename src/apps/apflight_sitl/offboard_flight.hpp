@@ -1,6 +1,7 @@
 #pragma once
-// apflight-sitl --offboard: the simulated vehicle with no scripted operator. The DDS bridge runs
-// and whoever is on the DDS domain (apflight-gcs, a test) flies it; the simulation is paced at
+// apflight-sitl --offboard: the simulated vehicle with no scripted operator. The DDS bridge and
+// the MAVLink link run and whoever is on them (apflight-gcs, QGroundControl, a test) flies it;
+// the simulation is paced at
 // the wall clock times a speed-up factor so that outside processes see a plausible vehicle.
 #include <cstdint>
 #include <string>
