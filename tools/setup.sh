@@ -58,16 +58,22 @@ if [ ! -f "$sundials_root/usr/lib/x86_64-linux-gnu/libsundials_cvode.a" ]; then
   rm -rf "$tmp"
 fi
 
-# The independent ULog reader used by the logger compatibility test.
-ulog_dir="$top/build/deps/ulog_reader"
-if [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ]; then
-  echo "setup: installing @foxglove/ulog into $ulog_dir"
-  mkdir -p "$ulog_dir"
-  cp "$top/tools/ulog_reader/package.json" "$ulog_dir/"
-  [ -f "$top/tools/ulog_reader/package-lock.json" ] && cp "$top/tools/ulog_reader/package-lock.json" "$ulog_dir/"
-  ( cd "$ulog_dir" && npm install --no-audit --no-fund --loglevel=error --cache "$ulog_dir/.npm-cache" >/dev/null ) ||
-    echo "setup: warning: npm install of @foxglove/ulog failed; the ULog compatibility test will fail" >&2
-fi
+# npm_install_dir TOOL PACKAGE: installs tools/TOOL/package.json (and its lock file) into
+# build/deps/TOOL unless PACKAGE is already there.
+npm_install_dir() {
+  local dir="$top/build/deps/$1"
+  [ -d "$dir/node_modules/$2" ] && return 0
+  echo "setup: installing $2 into $dir"
+  mkdir -p "$dir"
+  cp "$top/tools/$1/package.json" "$dir/"
+  [ -f "$top/tools/$1/package-lock.json" ] && cp "$top/tools/$1/package-lock.json" "$dir/"
+  ( cd "$dir" && npm install --no-audit --no-fund --loglevel=error --cache "$dir/.npm-cache" >/dev/null ) ||
+    echo "setup: warning: npm install of $2 failed; the tests that use it will fail" >&2
+}
+# The independent ULog reader used by the logger compatibility test, and the independent
+# MAVLink implementation of the MAVLink tests and measurements.
+npm_install_dir ulog_reader @foxglove/ulog
+npm_install_dir mavlink_client node-mavlink
 
 # Feature areas add their own set-up (DDS interop peers, cross toolchain, fuzzing, ...): each
 # tools/setup.d/*.sh is sourced here and may use install_packages and apt_update_once.

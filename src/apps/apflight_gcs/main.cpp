@@ -110,6 +110,10 @@ int main(int argc, char** argv) {
   watch->add_option("--rate", refresh_hz, "refreshes per second")->check(CLI::Range(0.5, 20.0));
   app.add_subcommand("list", "list the vehicles on the domain");
   app.add_subcommand("arm", "arm");
+  bool force_disarm = false;
+  app.add_subcommand("disarm", "disarm (refused in flight unless --force)")
+      ->add_flag("--force", force_disarm,
+                 "disarm even in flight: the kill switch, the motors stop at once");
   double height_m = 0.0;
   app.add_subcommand("takeoff", "take off")
       ->add_option("--height", height_m, "height above the take-off point [m] (0: default)");
@@ -194,6 +198,10 @@ int main(int argc, char** argv) {
   if (cmd == "watch") return gcs::watch(link, duration_s, refresh_hz, g_stop);
   if (cmd == "record") return gcs::record(link, record_file, duration_s, g_stop);
   if (cmd == "arm") return send_one(link, VehicleCommand::CMD_ARM, 0.0, "arm", timeout_s);
+  if (cmd == "disarm") {
+    return send_one(link, VehicleCommand::CMD_DISARM, force_disarm ? 1.0 : 0.0, "disarm",
+                    timeout_s);
+  }
   if (cmd == "takeoff")
     return send_one(link, VehicleCommand::CMD_TAKEOFF, height_m, "takeoff", timeout_s);
   if (cmd == "land") return send_one(link, VehicleCommand::CMD_LAND, 0.0, "land", timeout_s);
