@@ -1,5 +1,6 @@
 #include "mavlink/param_protocol.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <string_view>
 
@@ -19,7 +20,8 @@ ParamValue param_value(param::Id id) {
   ParamValue m;
   const param::Def* d = param::definition(id);
   if (d == nullptr) return m;
-  std::strncpy(m.param_id, d->name, sizeof(m.param_id));  // 16 chars: no NUL, as MAVLink says
+  // A 16-character name fills the field without a NUL, as MAVLink defines param_id.
+  std::memcpy(m.param_id, d->name, std::min(std::strlen(d->name), sizeof(m.param_id)));
   m.param_type = wire_type(*d);
   if (d->type == param::Type::kFloat) {
     m.param_value = param::get_float(id);
