@@ -1,19 +1,19 @@
-// Starts apflight-sitl --offboard with its MAVLink link on a free loopback port and a ground
-// station on the vehicle's default GCS port (MAV_GCS_PORT); shared by the MAVLink flight test
-// and the measurement program.
+// Starts apflight-sitl (--offboard unless scripted) with its MAVLink link on a free loopback
+// port and a ground station on the vehicle's default GCS port (MAV_GCS_PORT); shared by the
+// MAVLink flight test and the measurement program.
 import { spawn } from 'node:child_process';
 import { Gcs } from '../../tools/mavlink_client/gcs.mjs';
 
 function randomPort() { return 20000 + Math.floor(Math.random() * 40000); }
 
 // Resolves { proc, port, domain (DDS), defaultGcs, exited } once the default GCS hears a HEARTBEAT.
-export async function startVehicle(sitl, out, { args = [], params = [] } = {}) {
+export async function startVehicle(sitl, out, { args = [], params = [], scripted = false } = {}) {
   for (let attempt = 0; attempt < 4; attempt += 1) {
     const defaultGcs = new Gcs();
     const gcsPort = await defaultGcs.ready;
     const port = randomPort();
     const domain = 1 + Math.floor(Math.random() * 200);
-    const all = ['--offboard', '--quiet', '--no-plots', '--out', out, ...args,
+    const all = [...(scripted ? [] : ['--offboard']), '--quiet', '--no-plots', '--out', out, ...args,
       '--param', `MAV_UDP_PORT=${port}`, '--param', `MAV_GCS_PORT=${gcsPort}`,
       '--param', `DDS_DOMAIN=${domain}`,
       ...params.flatMap((p) => ['--param', p])];

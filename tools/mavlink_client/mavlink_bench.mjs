@@ -5,7 +5,8 @@
 //         parameter, COMMAND_ACK latency (arm/disarm through the commander), full parameter list
 //         transfer time;
 //   flood (apflight-sitl --realtime, a scripted circle flight with MAV_EN=1): 10 000 frames/s
-//         at the vehicle for 30 s, then the work queues' deadline misses from its metrics.json.
+//         at the vehicle for 30 s, then the work queues' deadline misses from its metrics.json
+//         (SECONDS 0: the same flight without a flood, the baseline).
 //   node tools/mavlink_client/mavlink_bench.mjs link|flood APFLIGHT_SITL OUT_DIR [SECONDS]
 import fs from 'node:fs';
 import path from 'node:path';
@@ -13,7 +14,7 @@ import { common, Gcs, percentile } from './gcs.mjs';
 import { startVehicle } from '../../tests/mavlink/vehicle_process.mjs';
 
 const [mode, sitl, out, secondsArg] = process.argv.slice(2);
-const seconds = Number(secondsArg || (mode === 'flood' ? 30 : 20));
+const seconds = secondsArg !== undefined ? Number(secondsArg) : mode === 'flood' ? 30 : 20;
 const sleep = (ms) => new Promise((res) => setTimeout(res, ms));
 // The configured rates (module.yaml defaults of MAV_RATE_*; HEARTBEAT is fixed at 1 Hz).
 const RATES = { HEARTBEAT: 1, SYS_STATUS: 2, EXTENDED_SYS_STATE: 2, ATTITUDE: 20, ATTITUDE_QUATERNION: 20,
@@ -70,7 +71,7 @@ async function link() {
 }
 
 async function flood() {
-  const v = await startVehicle(sitl, out, { args: ['--realtime', '--scenario', 'circle', '--speed', '12'], params: ['MAV_EN=1'] });
+  const v = await startVehicle(sitl, out, { args: ['--realtime', '--scenario', 'circle', '--speed', '12'], params: ['MAV_EN=1'], scripted: true });
   const gcs = new Gcs({ vehicle: { address: '127.0.0.1', port: v.port }, sysid: 2 });
   await gcs.ready;
   // A well-formed frame the vehicle decodes and ignores, and one with a bad checksum.
