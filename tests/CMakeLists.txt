@@ -61,11 +61,11 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
 endif()
 # MAVLink against an independent implementation, node-mavlink (tools/setup.sh installs it).
 find_program(APFLIGHT_NODE node)
-if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_module_mavlink AND APFLIGHT_NODE
+if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TARGET apflight_module_mavlink AND APFLIGHT_NODE
    AND NOT CMAKE_CROSSCOMPILING AND NOT APFLIGHT_SANITIZE)
   add_test(NAME mavlink_flight
     COMMAND ${APFLIGHT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/mavlink_flight_test.mjs
-            $<TARGET_FILE:apflight_sitl> $<TARGET_FILE:apflight_gcs>
+            $<TARGET_FILE:apflight_sitl> $<TARGET_FILE:apflight_gcs> $<TARGET_FILE:apflight_plan>
             ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_loopback.xml ${CMAKE_BINARY_DIR}/test_runs/mavlink_flight)
   set_tests_properties(mavlink_flight PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 endif()

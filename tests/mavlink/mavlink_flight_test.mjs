@@ -2,18 +2,22 @@
 // is listed, read and set (parameters), armed, taken off, landed and disarmed; every frame it
 // sends must pass node-mavlink's checksum with CRC_EXTRA; malformed input is ignored and
 // counted (SYS_STATUS.errors_comm), a flood leaves the vehicle flying.
-// apflight-gcs disarm (DDS) acts on the same vehicle and its refusal shows on MAVLink.
-//   node mavlink_flight_test.mjs APFLIGHT_SITL APFLIGHT_GCS DDS_CONFIG OUT_DIR
+// apflight-gcs disarm (DDS) acts on the same vehicle and its refusal shows on MAVLink; a mission
+// uploaded over DDS and started over MAVLink falls back to hold when the MAVLink ground station's
+// heartbeats stop (the offboard link-loss failsafe).
+//   node mavlink_flight_test.mjs APFLIGHT_SITL APFLIGHT_GCS APFLIGHT_PLAN DDS_CONFIG OUT_DIR
 import { spawnSync } from 'node:child_process';
 import { common, Gcs, paramNumber, paramSetMessage, PARAM_TYPE_INT32, PARAM_TYPE_REAL32 } from '../../tools/mavlink_client/gcs.mjs';
 import { startVehicle } from './vehicle_process.mjs';
 
-const [sitl, gcsBin, ddsConfig, out] = process.argv.slice(2);
+const [sitl, gcsBin, planBin, ddsConfig, out] = process.argv.slice(2);
 let ddsDomain = 0;
 // apflight-gcs over DDS; its exit status.
 function ddsGcs(...args) {
-  const r = spawnSync(gcsBin, ['--domain', String(ddsDomain), '--dds-config', ddsConfig, '--timeout', '20', ...args],
-    { encoding: 'utf8', timeout: 60000 });
+  return run(gcsBin, ['--domain', String(ddsDomain), '--dds-config', ddsConfig, '--timeout', '20', ...args]);
+}
+function run(bin, args) {
+  const r = spawnSync(bin, args, { encoding: 'utf8', timeout: 60000 });
   process.stdout.write(r.stdout || '');
   process.stderr.write(r.stderr || '');
   return r.status;
@@ -25,7 +29,7 @@ function check(cond, what) {
 }
 const TELEMETRY = ['HEARTBEAT', 'SYS_STATUS', 'GPS_RAW_INT', 'ATTITUDE', 'ATTITUDE_QUATERNION',
   'LOCAL_POSITION_NED', 'GLOBAL_POSITION_INT', 'VFR_HUD', 'EXTENDED_SYS_STATE'];
-const MAV = { ARM: 400, TAKEOFF: 22, LAND: 21, RTL: 20 };
+const MAV = { ARM: 400, TAKEOFF: 22, LAND: 21, RTL: 20, MISSION_START: 300 };
 
 const nextOf = (gcs, name, pred = () => true, ms = 5000) => gcs.waitFor((n, d) => n === name && pred(d), ms, name).then((r) => r.data);
 const statusText = (gcs, re, ms = 3000) => gcs.waitFor((n, d) => n === 'STATUSTEXT' && re.test(d.text), ms, `STATUSTEXT ${re}`);
@@ -51,6 +55,9 @@ async function paramChecks(gcs) {
   await gcs.send(read);
   const pv = await port;
   check(pv.paramType === PARAM_TYPE_INT32 && paramNumber(pv) > 0, `PARAM_REQUEST_READ MAV_GCS_PORT: int32 ${paramNumber(pv)}`);
+  const dist = nextOf(gcs, 'PARAM_VALUE', (d) => d.paramId === 'COM_MIS_DIST');
+  await gcs.send(paramSetMessage('COM_MIS_DIST', 3.0, PARAM_TYPE_REAL32));
+  check((await dist).paramValue === 3, 'PARAM_SET COM_MIS_DIST=3 on the ground: echoed');
   const echo = nextOf(gcs, 'PARAM_VALUE', (d) => d.paramId === 'COM_TKO_HEIGHT');
   await gcs.send(paramSetMessage('COM_TKO_HEIGHT', 3.0, PARAM_TYPE_REAL32));
   check((await echo).paramValue === 3, 'PARAM_SET COM_TKO_HEIGHT=3 on the ground: echoed');
@@ -108,6 +115,7 @@ async function flight(gcs) {
   const rateEcho = nextOf(gcs, 'PARAM_VALUE', (d) => d.paramId === 'MAV_RATE_HUD');
   await gcs.send(paramSetMessage('MAV_RATE_HUD', 5, PARAM_TYPE_REAL32));
   check((await rateEcho).paramValue === 5, 'PARAM_SET in the air of an in_flight parameter: accepted');
+  await linkLoss(gcs);
   const refusal = statusText(gcs, /command refused/);
   r = await gcs.command(MAV.ARM, [1]);
   check(r.ack.result === 2 && !!(await refusal.catch(() => null)), `arm in the air: DENIED (${r.ack.result}) with a STATUSTEXT`);
@@ -121,6 +129,25 @@ async function flight(gcs) {
   check(r.ack.result === 0, `land: COMMAND_ACK ${r.ack.result}`);
   const disarmed = await nextOf(gcs, 'HEARTBEAT', (d) => (d.baseMode & 128) === 0, 40000).catch(() => null);
   check(disarmed !== null, 'lands and disarms');
+}
+
+// A hover mission (5 m, 2 m above the hold: COM_MIS_DIST was set to 3 m on the ground) uploaded
+// over DDS, started over MAVLink; the ground station then goes silent.
+async function linkLoss(gcs) {
+  const traj = `${out}/hover_trajectory.json`;
+  const planned = run(planBin, ['--scenario', 'hover', '--out', traj]);
+  const uploaded = ddsGcs('upload', traj);
+  const r = await gcs.command(MAV.MISSION_START);
+  const mission = await nextOf(gcs, 'HEARTBEAT', (d) => d.customMode === 4, 5000).catch(() => null);
+  check(planned === 0 && uploaded === 0 && r.ack.result === 0 && mission !== null,
+    `mission uploaded over DDS (${planned}, ${uploaded}), started over MAVLink (ACK ${r.ack.result})`);
+  const lost = statusText(gcs, /offboard link lost/, 15000);
+  gcs.silent = true;
+  const held = await lost.catch(() => null);
+  const hold = await nextOf(gcs, 'HEARTBEAT', (d) => d.customMode === 3, 5000).catch(() => null);
+  gcs.silent = false;
+  await gcs.heartbeat();
+  check(held !== null && hold !== null, 'GCS heartbeats stop in the mission: link-loss failsafe to hold');
 }
 
 // 10 000 frames of garbage in about 1 s: the vehicle keeps holding and answering.
@@ -143,7 +170,7 @@ async function main() {
   ddsDomain = v.domain;
   const gcs = new Gcs({ vehicle: { address: '127.0.0.1', port: v.port } });
   await gcs.ready;
-  const beat = setInterval(() => gcs.heartbeat(), 250);
+  const beat = setInterval(() => { if (!gcs.silent) gcs.heartbeat(); }, 250);
   try {
     await gcs.heartbeat();
     await new Promise((res) => setTimeout(res, 3000));
