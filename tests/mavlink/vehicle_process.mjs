@@ -19,10 +19,16 @@ export async function startVehicle(sitl, out, { args = [], params = [], scripted
       ...params.flatMap((p) => ['--param', p])];
     const proc = spawn(sitl, all, { stdio: ['ignore', 'inherit', 'pipe'] });
     let stderr = '';
-    proc.stderr.on('data', (d) => { stderr += d; process.stderr.write(d); });
+    let portTaken;
+    const taken = new Promise((resolve) => { portTaken = resolve; });
+    proc.stderr.on('data', (d) => {
+      stderr += d;
+      process.stderr.write(d);
+      if (/bind UDP port/.test(stderr)) portTaken('port taken');
+    });
     const exited = new Promise((resolve) => proc.on('exit', (code) => resolve(code)));
     const heard = defaultGcs.waitFor((n) => n === 'HEARTBEAT', 20000, 'the first HEARTBEAT').then(() => 'up');
-    const result = await Promise.race([heard, exited.then(() => 'exited')]).catch((e) => e.message);
+    const result = await Promise.race([heard, taken, exited.then(() => 'exited')]).catch((e) => e.message);
     if (result === 'up') {
       defaultGcs.vehicle = { address: '127.0.0.1', port };
       return { proc, port, domain, defaultGcs, exited };

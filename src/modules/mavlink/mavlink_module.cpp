@@ -78,8 +78,9 @@ class MavlinkModule final : public module::Module {
         static_cast<uint16_t>(param::get_int(param::Id::MAV_GCS_PORT))));
     std::string err;
     if (!socket_.open(static_cast<uint16_t>(param::get_int(param::Id::MAV_UDP_PORT)), &err)) {
-      std::fprintf(stderr, "mavlink: %s\n", err.c_str());
-      return false;
+      // The vehicle flies without its ground-station link, as without a radio: said, not fatal.
+      std::fprintf(stderr, "mavlink: %s; the MAVLink link is off\n", err.c_str());
+      return true;
     }
     read_params(wall_us());
     running_.store(true);
