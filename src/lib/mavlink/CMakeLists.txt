@@ -18,3 +18,4 @@ apflight_library(NAME mavlink SOURCES
 add_dependencies(apflight_mavlink apflight_mavlink_gen)
 apflight_test(NAME mavlink SOURCES test/frame_test.cpp test/telemetry_test.cpp
   test/commands_test.cpp test/param_protocol_test.cpp test/stream_schedule_test.cpp DEPENDS apflight::mavlink)
+apflight_fuzz(NAME mavlink_parser SOURCES fuzz/mavlink_parser_fuzz.cpp DEPENDS apflight::mavlink)
