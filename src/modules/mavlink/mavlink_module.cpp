@@ -113,7 +113,7 @@ class MavlinkModule final : public module::Module {
       relay_acks(now);
       forward_log_messages();
       send_telemetry(now);
-      continue_param_list(now);
+      continue_param_list();
       socket_.wait_readable(static_cast<int64_t>(std::min(kMaxWaitUs, schedule_.wait_us(now))));
     }
   }
@@ -344,7 +344,7 @@ class MavlinkModule final : public module::Module {
   }
 
   // ---- parameters
-  void continue_param_list(uint64_t) {
+  void continue_param_list() {
     for (int i = 0; list_active_ && i < kParamsPerCycle; ++i) {
       send_to(mav::param_value(static_cast<param::Id>(list_next_)), list_peer_);
       list_active_ = ++list_next_ < param::kParamCount;
