@@ -16,12 +16,12 @@ bool fresh(uint64_t stamp_us, uint64_t now_us) {
 }
 
 // The commander's nav_state numbers are its State values (commander module).
-static_assert(msg::VehicleStatus::NAV_DISARMED == static_cast<int>(commander::State::kDisarmed));
-static_assert(msg::VehicleStatus::NAV_ARMED == static_cast<int>(commander::State::kArmed));
-static_assert(msg::VehicleStatus::NAV_TAKEOFF == static_cast<int>(commander::State::kTakeoff));
-static_assert(msg::VehicleStatus::NAV_HOLD == static_cast<int>(commander::State::kHold));
-static_assert(msg::VehicleStatus::NAV_MISSION == static_cast<int>(commander::State::kMission));
-static_assert(msg::VehicleStatus::NAV_LAND == static_cast<int>(commander::State::kLand));
+static_assert(msg::CommanderStatus::NAV_DISARMED == static_cast<int>(commander::State::kDisarmed));
+static_assert(msg::CommanderStatus::NAV_ARMED == static_cast<int>(commander::State::kArmed));
+static_assert(msg::CommanderStatus::NAV_TAKEOFF == static_cast<int>(commander::State::kTakeoff));
+static_assert(msg::CommanderStatus::NAV_HOLD == static_cast<int>(commander::State::kHold));
+static_assert(msg::CommanderStatus::NAV_MISSION == static_cast<int>(commander::State::kMission));
+static_assert(msg::CommanderStatus::NAV_LAND == static_cast<int>(commander::State::kLand));
 
 }  // namespace
 
@@ -29,7 +29,7 @@ void VehicleViewReader::read(uint64_t now_us, mavlink::VehicleView* v) {
   status_sub_.copy(&status_);
   state_sub_.copy(&state_);
   v->time_us = now_us;
-  v->state = status_.nav_state <= msg::VehicleStatus::NAV_LAND
+  v->state = status_.nav_state <= msg::CommanderStatus::NAV_LAND
                  ? static_cast<commander::State>(status_.nav_state)
                  : commander::State::kDisarmed;
   v->failsafe_bits = status_.failsafe;
@@ -68,8 +68,8 @@ void VehicleViewReader::read(uint64_t now_us, mavlink::VehicleView* v) {
 
 bool VehicleViewReader::airborne() const {
   const uint8_t s = status_.nav_state;
-  return s == msg::VehicleStatus::NAV_TAKEOFF || s == msg::VehicleStatus::NAV_HOLD ||
-         s == msg::VehicleStatus::NAV_MISSION || s == msg::VehicleStatus::NAV_LAND;
+  return s == msg::CommanderStatus::NAV_TAKEOFF || s == msg::CommanderStatus::NAV_HOLD ||
+         s == msg::CommanderStatus::NAV_MISSION || s == msg::CommanderStatus::NAV_LAND;
 }
 
 }  // namespace apflight::mavlink_module

@@ -14,16 +14,16 @@ class VehicleViewReader {
   bool airborne() const;
 
  private:
-  msg::VehicleStatus status_{};
+  msg::CommanderStatus status_{};
   msg::VehicleState state_{};
   msg::SensorGnss gnss_{};
   msg::SensorAirspeed airspeed_{};
-  msg::ActuatorMotors motors_{};
-  bus::Subscription<msg::VehicleStatus> status_sub_{0};
+  msg::MotorThrust motors_{};
+  bus::Subscription<msg::CommanderStatus> status_sub_{0};
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::SensorGnss> gnss_sub_{0};
   bus::Subscription<msg::SensorAirspeed> airspeed_sub_{0};
-  bus::Subscription<msg::ActuatorMotors> motors_sub_{0};
+  bus::Subscription<msg::MotorThrust> motors_sub_{0};
 };
 
 }  // namespace apflight::mavlink_module
