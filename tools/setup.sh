@@ -82,20 +82,24 @@ install_packages "${test_packages[@]}"
 # Node.js/npm: the machine image may ship its own; only fall back to Debian's.
 if listing || ! command -v npm >/dev/null 2>&1; then install_packages nodejs npm; fi
 
-# The independent ULog reader used by the logger compatibility tests, at the versions in the
-# committed package-lock.json (npm ci); reinstalled when the lock changes.
-ulog_src="$top/tools/ulog_reader"
-ulog_dir="$top/build/deps/ulog_reader"
-if listing; then
-  :
-elif [ ! -d "$ulog_dir/node_modules/@foxglove/ulog" ] ||
-   ! cmp -s "$ulog_src/package-lock.json" "$ulog_dir/package-lock.json"; then
-  echo "setup: installing @foxglove/ulog into $ulog_dir (npm ci)"
-  mkdir -p "$ulog_dir"
-  cp "$ulog_src/package.json" "$ulog_src/package-lock.json" "$ulog_dir/"
-  ( cd "$ulog_dir" && npm ci --no-audit --no-fund --loglevel=error --cache "$ulog_dir/.npm-cache" >/dev/null ) ||
-    echo "setup: warning: npm ci of @foxglove/ulog failed; the ULog compatibility tests will fail" >&2
-fi
+# npm_ci_dir TOOL PACKAGE: installs tools/TOOL at the versions of its committed package-lock.json
+# (npm ci) into build/deps/TOOL; reinstalled when the lock changes.
+npm_ci_dir() {
+  local src="$top/tools/$1" dir="$top/build/deps/$1"
+  listing && return 0
+  if [ -d "$dir/node_modules/$2" ] && cmp -s "$src/package-lock.json" "$dir/package-lock.json"; then
+    return 0
+  fi
+  echo "setup: installing $2 into $dir (npm ci)"
+  mkdir -p "$dir"
+  cp "$src/package.json" "$src/package-lock.json" "$dir/"
+  ( cd "$dir" && npm ci --no-audit --no-fund --loglevel=error --cache "$dir/.npm-cache" >/dev/null ) ||
+    echo "setup: warning: npm ci of $2 failed; the tests that use it will fail" >&2
+}
+# The independent ULog reader of the logger compatibility tests, and the independent MAVLink
+# implementation of the MAVLink tests and measurements.
+npm_ci_dir ulog_reader @foxglove/ulog
+npm_ci_dir mavlink_client node-mavlink
 
 # Feature areas add their own set-up (DDS interop peers, cross toolchain, fuzzing, ...): each
 # tools/setup.d/*.sh is sourced here and may use install_packages and apt_update_once.
