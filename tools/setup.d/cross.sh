@@ -31,8 +31,8 @@ cross_unpack() {
   rm -rf "$tmp"
 }
 
-if cross_wanted; then
-  cross_arm64_dev=(libfmt-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64 cyclonedds-dev:arm64)
+if cross_wanted && [ "${APFLIGHT_SETUP_LIST:-}" != 1 ]; then  # not listed: CI only
+  cross_arm64_dev=(libgtest-dev:arm64 cyclonedds-dev:arm64)
   if ! dpkg --print-foreign-architectures | grep -qx arm64; then
     echo "setup: enabling the arm64 architecture (multiarch)"
     dpkg --add-architecture arm64

@@ -8,7 +8,8 @@
 // Plans (or loads) the trajectory, then flies: arm, take off, hover, the full-envelope
 // trajectory, hover, land, disarm. Writes DIR/metrics.json, the ULog, the trajectory and the
 // figures; prints a metrics table. Exit status: 0 flown, 1 crashed or failed, 2 bad input.
-// With --offboard there is no script: the DDS bridge runs and a ground station flies it.
+// With --offboard there is no script: the DDS bridge and the MAVLink link run and a ground
+// station flies it.
 #include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
@@ -194,12 +195,15 @@ int main(int argc, char** argv) {
                  "KIND@T:ARG, T s after mission start (repeatable): gnss_outage@T:S, "
                  "gnss_spike@T:M, gyro_bias@T:DEG_S, accel_bias@T:M_S2, gyro_spike@T:RAD_S, "
                  "motor_eff@T:E, gust@T:M_S, mpc_fail@T:CYCLES, mpc_overrun@T:CYCLES, "
-                 "link_loss@T:S, pitot_stuck@T:S, pitot_blocked@T:S, pitot_nan@T:S")
+                 "link_loss@T:S, pitot_stuck@T:S, pitot_blocked@T:S, pitot_nan@T:S, "
+                 "gnss_drift@T:M, gnss_degrade@T:S, baro_step@T:M, mag_disturb@T:DEG, "
+                 "imu_clip@T:G")
       ->take_all();
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
   app.add_flag("--offboard", o.offboard,
-               "no scripted operator: run the DDS bridge and wait to be flown over DDS");
+               "no scripted operator: run the DDS bridge and the MAVLink link (UDP, MAV_UDP_PORT) "
+               "and wait to be flown over DDS or MAVLink");
   app.add_option("--time-factor", o.offboard_options.time_factor,
                  "--offboard: simulated seconds per wall-clock second")
       ->check(CLI::Range(0.1, 20.0));
@@ -211,6 +215,9 @@ int main(int argc, char** argv) {
 
   // ---- parameters
   std::string err;
+  // MAVLink: on with --offboard; a scripted flight runs it only when asked (--param MAV_EN=1),
+  // for a ground station to watch (commands stay the script's).
+  param::set(param::Id::MAV_EN, 0.0);
   if (!o.params_file.empty() && !param::load_file(o.params_file, &err)) return fail_input(err);
   for (const std::string& kv : o.param_overrides) {
     if (!param::set_from_assignment(kv, &err)) return fail_input("--param " + kv + ": " + err);
@@ -222,6 +229,7 @@ int main(int argc, char** argv) {
   // The offboard link runs only when something outside is to fly the vehicle: scripted
   // flights stay deterministic and off the network.
   param::set(param::Id::DDS_EN, o.offboard ? 1.0 : 0.0);
+  if (o.offboard) param::set(param::Id::MAV_EN, 1.0);
   // SITL stays on loopback unless told otherwise (CYCLONEDDS_URI).
   if (o.offboard && std::getenv("CYCLONEDDS_URI") == nullptr) {
     const std::string uri =
@@ -328,7 +336,8 @@ int main(int argc, char** argv) {
   bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
   bus::Subscription<msg::VehicleState> state_sub{0};
   bus::Subscription<msg::SimGroundTruth> truth_sub{0};
-  bus::Subscription<msg::VehicleStatus> status_sub{0};
+  bus::Subscription<msg::CommanderStatus> status_sub{0};
+  bus::Subscription<msg::EstimatorStatus> estimator_status_sub{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub{0};
   bus::Subscription<msg::WindEstimate> wind_sub{0};
   auto& mgr = wq::WorkQueueManager::instance();
@@ -410,6 +419,8 @@ int main(int argc, char** argv) {
       status_sub.copy(&fo.status);
       fo.true_position_m = ps.position_ned_m;
       fo.true_velocity_mps = ps.velocity_ned_mps;
+      fo.true_attitude = ps.attitude_b_to_ned;
+      fo.have_estimator = estimator_status_sub.copy(&fo.estimator);
       fo.new_mpc_failed_statuses = mpc_failed_now;
       msg::MpcCommand mc{};
       if (mpc_command_sub.copy(&mc))
