@@ -47,7 +47,7 @@ bool value_of_set(const ParamSet& m, const param::Def& d, double* value, std::st
     return false;
   }
   if (d.type == param::Type::kFloat) {
-    *value = m.param_value;
+    *value = static_cast<double>(m.param_value);
   } else {
     int32_t v = 0;
     std::memcpy(&v, &m.param_value, sizeof(v));

@@ -54,11 +54,12 @@ void VehicleViewReader::read(uint64_t now_us, mavlink::VehicleView* v) {
   v->gnss.position_ned_m =
       Eigen::Vector3d(gnss_.position_m[0], gnss_.position_m[1], gnss_.position_m[2]);
   v->gnss.velocity_ned_mps =
-      Eigen::Vector3d(gnss_.velocity_mps[0], gnss_.velocity_mps[1], gnss_.velocity_mps[2]);
-  v->gnss.position_std_m = gnss_.position_std_m;
+      Eigen::Vector3f(gnss_.velocity_mps[0], gnss_.velocity_mps[1], gnss_.velocity_mps[2])
+          .cast<double>();
+  v->gnss.position_std_m = static_cast<double>(gnss_.position_std_m);
   airspeed_sub_.copy(&airspeed_);
   v->airspeed_present = fresh(airspeed_.timestamp, now_us);
-  v->airspeed_mps = airspeed_.indicated_airspeed_mps;
+  v->airspeed_mps = static_cast<double>(airspeed_.indicated_airspeed_mps);
   motors_sub_.copy(&motors_);
   double thrust_n = 0.0;
   for (float t : motors_.thrust_n) thrust_n += std::isfinite(t) ? static_cast<double>(t) : 0.0;

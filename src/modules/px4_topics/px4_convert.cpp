@@ -104,12 +104,15 @@ msg::VehicleAngularVelocity angular_velocity(const msg::VehicleState& s) {
 msg::VehicleRatesSetpoint rates_setpoint(const msg::RateSetpoint& r, double max_total_thrust_n) {
   msg::VehicleRatesSetpoint v{};
   v.timestamp = r.timestamp;
-  const Eigen::Vector3d w_m = multicopter_axes(Eigen::Vector3d(
-      r.angular_velocity_radps[0], r.angular_velocity_radps[1], r.angular_velocity_radps[2]));
+  const Eigen::Vector3d w_m =
+      multicopter_axes(Eigen::Vector3f(r.angular_velocity_radps[0], r.angular_velocity_radps[1],
+                                       r.angular_velocity_radps[2])
+                           .cast<double>());
   v.roll = static_cast<float>(w_m.x());
   v.pitch = static_cast<float>(w_m.y());
   v.yaw = static_cast<float>(w_m.z());
-  v.thrust_body[2] = -normalized(r.thrust_n, max_total_thrust_n);  // along -z_M
+  v.thrust_body[2] =
+      -normalized(static_cast<double>(r.thrust_n), max_total_thrust_n);  // along -z_M
   return v;
 }
 
@@ -151,7 +154,8 @@ msg::ActuatorMotors actuator_motors(const msg::MotorThrust& m, double max_motor_
   a.timestamp_sample = m.timestamp;
   std::fill(std::begin(a.control), std::end(a.control), kNaNf);  // NaN: motor stopped
   if (m.armed) {
-    for (int i = 0; i < 4; ++i) a.control[i] = normalized(m.thrust_n[i], max_motor_thrust_n);
+    for (int i = 0; i < 4; ++i)
+      a.control[i] = normalized(static_cast<double>(m.thrust_n[i]), max_motor_thrust_n);
   }
   return a;
 }

@@ -51,12 +51,12 @@ TEST(LocalProjection, BadReferenceOrInputGivesNaN) {
   const LocalProjection bad(91.0, 0.0);
   EXPECT_FALSE(bad.valid());
   EXPECT_TRUE(std::isnan(bad.to_global(1.0, 1.0).lat_deg));
-  EXPECT_FALSE(LocalProjection(NAN, 0.0).valid());
+  EXPECT_FALSE(LocalProjection(std::nan(""), 0.0).valid());
   EXPECT_FALSE(LocalProjection(0.0, 181.0).valid());
   const LocalProjection ok(10.0, 10.0);
-  EXPECT_TRUE(std::isnan(ok.to_global(NAN, 0.0).lon_deg));
+  EXPECT_TRUE(std::isnan(ok.to_global(std::nan(""), 0.0).lon_deg));
   double n = 0, e = 0;
-  ok.to_local({NAN, 1.0}, &n, &e);
+  ok.to_local({std::nan(""), 1.0}, &n, &e);
   EXPECT_TRUE(std::isnan(n));
   EXPECT_TRUE(std::isnan(e));
 }

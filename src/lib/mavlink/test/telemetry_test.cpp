@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "mavlink/mav_enums.hpp"
 #include "mavlink/telemetry.hpp"
@@ -110,8 +111,8 @@ TEST(MavlinkTelemetry, VtolStateTransitionsNamedByWhereTheyCameFrom) {
 
 TEST(MavlinkTelemetry, NonFiniteValuesBecomeUnknownNotGarbage) {
   VehicleView v;
-  v.position_ned_m = Eigen::Vector3d(NAN, 0.0, 0.0);
-  v.gnss.position_std_m = INFINITY;
+  v.position_ned_m = Eigen::Vector3d(std::nan(""), 0.0, 0.0);
+  v.gnss.position_std_m = std::numeric_limits<double>::infinity();
   EXPECT_EQ(global_position_int(v).lat, INT32_MAX);
   EXPECT_EQ(gps_raw_int(v).eph, UINT16_MAX);
 }
