@@ -335,7 +335,6 @@ int main(int argc, char** argv) {
   bus::Subscription<msg::MpcTiming> timing_sub{0};
   bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
   bus::Subscription<msg::VehicleState> state_sub{0};
-  bus::Subscription<msg::SimGroundTruth> truth_sub{0};
   bus::Subscription<msg::CommanderStatus> status_sub{0};
   bus::Subscription<msg::EstimatorStatus> estimator_status_sub{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub{0};

@@ -133,7 +133,6 @@ MpcStatus TailsitterMpc::initialize(const MpcState& state, const Eigen::Vector4d
   initialized_ = true;
   prepared_ = false;
   needs_shift_ = false;
-  have_solution_ = false;
   return MpcStatus::kOk;
 }
 
@@ -277,7 +276,6 @@ MpcStatus TailsitterMpc::feedback(const MpcState& measured, MpcOutput* out) {
     x_[k] = x_new[k];
     if (k < n_) u_[k] = u_new[k];
   }
-  have_solution_ = true;
   status = last_qp_status_ == qp::QpStatus::kSuccess ? MpcStatus::kOk : MpcStatus::kQpMaxIterations;
   fill_output(status, out);
   return status;

@@ -212,7 +212,6 @@ class TailsitterMpc {
   bool initialized_ = false;
   bool prepared_ = false;
   bool needs_shift_ = false;
-  bool have_solution_ = false;  // at least one feedback succeeded since initialisation
 
   std::array<StateVec, kMaxStages + 1> x_{};
   std::array<InputVec, kMaxStages> u_{};

@@ -314,7 +314,6 @@ class RiccatiIpm {
   std::array<VecU, NMAX> du_{};
   std::array<VecX, NMAX> dpi_{};
   std::array<double, kMaxIneq> dt_{}, dlam_{}, ds_{}, dnu_{};
-  std::array<double, kMaxIneq> dt_aff_{}, dlam_aff_{}, ds_aff_{}, dnu_aff_{};
 
   int current_ = 0;  // index into iterates_ of the last iterate (for bound_multipliers)
 

@@ -121,10 +121,12 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   }
 
   void print_status(std::FILE* out) const override {
-    std::fprintf(out, "mpc: %llu solves, %llu failures, %llu injected overruns\n",
-                 static_cast<unsigned long long>(solves_),
-                 static_cast<unsigned long long>(failures_),
-                 static_cast<unsigned long long>(overruns_));
+    std::fprintf(
+        out,
+        "mpc: %llu solves, %llu failures, %llu injected overruns, %llu rejected trajectories\n",
+        static_cast<unsigned long long>(solves_), static_cast<unsigned long long>(failures_),
+        static_cast<unsigned long long>(overruns_),
+        static_cast<unsigned long long>(rejected_trajectories_));
   }
 
  private:
