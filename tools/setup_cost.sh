@@ -39,13 +39,13 @@ def depends(st):
                     yield hit
                     break
 
-todo = [n for n, st in stanzas.items() if re.search(r"^Priority: (required|important)$", st, re.M)]
+pending = [n for n, st in stanzas.items() if re.search(r"^Priority: (required|important)$", st, re.M)]
 base = set()
-while todo:
-    n = todo.pop()
+while pending:
+    n = pending.pop()
     if n not in base:
         base.add(n)
-        todo.extend(depends(stanzas[n]))
+        pending.extend(depends(stanzas[n]))
 with open(sys.argv[1], "w", encoding="utf-8") as f:
     f.write("\n\n".join(stanzas[n] for n in sorted(base)) + "\n\n")
 PY
