@@ -7,13 +7,14 @@ uint32 samples_in           # inbound samples taken from DDS
 uint32 accepted_in          # inbound samples that passed validation and went on the bus
 uint32 rejected_in          # inbound samples dropped by validation
 uint32 dropped_in           # inbound samples over the DDS_CMD_RATE budget, dropped unread
-uint32[12] rejected_by_reason  # per offboard_validation::Reason code
+uint32[13] rejected_by_reason  # per offboard_validation::Reason code
 uint32 write_failures       # DDS writes that returned an error
 uint32 tap_overflows        # rate-limited samples dropped because the bridge thread fell behind
 uint32 bus_overruns         # every-message topics: bus messages overwritten before the bridge read them
-uint32 last_rejected_sequence  # vehicle_command.sequence of the latest rejected command
+uint32 last_rejected_sequence  # sequence of the latest rejected command or parameter request
 char[64] last_reason_text   # latest rejection, human-readable, NUL-terminated
 uint8 last_reason           # offboard_validation::Reason of the latest rejection
 uint8 last_rejected_topic   # TOPIC_* of the latest rejection
 uint8 TOPIC_VEHICLE_COMMAND = 1
 uint8 TOPIC_TRAJECTORY = 2
+uint8 TOPIC_PARAMETER_REQUEST = 3

@@ -2,15 +2,10 @@
 // dds_bridge) and ground processes talking real Cyclone DDS over loopback only
 // (config/dds/cyclonedds_loopback.xml). Every wait is bounded in vehicle or wall time.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -19,12 +14,12 @@
 #include <thread>
 
 #include "apflight_gcs/gcs_link.hpp"
+#include "apflight_gcs/param_command.hpp"
 #include "offboard_validation/offboard_validation.hpp"
+#include "param/param.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/vehicle_process.hpp"
 
-extern char** environ;
-
-namespace fs = std::filesystem;
 using apflight::gcs::GcsLink;
 using apflight::gcs::monotonic_us;
 using apflight::msg::CommanderStatus;
@@ -32,70 +27,9 @@ using apflight::msg::DdsBridgeStatus;
 using apflight::msg::VehicleCommand;
 namespace ov = apflight::offboard_validation;
 
-namespace {
-
-std::string source_dir() {
-  const char* s = std::getenv("APFLIGHT_SOURCE_DIR");
-  return s ? s : "..";
-}
-
-std::string dds_env() {
-  return "CYCLONEDDS_URI=file://" + source_dir() + "/config/dds/cyclonedds_loopback.xml ";
-}
-
-// A vehicle process in the background, killed (if still running) when the test ends.
-class VehicleProcess {
- public:
-  VehicleProcess(const std::string& name, int domain, const std::string& extra) {
-    out_ = "test_runs/" + name;
-    fs::remove_all(out_);
-    fs::create_directories(out_);
-    const std::string cmd = dds_env() + "exec bin/apflight-sitl --offboard --quiet --out " + out_ +
-                            " --param DDS_DOMAIN=" + std::to_string(domain) + " " + extra + " > " +
-                            out_ + "/sitl.log 2>&1";
-    const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-    if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-      pid_ = -1;
-  }
-  ~VehicleProcess() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool started() const { return pid_ > 0; }
-  // Waits up to timeout_s for the process to end; its exit status, or -1.
-  int wait(double timeout_s) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return -1;
-  }
-  nlohmann::json metrics() const {
-    std::ifstream f(out_ + "/metrics.json");
-    return f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
-  }
-  std::string log() const {
-    std::ifstream f(out_ + "/sitl.log");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  }
-  const std::string& out() const { return out_; }
-
- private:
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  std::string out_;
-};
-
-}  // namespace
+using apflight::test_support::dds_env;
+using apflight::test_support::source_dir;
+using apflight::test_support::VehicleProcess;
 
 // apflight-gcs plans on the ground and flies arm, take-off, upload, mission, land over DDS;
 // vehicle_state arrives at the configured 50 Hz with no gap.
@@ -167,6 +101,27 @@ apflight::msg::Trajectory hover_at(const double p[3], uint32_t id) {
   return t;
 }
 
+// Joins the vehicle's domain, arms and takes off to 4 m; success once the vehicle holds.
+::testing::AssertionResult take_off_to_hold(GcsLink& link, int domain,
+                                            const VehicleProcess& vehicle) {
+  setenv("CYCLONEDDS_URI",
+         ("file://" + source_dir() + "/config/dds/cyclonedds_loopback.xml").c_str(), 1);
+  std::string text;
+  if (!link.open(domain, "", 20.0, &text))
+    return ::testing::AssertionFailure() << text << vehicle.log();
+  if (!link.wait_command_matched(20.0))
+    return ::testing::AssertionFailure() << "the vehicle does not take commands";
+  if (!poll_until(link, 20.0, [&] { return link.state.position_valid; }))
+    return ::testing::AssertionFailure() << "no valid position";
+  if (!link.wait_answer(link.send_command(VehicleCommand::CMD_ARM), 10.0, &text))
+    return ::testing::AssertionFailure() << "arm: " << text;
+  if (!link.wait_answer(link.send_command(VehicleCommand::CMD_TAKEOFF, 4.0), 10.0, &text))
+    return ::testing::AssertionFailure() << "takeoff: " << text;
+  if (!poll_until(link, 30.0, [&] { return link.status.nav_state == CommanderStatus::NAV_HOLD; }))
+    return ::testing::AssertionFailure() << "no hold after the take-off";
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace
 
 // Garbage from the ground never reaches the bus: each malformed sample is dropped, counted
@@ -175,18 +130,9 @@ TEST(DdsFlight, MalformedInboundSamplesAreRejectedAndTheVehicleKeepsFlying) {
   VehicleProcess vehicle("dds_malformed", 62,
                          "--airframe phi_theory --time-factor 4 --max-time 200");
   ASSERT_TRUE(vehicle.started());
-  setenv("CYCLONEDDS_URI",
-         ("file://" + source_dir() + "/config/dds/cyclonedds_loopback.xml").c_str(), 1);
   GcsLink link;
-  std::string err;
-  ASSERT_TRUE(link.open(62, "", 20.0, &err)) << err << vehicle.log();
-  ASSERT_TRUE(poll_until(link, 20.0, [&] { return link.state.position_valid; }));
+  ASSERT_TRUE(take_off_to_hold(link, 62, vehicle));
   std::string text;
-  ASSERT_TRUE(link.wait_answer(link.send_command(VehicleCommand::CMD_ARM), 10.0, &text)) << text;
-  ASSERT_TRUE(link.wait_answer(link.send_command(VehicleCommand::CMD_TAKEOFF, 4.0), 10.0, &text))
-      << text;
-  ASSERT_TRUE(
-      poll_until(link, 30.0, [&] { return link.status.nav_state == CommanderStatus::NAV_HOLD; }));
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Commands: unknown code, NaN parameter, out-of-range take-off height.
@@ -244,5 +190,104 @@ TEST(DdsFlight, MalformedInboundSamplesAreRejectedAndTheVehicleKeepsFlying) {
   EXPECT_TRUE(link.wait_answer(link.send_command(VehicleCommand::CMD_LAND), 10.0, &text)) << text;
   EXPECT_TRUE(poll_until(link, 60.0, [&] { return !link.status.armed; }));
   EXPECT_EQ(vehicle.wait(30.0), 0) << vehicle.log();
+  EXPECT_FALSE(vehicle.metrics()["crashed"].get<bool>());
+}
+
+namespace {
+
+// apflight-gcs against the vehicle of that domain: its exit status and what it printed.
+int gcs(int domain, const std::string& args, std::string* out) {
+  out->clear();
+  return apflight::test_support::run_command(
+      dds_env() + "bin/apflight-gcs --domain " + std::to_string(domain) + " --timeout 20 " + args,
+      out);
+}
+
+}  // namespace
+
+// apflight-gcs param get|set|list on a vehicle on the ground: values with their definition,
+// every refusal with its reason and exit status 1, bad input 2, no vehicle 3; a set value is
+// the value the vehicle has afterwards.
+TEST(DdsFlight, GcsReadsAndSetsParametersAtRunTime) {
+  VehicleProcess vehicle("dds_param", 63, "--airframe phi_theory --time-factor 1 --max-time 600");
+  ASSERT_TRUE(vehicle.started());
+  std::string out;
+  ASSERT_EQ(gcs(63, "param get MAV_RATE_ATT", &out), 0) << out << vehicle.log();
+  EXPECT_NE(out.find("MAV_RATE_ATT = 20 Hz (float, 0 .. 100, in flight: yes)"), std::string::npos)
+      << out;
+  EXPECT_EQ(gcs(63, "param get NO_SUCH_PARAM", &out), 1) << out;
+  EXPECT_NE(out.find("REFUSED (unknown parameter 'NO_SUCH_PARAM')"), std::string::npos) << out;
+  EXPECT_EQ(gcs(63, "param set MAV_RATE_ATT 500", &out), 1) << out;
+  EXPECT_NE(out.find("out of range (500, allowed 0 .. 100 Hz)"), std::string::npos) << out;
+  EXPECT_EQ(gcs(63, "param set MAV_SYS_ID 2.5", &out), 1) << out;
+  EXPECT_NE(out.find("wrong type"), std::string::npos) << out;
+  EXPECT_EQ(gcs(63, "param set MAV_RATE_ATT fast", &out), 2) << out;
+  EXPECT_EQ(gcs(63, "param get A_NAME_LONGER_THAN_16", &out), 2) << out;
+  EXPECT_EQ(gcs(63, "param", &out), 2) << out;
+  // Refusals changed nothing; an accepted set is what a get reads back.
+  ASSERT_EQ(gcs(63, "param set MAV_RATE_ATT 12.5", &out), 0) << out;
+  EXPECT_NE(out.find("param set: accepted (MAV_RATE_ATT = 12.5 Hz)"), std::string::npos) << out;
+  ASSERT_EQ(gcs(63, "param get MAV_RATE_ATT", &out), 0) << out;
+  EXPECT_NE(out.find("MAV_RATE_ATT = 12.5 Hz"), std::string::npos) << out;
+  ASSERT_EQ(gcs(63, "param set MAV_SYS_ID 7", &out), 0) << out;  // on the ground: any parameter
+  // The whole table, in order, with the values set above.
+  ASSERT_EQ(gcs(63, "param list", &out), 0) << out;
+  const std::string total = std::to_string(apflight::param::kParamCount);
+  EXPECT_NE(out.find("param list: " + total + " of " + total + " parameters"), std::string::npos)
+      << out;
+  std::istringstream lines(out);
+  std::string line;
+  int rows = 0;
+  std::string previous;
+  while (std::getline(lines, line)) {
+    if (line.rfind("param list:", 0) == 0) continue;
+    const std::string name = line.substr(0, line.find(' '));
+    apflight::param::Id id{};
+    EXPECT_TRUE(apflight::param::find(name, &id)) << line;
+    EXPECT_EQ(static_cast<int>(id), rows) << line;  // table order
+    ++rows;
+  }
+  EXPECT_EQ(rows, apflight::param::kParamCount);
+  EXPECT_NE(out.find("\nMAV_RATE_ATT     12.5 Hz\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("\nMAV_SYS_ID       7\n"), std::string::npos) << out;
+  // No vehicle on domain 64.
+  out.clear();
+  EXPECT_EQ(apflight::test_support::run_command(
+                dds_env() + "bin/apflight-gcs --domain 64 --timeout 1 param list", &out),
+            3)
+      << out;
+}
+
+// In the air only parameters declared in_flight change; a malformed request is refused by the
+// bridge and counted, and the vehicle keeps flying.
+TEST(DdsFlight, ParametersNotDeclaredInFlightAreRefusedInTheAir) {
+  VehicleProcess vehicle("dds_param_air", 65,
+                         "--airframe phi_theory --time-factor 4 --max-time 200");
+  ASSERT_TRUE(vehicle.started());
+  GcsLink link;
+  ASSERT_TRUE(take_off_to_hold(link, 65, vehicle));
+  std::string text;
+  EXPECT_EQ(apflight::gcs::param_set(link, "MAV_SYS_ID", "2", 10.0), 1);
+  EXPECT_EQ(apflight::gcs::param_set(link, "MAV_RATE_POS", "5", 10.0), 0);
+  EXPECT_EQ(apflight::gcs::param_get(link, "MAV_RATE_POS", 10.0), 0);
+  // Malformed requests never reach the parameter table.
+  using apflight::msg::ParameterRequest;
+  const uint32_t rejected_before = link.bridge.rejected_in;
+  const uint32_t bad_kind = link.send_parameter_request(9, "MAV_SYS_ID");
+  ASSERT_NE(bad_kind, 0u);
+  EXPECT_TRUE(poll_until(link, 10.0, [&] { return link.refused_by_bridge(bad_kind, &text); }));
+  EXPECT_NE(text.find("unknown parameter request kind 9"), std::string::npos) << text;
+  EXPECT_EQ(link.bridge.last_rejected_topic, DdsBridgeStatus::TOPIC_PARAMETER_REQUEST);
+  const uint32_t nan_set = link.send_parameter_request(ParameterRequest::KIND_SET, "MAV_RATE_POS",
+                                                       0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(poll_until(link, 10.0, [&] { return link.refused_by_bridge(nan_set, &text); }));
+  EXPECT_EQ(link.bridge.rejected_by_reason[static_cast<int>(ov::Reason::kNonFinite)], 1u);
+  EXPECT_EQ(link.bridge.rejected_in, rejected_before + 2);
+  EXPECT_EQ(link.status.nav_state, CommanderStatus::NAV_HOLD);
+  EXPECT_TRUE(link.wait_answer(link.send_command(VehicleCommand::CMD_LAND), 10.0, &text)) << text;
+  EXPECT_TRUE(poll_until(link, 60.0, [&] { return !link.status.armed; }));
+  // Landed: the parameter refused in the air may change now.
+  EXPECT_EQ(apflight::gcs::param_set(link, "MAV_SYS_ID", "2", 10.0), 0);
+  EXPECT_EQ(vehicle.wait(60.0), 0) << vehicle.log();
   EXPECT_FALSE(vehicle.metrics()["crashed"].get<bool>());
 }

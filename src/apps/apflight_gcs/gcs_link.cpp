@@ -134,7 +134,8 @@ void GcsLink::handle_answers(const dds::TopicEntry& e, const void* data) {
   } else if (e.id == msg::TopicId::dds_bridge_status) {
     const auto* b = static_cast<const msg::DdsBridgeStatus*>(data);
     if (b->last_rejected_us != 0 && b->last_rejected_us != last_rejection_us_ &&
-        b->last_rejected_topic == msg::DdsBridgeStatus::TOPIC_VEHICLE_COMMAND) {
+        (b->last_rejected_topic == msg::DdsBridgeStatus::TOPIC_VEHICLE_COMMAND ||
+         b->last_rejected_topic == msg::DdsBridgeStatus::TOPIC_PARAMETER_REQUEST)) {
       answers_.push_back(
           {b->last_rejected_sequence, false, std::string("bridge: ") + b->last_reason_text});
     }
@@ -168,6 +169,14 @@ int GcsLink::poll(const std::function<void(const Received&)>& on_sample) {
   return total;
 }
 
+bool GcsLink::write(msg::TopicId topic, const void* sample) {
+  for (const Endpoint& ep : endpoints_) {
+    if (ep.entry->id == topic && ep.entry->direction == dds::Direction::kIn)
+      return dds_write(ep.endpoint, sample) == DDS_RETCODE_OK;
+  }
+  return false;
+}
+
 uint32_t GcsLink::send_command(uint16_t command, double param0) {
   msg::VehicleCommand c{};
   c.timestamp = monotonic_us();
@@ -175,17 +184,32 @@ uint32_t GcsLink::send_command(uint16_t command, double param0) {
   c.param[0] = param0;
   c.source = msg::VehicleCommand::SOURCE_OFFBOARD;
   c.sequence = next_sequence_++;
-  for (const Endpoint& ep : endpoints_) {
-    if (ep.entry->id == msg::TopicId::vehicle_command && ep.entry->direction == dds::Direction::kIn)
-      return dds_write(ep.endpoint, &c) == DDS_RETCODE_OK ? c.sequence : 0;
-  }
-  return 0;
+  return write(msg::TopicId::vehicle_command, &c) ? c.sequence : 0;
 }
 
 bool GcsLink::send_trajectory(const msg::Trajectory& t) {
-  for (const Endpoint& ep : endpoints_) {
-    if (ep.entry->id == msg::TopicId::trajectory && ep.entry->direction == dds::Direction::kIn)
-      return dds_write(ep.endpoint, &t) == DDS_RETCODE_OK;
+  return write(msg::TopicId::trajectory, &t);
+}
+
+uint32_t GcsLink::send_parameter_request(uint8_t kind, const std::string& name, uint16_t index,
+                                         double value) {
+  msg::ParameterRequest r{};
+  if (name.size() >= sizeof(r.name)) return 0;
+  r.timestamp = monotonic_us();
+  r.kind = kind;
+  std::memcpy(r.name, name.data(), name.size());
+  r.index = index;
+  r.value = value;
+  r.sequence = next_sequence_++;
+  return write(msg::TopicId::parameter_request, &r) ? r.sequence : 0;
+}
+
+bool GcsLink::refused_by_bridge(uint32_t sequence, std::string* text) const {
+  for (const Answer& a : answers_) {
+    if (a.sequence == sequence && !a.accepted) {
+      *text = a.text;
+      return true;
+    }
   }
   return false;
 }
@@ -193,18 +217,18 @@ bool GcsLink::send_trajectory(const msg::Trajectory& t) {
 bool GcsLink::wait_command_matched(double timeout_s) {
   const uint64_t until = monotonic_us() + static_cast<uint64_t>(timeout_s * 1e6);
   for (const Endpoint& ep : endpoints_) {
-    if (ep.entry->id != msg::TopicId::vehicle_command || ep.entry->direction != dds::Direction::kIn)
-      continue;
-    while (monotonic_us() < until) {
+    if (ep.entry->direction != dds::Direction::kIn) continue;
+    for (;;) {
       dds_publication_matched_status_t st{};
       if (dds_get_publication_matched_status(ep.endpoint, &st) == DDS_RETCODE_OK &&
           st.current_count > 0)
-        return true;
+        break;
+      if (monotonic_us() >= until) return false;
       poll();
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
-  return false;
+  return true;
 }
 
 void GcsLink::heartbeat() {

@@ -50,11 +50,18 @@ class GcsLink {
   // Sends a command (source offboard); returns its sequence number, 0 if the write failed.
   uint32_t send_command(uint16_t command, double param0 = 0.0);
   bool send_trajectory(const msg::Trajectory& t);
+  // Sends a parameter request (kind, name or index, value: parameter_request.msg); returns its
+  // sequence number, 0 if the name does not fit or the write failed.
+  uint32_t send_parameter_request(uint8_t kind, const std::string& name, uint16_t index = 0,
+                                  double value = 0.0);
+  // The bridge's refusal of a command or parameter request seen by poll(), if any.
+  bool refused_by_bridge(uint32_t sequence, std::string* text) const;
   // Waits (polling, heartbeating) for the answer to a command: the commander's ack or
   // the bridge's rejection. True if accepted; *text says why not.
   bool wait_answer(uint32_t sequence, double timeout_s, std::string* text);
-  // Waits (polling) until the vehicle's command reader has matched our writer: with DDS
-  // Security that follows the authentication handshake. False at the timeout.
+  // Waits (polling) until the vehicle's readers (commands, trajectories, parameter requests)
+  // have matched our writers: with DDS Security that follows the authentication handshake.
+  // False at the timeout.
   bool wait_command_matched(double timeout_s);
   // Heartbeat (CMD_LINK_HEARTBEAT) at most every 0.1 s; call often.
   void heartbeat();
@@ -79,6 +86,7 @@ class GcsLink {
   };
   void keep(const dds::TopicEntry& e, const void* data);
   void handle_answers(const dds::TopicEntry& e, const void* data);
+  bool write(msg::TopicId topic, const void* sample);
 
   dds_entity_t participant_ = 0;
   std::string ns_;

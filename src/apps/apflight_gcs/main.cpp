@@ -6,6 +6,7 @@
 //   apflight-gcs record FILE                every received sample as JSON lines
 //   apflight-gcs plan-and-fly --scenario circle --speed 12   plan on the ground, fly it
 //   apflight-gcs list                       vehicles on the domain
+//   apflight-gcs param get NAME | set NAME VALUE | list   parameters at run time
 // Exit status: 0 accepted / done, 1 refused or failed, 2 bad input, 3 no vehicle.
 #include <CLI/CLI.hpp>
 
@@ -20,6 +21,7 @@
 
 #include "apflight_gcs/fly.hpp"
 #include "apflight_gcs/gcs_link.hpp"
+#include "apflight_gcs/param_cli.hpp"
 #include "apflight_gcs/telemetry_view.hpp"
 #include "planner/planner.hpp"
 #include "planner/scenario.hpp"
@@ -143,6 +145,8 @@ int main(int argc, char** argv) {
   paf->add_option("--trajectory", traj_file, "fly this trajectory JSON instead of planning");
   paf->add_option("--summary", summary_file, "write the flight summary JSON here");
   paf->add_option("--max-wall", fly_opts.max_wall_s, "give up after this many seconds");
+  gcs::ParamCli param_cli;
+  gcs::add_param_subcommand(app, &param_cli);
   if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
     return rc;
 
@@ -209,6 +213,7 @@ int main(int argc, char** argv) {
   if (cmd == "start")
     return send_one(link, VehicleCommand::CMD_MISSION_START, 0.0, "start", timeout_s);
   if (cmd == "upload") return upload(link, traj, timeout_s);
+  if (cmd == "param") return gcs::run_param(link, param_cli, timeout_s);
   // plan-and-fly
   const nlohmann::json summary = gcs::fly(link, traj, fly_opts);
   if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2) << "\n";

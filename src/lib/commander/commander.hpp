@@ -26,6 +26,14 @@
 namespace apflight::commander {
 
 enum class State : std::uint8_t { kDisarmed, kArmed, kTakeoff, kHold, kMission, kLand };
+// From the take-off command until the landing disarms: what may not change in the air.
+inline bool airborne(State s) {
+  return s != State::kDisarmed && s != State::kArmed;
+}
+// The same from a state's number (as topics carry it); a number of no state is not airborne.
+inline bool airborne_code(std::uint8_t state) {
+  return state <= static_cast<std::uint8_t>(State::kLand) && airborne(static_cast<State>(state));
+}
 enum class CommandType : std::uint8_t { kArm, kDisarm, kTakeoff, kMissionStart, kHold, kLand };
 
 struct Command {
@@ -149,7 +157,6 @@ class Commander {
  private:
   TransitionEvent transition(State to, TransitionReason reason, std::uint64_t time_us);
   CommandResult refuse(RefuseReason reason) const;
-  static bool airborne(State s) { return s != State::kDisarmed && s != State::kArmed; }
 
   CommanderConfig config_{};
   State state_ = State::kDisarmed;

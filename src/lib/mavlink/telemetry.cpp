@@ -61,11 +61,6 @@ double heading_deg(const VehicleView& v) {
   return deg < 0.0 ? deg + 360.0 : deg;
 }
 
-bool airborne(commander::State s) {
-  return s == commander::State::kTakeoff || s == commander::State::kHold ||
-         s == commander::State::kMission || s == commander::State::kLand;
-}
-
 }  // namespace
 
 Eigen::Quaterniond multicopter_attitude(const Eigen::Quaterniond& body_to_ned) {
@@ -87,7 +82,7 @@ Heartbeat heartbeat(const VehicleView& v) {
   m.custom_mode = static_cast<uint32_t>(v.state);  // the commander's state, numbered as nav_state
   m.base_mode = kModeFlagCustomModeEnabled;
   if (v.state != commander::State::kDisarmed) m.base_mode |= kModeFlagSafetyArmed;
-  if (airborne(v.state)) {
+  if (commander::airborne(v.state)) {
     m.base_mode |= kModeFlagStabilizeEnabled | kModeFlagGuidedEnabled | kModeFlagAutoEnabled;
   }
   m.system_status = v.failsafe_bits != 0                     ? kMavStateCritical

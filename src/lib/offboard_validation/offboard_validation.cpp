@@ -42,6 +42,7 @@ const char* to_string(Reason r) {
     case Reason::kDiscontinuous: return "pieces do not join";
     case Reason::kStartFarFromVehicle: return "start too far from the vehicle";
     case Reason::kNoVehicleState: return "no valid vehicle state";
+    case Reason::kBadName: return "bad name";
     case Reason::kCount: break;
   }
   return "unknown reason";
@@ -123,6 +124,22 @@ Verdict check_trajectory(const TrajectoryView& t, const VehiclePosition& vehicle
                   limits.max_start_distance_m);
   }
   return Verdict{};
+}
+
+Verdict check_parameter_request(uint8_t kind, const char* name, std::size_t name_size,
+                                double value) {
+  using K = ParameterRequestKind;
+  if (kind != static_cast<uint8_t>(K::kGet) && kind != static_cast<uint8_t>(K::kSet) &&
+      kind != static_cast<uint8_t>(K::kList))
+    return refuse(Reason::kUnknownCommand, "unknown parameter request kind %u", kind);
+  std::size_t length = 0;
+  while (length < name_size && name[length] != '\0') ++length;
+  if (length == name_size) return refuse(Reason::kBadName, "parameter name not NUL-terminated");
+  if (kind == static_cast<uint8_t>(K::kSet)) {
+    if (length == 0) return refuse(Reason::kBadName, "parameter set without a name");
+    if (!std::isfinite(value)) return refuse(Reason::kNonFinite, "parameter value is not finite");
+  }
+  return {};
 }
 
 }  // namespace apflight::offboard_validation

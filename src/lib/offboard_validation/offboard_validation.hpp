@@ -22,7 +22,8 @@ enum class Reason : uint8_t {
   kDiscontinuous = 9,         // consecutive pieces do not join
   kStartFarFromVehicle = 10,  // the trajectory starts too far from the vehicle
   kNoVehicleState = 11,       // no valid state estimate to check the start against
-  kCount = 12,
+  kBadName = 12,              // a name that is empty or not NUL-terminated in its field
+  kCount = 13,
 };
 const char* to_string(Reason r);
 
@@ -74,5 +75,13 @@ struct VehiclePosition {
 // continuity between pieces, start point against the vehicle.
 Verdict check_trajectory(const TrajectoryView& t, const VehiclePosition& vehicle,
                          const TrajectoryLimits& limits);
+
+// Parameter requests (the kinds of parameter_request.msg): GET (by name, or by index when
+// the name is empty), SET (a name and a finite value) or LIST. The name must be NUL-terminated
+// within its name_size-byte field. Whether the name exists and the value is allowed is the
+// parameter table's answer, not this check's.
+enum class ParameterRequestKind : uint8_t { kGet = 1, kSet = 2, kList = 3 };
+Verdict check_parameter_request(uint8_t kind, const char* name, std::size_t name_size,
+                                double value);
 
 }  // namespace apflight::offboard_validation

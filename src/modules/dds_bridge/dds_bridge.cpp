@@ -1,6 +1,7 @@
 // dds_bridge module: the offboard link. Carries the bus topics listed in msg/dds_topics.yaml to
 // DDS (rt/<ns>/fmu/out/<topic>, rate-limited in vehicle time) and from DDS (rt/<ns>/fmu/in/...)
-// onto the bus after validation, entirely from the generated topic table.
+// onto the bus after validation (commands, trajectories, parameter requests), entirely from the
+// generated topic table.
 //
 // It runs in its own normal-priority thread and touches the control loops only through the
 // lock-free bus. The rate limit of a telemetry topic is applied on the publisher's side, in the
@@ -310,6 +311,12 @@ class DdsBridge final : public module::Module {
         std::fill(t->coefficients + t->piece_count * 24, t->coefficients + 64 * 24, 0.0);
         t->timestamp = now;
       }
+    } else if (ep.entry->id == msg::TopicId::parameter_request) {
+      auto* r = static_cast<msg::ParameterRequest*>(sample);
+      topic = msg::DdsBridgeStatus::TOPIC_PARAMETER_REQUEST;
+      sequence = r->sequence;
+      v = ov::check_parameter_request(r->kind, r->name, sizeof(r->name), r->value);
+      r->timestamp = now;
     } else {
       // A subscription in dds_topics.yaml without a validation rule is never put on the bus.
       v.reason = ov::Reason::kUnknownCommand;

@@ -413,7 +413,7 @@ class MavlinkModule final : public module::Module {
   bus::Subscription<msg::VehicleCommandAck> ack_sub_{0};
   bus::Subscription<msg::LogMessage> log_sub_{0};
   bus::Publication<VehicleCommand> command_pub_{-1};
-  bus::Publication<msg::ParameterUpdate> param_update_pub_{0};
+  bus::Publication<msg::ParameterUpdate> param_update_pub_{-1};
 };
 
 }  // namespace apflight::mavlink_module

@@ -68,9 +68,7 @@ void VehicleViewReader::read(uint64_t now_us, mavlink::VehicleView* v) {
 }
 
 bool VehicleViewReader::airborne() const {
-  const uint8_t s = status_.nav_state;
-  return s == msg::CommanderStatus::NAV_TAKEOFF || s == msg::CommanderStatus::NAV_HOLD ||
-         s == msg::CommanderStatus::NAV_MISSION || s == msg::CommanderStatus::NAV_LAND;
+  return commander::airborne_code(status_.nav_state);
 }
 
 }  // namespace apflight::mavlink_module

@@ -155,3 +155,27 @@ TEST(OffboardValidation, Commands) {
   p[0] = kNaN;  // NaN must not slip through the range comparison
   EXPECT_EQ(ov::check_command(3, p, rules, 2).reason, ov::Reason::kNonFinite);
 }
+
+TEST(OffboardValidation, ParameterRequests) {
+  constexpr uint8_t kGet = 1, kSet = 2, kList = 3;
+  const char name[17] = "MAV_RATE_ATT";
+  const char empty[17] = {};
+  char unterminated[17];
+  std::memset(unterminated, 'A', sizeof(unterminated));
+  EXPECT_TRUE(ov::check_parameter_request(kGet, name, sizeof(name), 0.0).ok());
+  EXPECT_TRUE(ov::check_parameter_request(kGet, empty, sizeof(empty), kNaN).ok());  // by index
+  EXPECT_TRUE(ov::check_parameter_request(kList, empty, sizeof(empty), 0.0).ok());
+  EXPECT_TRUE(ov::check_parameter_request(kSet, name, sizeof(name), 12.5).ok());
+  EXPECT_EQ(ov::check_parameter_request(0, name, sizeof(name), 0.0).reason,
+            ov::Reason::kUnknownCommand);
+  EXPECT_EQ(ov::check_parameter_request(4, name, sizeof(name), 0.0).reason,
+            ov::Reason::kUnknownCommand);
+  EXPECT_EQ(ov::check_parameter_request(kSet, name, sizeof(name), kNaN).reason,
+            ov::Reason::kNonFinite);
+  EXPECT_EQ(ov::check_parameter_request(kSet, empty, sizeof(empty), 1.0).reason,
+            ov::Reason::kBadName);
+  EXPECT_EQ(ov::check_parameter_request(kGet, unterminated, sizeof(unterminated), 0.0).reason,
+            ov::Reason::kBadName);
+  EXPECT_EQ(ov::check_parameter_request(kList, unterminated, sizeof(unterminated), 0.0).reason,
+            ov::Reason::kBadName);
+}
