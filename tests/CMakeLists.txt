@@ -1,7 +1,7 @@
 # Integration tests that span several libraries, modules and processes, and the support code
 # shared by the libraries' own tests.
 add_library(apflight_test_support STATIC support/allocation_counter.cpp support/run_command.cpp
-  support/sitl_flight.cpp support/vehicle_process.cpp)
+  support/sitl_flight.cpp support/vehicle_process.cpp support/pty_pair.cpp)
 target_link_libraries(apflight_test_support PUBLIC apflight_build_flags nlohmann_json::nlohmann_json)
 if(TARGET apflight_sitl)
   apflight_test(NAME rate_step SOURCES sitl/rate_step_test.cpp DEPENDS apflight_modules apflight::sitl_vehicle LABELS integration)
@@ -71,6 +71,12 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TAR
             ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_loopback.xml ${CMAKE_BINARY_DIR}/test_runs/mavlink_flight)
   set_tests_properties(mavlink_flight PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 endif()
+if(TARGET apflight_sitl AND TARGET apflight_module_mavlink AND NOT CMAKE_CROSSCOMPILING)
+  apflight_test(NAME mavlink_serial SOURCES mavlink/serial_link_test.cpp
+    DEPENDS apflight::mavlink apflight_test_support TIMEOUT 180 LABELS integration)
+  add_dependencies(test_mavlink_serial apflight_sitl)
+endif()
+
 # Cross-vendor interoperability: Fast DDS (tools/setup.d/dds.sh installs it and fastddsgen).
 find_package(fastrtps QUIET)
 find_package(fastcdr QUIET)

@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
   std::string airframe_model_file;
   app.add_option("--airframe-model", airframe_model_file,
                  "aerodynamic model file for the prior-based baselines (CTL_CONTROLLER >= 2)");
+  std::string mavlink_serial;
+  app.add_option("--mavlink-serial", mavlink_serial,
+                 "serial device of the MAVLink link (telemetry radio), at MAV_SER_BAUD")
+      ->check(CLI::ExistingPath);
   app.add_flag("!--no-realtime", realtime, "run the work queues at normal priority");
   app.add_flag("--list-modules", list, "print the modules of this board and exit");
   if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
@@ -71,6 +75,7 @@ int main(int argc, char** argv) {
   ctx.output_dir = log_dir.c_str();
   ctx.lockstep = false;
   ctx.airframe_model_file = airframe_model_file.c_str();
+  ctx.mavlink_serial_device = mavlink_serial.c_str();
   int failed = 0;
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();

@@ -81,6 +81,7 @@ struct Options {
   bool plots = true;
   bool quiet = false;
   bool offboard = false;
+  std::string mavlink_serial;  // serial device of the MAVLink link
   sitl_app::OffboardOptions offboard_options;
 };
 
@@ -204,6 +205,10 @@ int main(int argc, char** argv) {
   app.add_flag("--offboard", o.offboard,
                "no scripted operator: run the DDS bridge and the MAVLink link (UDP, MAV_UDP_PORT) "
                "and wait to be flown over DDS or MAVLink");
+  app.add_option("--mavlink-serial", o.mavlink_serial,
+                 "also run the MAVLink link on this serial device (telemetry radio), at "
+                 "MAV_SER_BAUD")
+      ->check(CLI::ExistingPath);
   app.add_option("--time-factor", o.offboard_options.time_factor,
                  "--offboard: simulated seconds per wall-clock second")
       ->check(CLI::Range(0.1, 20.0));
@@ -215,7 +220,7 @@ int main(int argc, char** argv) {
 
   // ---- parameters
   std::string err;
-  // MAVLink: on with --offboard; a scripted flight runs it only when asked (--param MAV_EN=1),
+  // MAVLink: on with --offboard or --mavlink-serial; a scripted flight runs it otherwise only when
   // for a ground station to watch (commands stay the script's).
   param::set(param::Id::MAV_EN, 0.0);
   if (!o.params_file.empty() && !param::load_file(o.params_file, &err)) return fail_input(err);
@@ -229,7 +234,7 @@ int main(int argc, char** argv) {
   // The offboard link runs only when something outside is to fly the vehicle: scripted
   // flights stay deterministic and off the network.
   param::set(param::Id::DDS_EN, o.offboard ? 1.0 : 0.0);
-  if (o.offboard) param::set(param::Id::MAV_EN, 1.0);
+  if (o.offboard || !o.mavlink_serial.empty()) param::set(param::Id::MAV_EN, 1.0);
   // SITL stays on loopback unless told otherwise (CYCLONEDDS_URI).
   if (o.offboard && std::getenv("CYCLONEDDS_URI") == nullptr) {
     const std::string uri =
@@ -315,6 +320,7 @@ int main(int argc, char** argv) {
   const std::string airframe_model_file =
       (aero::default_airframe_dir() / aero::airframe_file_name(o.airframe)).string();
   ctx.airframe_model_file = airframe_model_file.c_str();
+  ctx.mavlink_serial_device = o.mavlink_serial.c_str();
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();
     if (!m->start(ctx)) return fail_input(std::string("module ") + m->name() + " failed to start");

@@ -1,5 +1,5 @@
 # MAVLink: message structs generated from messages.yaml, framing, checksum, signing, parser and
-# the protocol's pieces (telemetry, commands, parameters, UDP). No topics, no threads.
+# the protocol's pieces (telemetry, commands, parameters, UDP, serial). No topics, no threads.
 set(_mav_table ${CMAKE_CURRENT_SOURCE_DIR}/messages.yaml)
 set(_mav_out ${APFLIGHT_GENERATED_DIR}/apflight/mavlink/messages.hpp
   ${APFLIGHT_GENERATED_DIR}/apflight/mavlink/messages.cpp)
@@ -13,9 +13,11 @@ add_custom_target(apflight_mavlink_gen DEPENDS ${_mav_out})
 apflight_library(NAME mavlink SOURCES
   ${APFLIGHT_GENERATED_DIR}/apflight/mavlink/messages.cpp
   frame.cpp parser.cpp sha256.cpp signing.cpp telemetry.cpp commands.cpp param_protocol.cpp
-  udp_socket.cpp stream_schedule.cpp pending_commands.cpp
+  udp_socket.cpp serial_port.cpp wait_readable.cpp link_budget.cpp stream_schedule.cpp
+  pending_commands.cpp
   DEPENDS apflight::param apflight::commander Eigen3::Eigen)
 add_dependencies(apflight_mavlink apflight_mavlink_gen)
 apflight_test(NAME mavlink SOURCES test/frame_test.cpp test/telemetry_test.cpp
-  test/commands_test.cpp test/param_protocol_test.cpp test/stream_schedule_test.cpp DEPENDS apflight::mavlink)
+  test/commands_test.cpp test/param_protocol_test.cpp test/stream_schedule_test.cpp
+  test/serial_port_test.cpp test/link_budget_test.cpp DEPENDS apflight::mavlink apflight_test_support)
 apflight_fuzz(NAME mavlink_parser SOURCES fuzz/mavlink_parser_fuzz.cpp DEPENDS apflight::mavlink)

@@ -9,7 +9,7 @@ namespace apflight::mavlink {
 struct PendingCommand {
   uint32_t sequence = 0;     // of the vehicle command
   uint16_t mav_command = 0;  // MAV_CMD, echoed in COMMAND_ACK
-  uint8_t peer = 0;          // index in the peer table
+  uint8_t peer = 0;          // index in the peer table (or the module's serial link)
   uint8_t system_id = 0;     // of the sender (COMMAND_ACK target)
   uint8_t component_id = 0;
   uint64_t sent_us = 0;

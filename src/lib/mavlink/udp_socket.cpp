@@ -3,7 +3,6 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
-#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -63,12 +62,6 @@ bool UdpSocket::send(const UdpEndpoint& to, const uint8_t* data, std::size_t siz
   const sockaddr_in a = to_sockaddr(to);
   return ::sendto(fd_, data, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&a),
                   sizeof(a)) == static_cast<ssize_t>(size);
-}
-
-void UdpSocket::wait_readable(int64_t timeout_us) {
-  if (fd_ < 0 || timeout_us <= 0) return;
-  pollfd p{fd_, POLLIN, 0};
-  ::poll(&p, 1, static_cast<int>((timeout_us + 999) / 1000));
 }
 
 int PeerTable::heard(const UdpEndpoint& from, uint64_t now_us) {

@@ -34,8 +34,7 @@ class UdpSocket {
   int receive(uint8_t* buf, std::size_t capacity, UdpEndpoint* from);
   // False when the datagram could not be sent (counted by the caller).
   bool send(const UdpEndpoint& to, const uint8_t* data, std::size_t size);
-  // Waits up to timeout_us for a datagram to arrive.
-  void wait_readable(int64_t timeout_us);
+  int fd() const { return fd_; }  // for wait_readable()
 
  private:
   int fd_ = -1;

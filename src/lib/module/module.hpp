@@ -14,6 +14,8 @@ struct StartContext {
   // Aerodynamic model file of the airframe (aero library format), for the prior-based baseline
   // controllers that may know it; nullptr or "" when none is given.
   const char* airframe_model_file = nullptr;
+  // Serial device of the MAVLink link (a telemetry radio); nullptr or "": none.
+  const char* mavlink_serial_device = nullptr;
 };
 
 class Module {

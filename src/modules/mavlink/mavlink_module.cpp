@@ -1,13 +1,15 @@
 // mavlink module: the MAVLink 2 link to ground stations (QGroundControl, MAVSDK, pymavlink)
-// over UDP. Telemetry streams at their MAV_RATE_* rates, commands onto vehicle_command (their
-// COMMAND_ACK from the commander's vehicle_command_ack), the PARAM protocol over the whole
-// parameter table, STATUSTEXT for every log message and refused command. A ground station's
-// HEARTBEAT is an offboard link heartbeat, the same one the DDS link gives the commander.
+// over UDP and, for a telemetry radio, a serial device (both at once when both are set up).
+// Telemetry streams at their MAV_RATE_* rates, commands onto vehicle_command (their COMMAND_ACK
+// from the commander's vehicle_command_ack), the PARAM protocol over the whole parameter table,
+// STATUSTEXT for every log message and refused command. A ground station's HEARTBEAT is an offboard
+// link heartbeat, the same one the DDS link gives the commander.
 //
 // It runs in its own normal-priority thread and touches the control loops only through the
 // lock-free bus. Inbound work per cycle is bounded (kMaxDatagramsPerCycle) and commands enter
 // the bus at most MAV_CMD_RATE per second, so a flood costs this thread, not the vehicle.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <cstring>
@@ -18,13 +20,16 @@
 #include "bus/topic.hpp"
 #include "mavlink/commands.hpp"
 #include "mavlink/frame.hpp"
+#include "mavlink/link_budget.hpp"
 #include "mavlink/mav_enums.hpp"
 #include "mavlink/param_protocol.hpp"
 #include "mavlink/parser.hpp"
 #include "mavlink/pending_commands.hpp"
+#include "mavlink/serial_port.hpp"
 #include "mavlink/stream_schedule.hpp"
 #include "mavlink/udp_socket.hpp"
 #include "mavlink/vehicle_view.hpp"
+#include "mavlink/wait_readable.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
@@ -43,6 +48,9 @@ constexpr uint64_t kLinkHeartbeatPeriodUs = 200'000;  // GCS heartbeats forwarde
 constexpr int kParamsPerCycle = 8;                    // PARAM_VALUEs of a list per cycle
 constexpr uint32_t kSequenceBase = 0x80000000u;       // vehicle_command sequences of this link
 constexpr uint8_t kSeverityWarning = 4;
+// The peer index of the serial link (UDP peers are 0 .. PeerTable::kMaxPeers - 1).
+constexpr int kSerialPeer = mav::PeerTable::kMaxPeers;
+constexpr std::size_t kSerialReadBytes = 256;  // per cycle: 57600 baud brings ~6 bytes a ms
 
 uint64_t wall_us() {
   return time::wall_ns() / 1000;
@@ -66,7 +74,7 @@ class MavlinkModule final : public module::Module {
  public:
   const char* name() const override { return "mavlink"; }
 
-  bool start(const module::StartContext&) override {
+  bool start(const module::StartContext& ctx) override {
     if (param::get_int(param::Id::MAV_EN) == 0) return true;
     sender_.system_id = static_cast<uint8_t>(param::get_int(param::Id::MAV_SYS_ID));
     sender_.component_id = static_cast<uint8_t>(param::get_int(param::Id::MAV_COMP_ID));
@@ -77,11 +85,18 @@ class MavlinkModule final : public module::Module {
         static_cast<uint8_t>(param::get_int(param::Id::MAV_GCS_IP3)),
         static_cast<uint16_t>(param::get_int(param::Id::MAV_GCS_PORT))));
     std::string err;
-    if (!socket_.open(static_cast<uint16_t>(param::get_int(param::Id::MAV_UDP_PORT)), &err)) {
-      // The vehicle flies without its ground-station link, as without a radio: said, not fatal.
-      std::fprintf(stderr, "mavlink: %s; the MAVLink link is off\n", err.c_str());
-      return true;
+    // Without a link the vehicle flies as without a radio: said, not fatal.
+    if (!socket_.open(static_cast<uint16_t>(param::get_int(param::Id::MAV_UDP_PORT)), &err))
+      std::fprintf(stderr, "mavlink: %s; the UDP link is off\n", err.c_str());
+    const char* device = ctx.mavlink_serial_device;
+    if (device != nullptr && device[0] != '\0') {
+      if (serial_.open(device, param::get_int(param::Id::MAV_SER_BAUD), &err)) {
+        check_serial_budget(device);
+      } else {
+        std::fprintf(stderr, "mavlink: %s; the serial link is off\n", err.c_str());
+      }
     }
+    if (!socket_.is_open() && !serial_.is_open()) return true;
     read_params(wall_us());
     running_.store(true);
     thread_ = std::thread([this] { thread_main(); });
@@ -92,16 +107,17 @@ class MavlinkModule final : public module::Module {
     running_.store(false);
     if (thread_.joinable()) thread_.join();
     socket_.close();
+    serial_.close();
   }
 
   void print_status(std::FILE* out) const override {
-    const mav::ParserStats& s = parser_.stats();
+    const mav::ParserStats s = parser_stats();
     std::fprintf(out,
-                 "mavlink: %s, %u frames in, %u dropped (%u checksum, %u unknown, %u truncated), "
-                 "%u wrong target, %u rate-limited, %u out, %u send failures\n",
-                 socket_.is_open() ? "on" : "off", s.frames, s.dropped(), s.bad_checksum,
-                 s.unknown_message, s.truncated, wrong_target_, rate_limited_, frames_out_,
-                 send_failures_);
+                 "mavlink: UDP %s, serial %s, %u frames in, %u dropped (%u checksum, %u unknown, "
+                 "%u truncated), %u wrong target, %u rate-limited, %u out, %u send failures\n",
+                 socket_.is_open() ? "on" : "off", serial_.is_open() ? "on" : "off", s.frames,
+                 s.dropped(), s.bad_checksum, s.unknown_message, s.truncated, wrong_target_,
+                 rate_limited_, frames_out_, send_failures_);
   }
 
  private:
@@ -114,7 +130,9 @@ class MavlinkModule final : public module::Module {
       forward_log_messages();
       send_telemetry(now);
       continue_param_list();
-      socket_.wait_readable(static_cast<int64_t>(std::min(kMaxWaitUs, schedule_.wait_us(now))));
+      const int fds[] = {socket_.fd(), serial_.fd()};
+      mav::wait_readable(fds, 2,
+                         static_cast<int64_t>(std::min(kMaxWaitUs, schedule_.wait_us(now))));
     }
   }
 
@@ -123,43 +141,90 @@ class MavlinkModule final : public module::Module {
     home_ = {param::get(param::Id::MAV_HOME_LAT), param::get(param::Id::MAV_HOME_LON),
              param::get(param::Id::MAV_HOME_ALT)};
     command_rate_hz_ = param::get(param::Id::MAV_CMD_RATE);
-    schedule_.set_rate(mav::Stream::kHeartbeat, 1.0, now);
-    const double sys = param::get(param::Id::MAV_RATE_SYS);
-    schedule_.set_rate(mav::Stream::kSysStatus, sys, now);
-    schedule_.set_rate(mav::Stream::kAttitude, param::get(param::Id::MAV_RATE_ATT), now);
-    schedule_.set_rate(mav::Stream::kPosition, param::get(param::Id::MAV_RATE_POS), now);
-    schedule_.set_rate(mav::Stream::kGps, param::get(param::Id::MAV_RATE_GPS), now);
-    schedule_.set_rate(mav::Stream::kHud, param::get(param::Id::MAV_RATE_HUD), now);
+    const std::array<double, mav::StreamSchedule::kCount> rates = stream_rates_hz();
+    for (int i = 0; i < mav::StreamSchedule::kCount; ++i)
+      schedule_.set_rate(static_cast<mav::Stream>(i), rates[static_cast<std::size_t>(i)], now);
+  }
+
+  static std::array<double, mav::StreamSchedule::kCount> stream_rates_hz() {
+    std::array<double, mav::StreamSchedule::kCount> r{};
+    auto at = [&r](mav::Stream s) -> double& { return r[static_cast<std::size_t>(s)]; };
+    at(mav::Stream::kHeartbeat) = 1.0;
+    at(mav::Stream::kSysStatus) = param::get(param::Id::MAV_RATE_SYS);
+    at(mav::Stream::kAttitude) = param::get(param::Id::MAV_RATE_ATT);
+    at(mav::Stream::kPosition) = param::get(param::Id::MAV_RATE_POS);
+    at(mav::Stream::kGps) = param::get(param::Id::MAV_RATE_GPS);
+    at(mav::Stream::kHud) = param::get(param::Id::MAV_RATE_HUD);
+    return r;
+  }
+
+  // A radio at a baud rate below what the streams need drops frames at random: say so at once.
+  void check_serial_budget(const char* device) {
+    const int baud = param::get_int(param::Id::MAV_SER_BAUD);
+    const mav::LinkBudget b = mav::link_budget(stream_rates_hz(), baud);
+    if (b.fits()) {
+      std::fprintf(stderr,
+                   "mavlink: serial %s at %d baud, telemetry %.0f of %.0f bytes/s (%.0f %%)\n",
+                   device, baud, b.needed_bytes_per_s, b.capacity_bytes_per_s, 100.0 * b.load());
+      return;
+    }
+    std::fprintf(stderr,
+                 "mavlink: WARNING: serial %s at %d baud carries %.0f bytes/s, the telemetry "
+                 "streams need %.0f (%.0f %%): frames will be lost; lower MAV_RATE_* or raise "
+                 "MAV_SER_BAUD\n",
+                 device, baud, b.capacity_bytes_per_s, b.needed_bytes_per_s, 100.0 * b.load());
   }
 
   // ---- sending
-  void send_frame(const mav::UdpEndpoint& to, const uint8_t* frame, std::size_t size) {
-    if (socket_.send(to, frame, size)) {
+  void count_sent(bool sent) {
+    if (sent) {
       ++frames_out_;
     } else {
       ++send_failures_;
     }
   }
 
+  // To one peer: a UDP ground station (its PeerTable index) or the serial link (kSerialPeer).
   template <class Message>
-  void send_to(const Message& m, const mav::UdpEndpoint& to) {
+  void send_to(const Message& m, int peer) {
     uint8_t frame[mav::kMaxFrameBytes];
-    send_frame(to, frame, mav::encode_message(m, sender_, nullptr, frame));
+    const std::size_t n = mav::encode_message(m, sender_, nullptr, frame);
+    count_sent(peer == kSerialPeer ? serial_.write(frame, n)
+                                   : socket_.send(peers_.endpoint(peer), frame, n));
   }
 
-  // To the default ground station and every one heard recently (one frame, one sequence number).
+  // To the default ground station, every one heard recently and the serial link (one frame,
+  // one sequence number).
   template <class Message>
   void broadcast(const Message& m, uint64_t now) {
     uint8_t frame[mav::kMaxFrameBytes];
     const std::size_t n = mav::encode_message(m, sender_, nullptr, frame);
-    peers_.for_each(now, [&](const mav::UdpEndpoint& to) { send_frame(to, frame, n); });
+    if (socket_.is_open()) {
+      peers_.for_each(now,
+                      [&](const mav::UdpEndpoint& to) { count_sent(socket_.send(to, frame, n)); });
+    }
+    if (serial_.is_open()) count_sent(serial_.write(frame, n));
+  }
+
+  // Both links' parser counts.
+  mav::ParserStats parser_stats() const {
+    mav::ParserStats t = parser_.stats();
+    const mav::ParserStats& s = serial_parser_.stats();
+    t.frames += s.frames;
+    t.bad_checksum += s.bad_checksum;
+    t.unknown_message += s.unknown_message;
+    t.truncated += s.truncated;
+    t.bad_signature += s.bad_signature;
+    t.unsigned_frame += s.unsigned_frame;
+    t.skipped_bytes += s.skipped_bytes;
+    return t;
   }
 
   void send_telemetry(uint64_t now) {
     mav::VehicleView v;
     view_.read(time::now_us(), &v);
     v.home = home_;
-    const mav::ParserStats& s = parser_.stats();
+    const mav::ParserStats s = parser_stats();
     const uint32_t dropped = s.dropped() + wrong_target_;
     const uint32_t total = s.frames + dropped;
     v.comm_errors = static_cast<uint16_t>(std::min<uint32_t>(dropped, 65535));
@@ -219,6 +284,13 @@ class MavlinkModule final : public module::Module {
       }
       parser_.end_of_datagram();
     }
+    // A byte stream, no datagrams: a frame may span reads, and the parser resynchronizes on
+    // the next start byte after noise.
+    uint8_t bytes[kSerialReadBytes];
+    const int n = serial_.read(bytes, sizeof(bytes));
+    for (int k = 0; k < n; ++k) {
+      if (serial_parser_.push(bytes[k])) handle(serial_parser_.frame(), kSerialPeer, now);
+    }
   }
 
   bool for_us(uint8_t system, uint8_t component) {
@@ -245,7 +317,7 @@ class MavlinkModule final : public module::Module {
         command(ci.command, mav::translate(ci, home_), f, peer, now);
     } else if (f.decode_as(&pl)) {
       if (for_us(pl.target_system, pl.target_component)) {
-        list_peer_ = peers_.endpoint(peer);
+        list_peer_ = peer;
         list_next_ = 0;
         list_active_ = true;
       }
@@ -287,21 +359,20 @@ class MavlinkModule final : public module::Module {
   }
 
   void ack(uint16_t command, uint8_t result, int32_t reason, uint8_t system, uint8_t component,
-           const mav::UdpEndpoint& to) {
+           int peer) {
     mav::CommandAck a;
     a.command = command;
     a.result = result;
     a.result_param2 = reason;
     a.target_system = system;
     a.target_component = component;
-    send_to(a, to);
+    send_to(a, peer);
   }
 
   void command(uint16_t mav_command, const mav::Translation& t, const mav::Frame& f, int peer,
                uint64_t now) {
-    const mav::UdpEndpoint& to = peers_.endpoint(peer);
     if (!t.ok) {
-      ack(mav_command, t.result, 0, f.system_id, f.component_id, to);
+      ack(mav_command, t.result, 0, f.system_id, f.component_id, peer);
       char text[112];
       std::snprintf(text, sizeof(text), "command %u refused: %s", mav_command, t.reason);
       send_statustext(kSeverityWarning, text, now);
@@ -312,7 +383,7 @@ class MavlinkModule final : public module::Module {
         sequence,       mav_command, static_cast<uint8_t>(peer), f.system_id,
         f.component_id, now,         now + kAckTimeoutUs,        false};
     if (!take_token() || !pending_.add(p)) {
-      ack(mav_command, mav::kResultTemporarilyRejected, 0, f.system_id, f.component_id, to);
+      ack(mav_command, mav::kResultTemporarilyRejected, 0, f.system_id, f.component_id, peer);
       return;
     }
     const double p0 = t.action == mav::Action::kDisarm    ? (t.force ? 1.0 : 0.0)
@@ -334,12 +405,11 @@ class MavlinkModule final : public module::Module {
       mav::PendingCommand p;
       if (!pending_.take(a.sequence, &p)) continue;
       ack(p.mav_command, accepted ? mav::kResultAccepted : mav::kResultDenied, a.reason,
-          p.system_id, p.component_id, peers_.endpoint(p.peer));
+          p.system_id, p.component_id, p.peer);
     }
     mav::PendingCommand p;
     while (pending_.take_expired(now, &p)) {
-      ack(p.mav_command, mav::kResultFailed, 0, p.system_id, p.component_id,
-          peers_.endpoint(p.peer));
+      ack(p.mav_command, mav::kResultFailed, 0, p.system_id, p.component_id, p.peer);
     }
   }
 
@@ -360,7 +430,7 @@ class MavlinkModule final : public module::Module {
       send_statustext(kSeverityWarning, "parameter read: no such parameter", now);
       return;
     }
-    send_to(mav::param_value(id), peers_.endpoint(peer));
+    send_to(mav::param_value(id), peer);
   }
 
   void param_set(const mav::ParamSet& s, int peer, uint64_t now) {
@@ -381,13 +451,15 @@ class MavlinkModule final : public module::Module {
       broadcast(mav::param_value(id), now);  // every ground station sees the new value
       return;
     }
-    send_to(mav::param_value(id), peers_.endpoint(peer));  // the value it still has
+    send_to(mav::param_value(id), peer);  // the value it still has
     send_statustext(kSeverityWarning, err.c_str(), now);
   }
 
   mav::UdpSocket socket_;
+  mav::SerialPort serial_;
   mav::PeerTable peers_{{}};
   mav::Parser parser_;
+  mav::Parser serial_parser_;
   mav::Sender sender_;
   mav::StreamSchedule schedule_;
   mav::PendingCommands pending_;
@@ -403,7 +475,7 @@ class MavlinkModule final : public module::Module {
   uint16_t statustext_id_ = 0;
   bool list_active_ = false;
   int list_next_ = 0;
-  mav::UdpEndpoint list_peer_;
+  int list_peer_ = 0;
   uint32_t wrong_target_ = 0;
   uint32_t rate_limited_ = 0;
   uint32_t frames_out_ = 0;

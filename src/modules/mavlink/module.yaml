@@ -24,6 +24,12 @@ parameters:
     min: 1
     max: 65535
     description: Local UDP port the vehicle receives MAVLink on.
+  MAV_SER_BAUD:
+    type: int32
+    default: 57600
+    min: 9600
+    max: 921600
+    description: Baud rate of the serial link (--mavlink-serial DEVICE), 8N1; one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600. The telemetry's bytes per second are checked against it at start-up.
   MAV_GCS_IP0:
     type: int32
     default: 127
