@@ -94,7 +94,7 @@ class Px4Log {
         std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js --samples " +
             "vehicle_local_position,vehicle_attitude,vehicle_angular_velocity," +
             "vehicle_rates_setpoint,vehicle_attitude_setpoint,vehicle_gps_position," +
-            "vehicle_status,actuator_motors " + ulog + " > " + dump,
+            "vehicle_status,actuator_motors,vehicle_local_position_setpoint " + ulog + " > " + dump,
         &out);
     EXPECT_EQ(rc, 0) << out;
     if (rc != 0) return false;
@@ -102,14 +102,16 @@ class Px4Log {
     foxglove_ = json::parse(f);
     for (const auto& [id, sub] : foxglove_["subscriptions"].items())
       by_name_[sub["name"].get<std::string>()] = &sub;
-    project_ = project_records(ulog, {"vehicle_state", "rate_setpoint", "mpc_command",
-                                      "sensor_gnss", "motor_thrust", "commander_status"});
+    project_ =
+        project_records(ulog, {"vehicle_state", "rate_setpoint", "mpc_command", "sensor_gnss",
+                               "motor_thrust", "commander_status", "trajectory_reference"});
     return true;
   }
 
   static void check_topics_and_field_names();
   static void check_estimate_topics();
   static void check_setpoints_and_motors();
+  static void check_position_setpoint();
   static void check_gps();
   static void check_status();
 
@@ -150,6 +152,8 @@ void Px4Log::check_topics_and_field_names() {
       {"vehicle_angular_velocity", {"timestamp", "timestamp_sample", "xyz"}},
       {"vehicle_rates_setpoint", {"timestamp", "roll", "pitch", "yaw", "thrust_body"}},
       {"vehicle_attitude_setpoint", {"timestamp", "q_d", "thrust_body"}},
+      {"vehicle_local_position_setpoint",
+       {"timestamp", "x", "y", "z", "vx", "vy", "vz", "acceleration", "thrust", "yaw", "yawspeed"}},
       {"vehicle_gps_position",
        {"timestamp", "latitude_deg", "longitude_deg", "altitude_msl_m", "fix_type", "eph", "epv",
         "vel_n_m_s", "vel_e_m_s", "vel_d_m_s", "satellites_used"}},
@@ -243,6 +247,7 @@ void Px4Log::check_setpoints_and_motors() {
     EXPECT_NEAR(body_attitude(s["q_d"]).norm(), 1.0, 1e-4);
   }
   EXPECT_EQ(matched, static_cast<int>(px4("vehicle_attitude_setpoint")["samples"].size()));
+  check_position_setpoint();
   matched = 0;
   int armed = 0;
   for (const auto& s : px4("actuator_motors")["samples"]) {
@@ -262,6 +267,35 @@ void Px4Log::check_setpoints_and_motors() {
   }
   EXPECT_EQ(matched, static_cast<int>(px4("actuator_motors")["samples"].size()));
   EXPECT_GT(armed, 0);
+}
+
+// The reference the MPC tracks, at 10 Hz (PX4's profile); moving in the mission.
+void Px4Log::check_position_setpoint() {
+  const json& sp = px4("vehicle_local_position_setpoint")["samples"];
+  int matched = 0, moving = 0;
+  for (const auto& s : sp) {
+    const Record* r = project("trajectory_reference", s);
+    if (r == nullptr) continue;
+    ++matched;
+    const char* pos[] = {"x", "y", "z"};
+    const char* vel[] = {"vx", "vy", "vz"};
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(num(s[pos[i]]), r->at("position_m")[i],
+                  1e-5 + 1e-6 * std::abs(r->at("position_m")[i]));
+      EXPECT_NEAR(num(s[vel[i]]), r->at("velocity_mps")[i], 1e-5);
+      EXPECT_NEAR(num(s["acceleration"][i]), r->at("acceleration_mps2")[i], 1e-5);
+      EXPECT_TRUE(s["thrust"][i].is_null());  // NaN: the stack commands rates, not thrust
+    }
+    EXPECT_TRUE(s["yawspeed"].is_null());
+    EXPECT_LE(std::abs(num(s["yaw"])), M_PI + 1e-6);
+    moving += std::hypot(num(s["vx"]), num(s["vy"])) > 5.0 ? 1 : 0;
+  }
+  EXPECT_EQ(matched, static_cast<int>(sp.size()));
+  EXPECT_GT(moving, 0);
+  ASSERT_GT(sp.size(), 2u);
+  const double span_s =
+      (sp.back()["timestamp"].get<double>() - sp.front()["timestamp"].get<double>()) * 1e-6;
+  EXPECT_NEAR(static_cast<double>(sp.size() - 1) / span_s, 10.0, 0.5);
 }
 
 void Px4Log::check_gps() {

@@ -47,6 +47,7 @@ constexpr ProfileEntry kProfile[] = {
     {TopicId::vehicle_angular_velocity, 10000, false},
     {TopicId::vehicle_rates_setpoint, 10000, false},
     {TopicId::vehicle_attitude_setpoint, 0, false},
+    {TopicId::vehicle_local_position_setpoint, 100000, false},
     {TopicId::vehicle_gps_position, 0, false},
     {TopicId::vehicle_status, 0, false},
     {TopicId::actuator_motors, 10000, false},

@@ -82,6 +82,26 @@ msg::VehicleLocalPosition local_position(const msg::VehicleState& s, const Home&
   return p;
 }
 
+msg::VehicleLocalPositionSetpoint local_position_setpoint(const msg::TrajectoryReference& r) {
+  msg::VehicleLocalPositionSetpoint sp{};
+  sp.timestamp = r.timestamp;
+  sp.x = static_cast<float>(r.position_m[0]);
+  sp.y = static_cast<float>(r.position_m[1]);
+  sp.z = static_cast<float>(r.position_m[2]);
+  sp.vx = static_cast<float>(r.velocity_mps[0]);
+  sp.vy = static_cast<float>(r.velocity_mps[1]);
+  sp.vz = static_cast<float>(r.velocity_mps[2]);
+  for (int i = 0; i < 3; ++i) {
+    sp.acceleration[i] = static_cast<float>(r.acceleration_mps2[i]);
+    sp.thrust[i] = kNaNf;
+  }
+  // x_M = y_M x z_M with z_M down: its heading is atan2(-y_north, y_east) of the lateral axis.
+  const double yn = r.lateral_axis[0], ye = r.lateral_axis[1];
+  sp.yaw = std::hypot(yn, ye) > 1e-6 ? static_cast<float>(std::atan2(-yn, ye)) : kNaNf;
+  sp.yawspeed = kNaNf;
+  return sp;
+}
+
 msg::VehicleAttitude attitude(const msg::VehicleState& s) {
   msg::VehicleAttitude a{};
   a.timestamp = s.timestamp;

@@ -35,6 +35,8 @@ msg::VehicleAngularVelocity angular_velocity(const msg::VehicleState& s);
 msg::VehicleRatesSetpoint rates_setpoint(const msg::RateSetpoint& r, double max_total_thrust_n);
 msg::VehicleAttitudeSetpoint attitude_setpoint(const msg::MpcCommand& c, double max_total_thrust_n);
 msg::VehicleGpsPosition gps_position(const msg::SensorGnss& g, const Home& home);
+// The reference the MPC tracks; yaw from its lateral axis (y of the multicopter frame).
+msg::VehicleLocalPositionSetpoint local_position_setpoint(const msg::TrajectoryReference& r);
 // max_motor_thrust_n: one motor at full throttle.
 msg::ActuatorMotors actuator_motors(const msg::MotorThrust& m, double max_motor_thrust_n);
 

@@ -62,6 +62,7 @@ class Px4TopicsModule final : public module::Module, public wq::WorkItem {
     while (reference_sub_.update(&ref)) {
       reference_ = ref;
       changed = true;
+      count(position_sp_pub_.publish(local_position_setpoint(ref)));
     }
     msg::CommanderStatus c{};
     bool status_new = false;
@@ -105,6 +106,7 @@ class Px4TopicsModule final : public module::Module, public wq::WorkItem {
   bus::Publication<msg::VehicleAngularVelocity> angular_velocity_pub_{0};
   bus::Publication<msg::VehicleRatesSetpoint> rates_pub_{0};
   bus::Publication<msg::VehicleAttitudeSetpoint> attitude_sp_pub_{0};
+  bus::Publication<msg::VehicleLocalPositionSetpoint> position_sp_pub_{0};
   bus::Publication<msg::VehicleGpsPosition> gps_pub_{0};
   bus::Publication<msg::ActuatorMotors> motors_pub_{0};
   bus::Publication<msg::VehicleStatus> status_pub_{0};

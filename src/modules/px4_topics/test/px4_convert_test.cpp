@@ -97,6 +97,31 @@ TEST(Px4Convert, SetpointsAreNormalizedAlongTheThrustAxis) {
   EXPECT_FLOAT_EQ(a.thrust_body[2], -0.25f);
 }
 
+TEST(Px4Convert, PositionSetpointIsTheTrackedReference) {
+  R r{};
+  r.timestamp = 3000;
+  r.position_m[0] = 4.0;
+  r.position_m[2] = -12.0;
+  r.velocity_mps[1] = 11.5;
+  r.acceleration_mps2[0] = -2.0;
+  r.lateral_axis[0] = -1.0;  // right wing pointing South: the multicopter x axis points East
+  const msg::VehicleLocalPositionSetpoint sp = local_position_setpoint(r);
+  EXPECT_EQ(sp.timestamp, 3000u);
+  EXPECT_FLOAT_EQ(sp.x, 4.0f);
+  EXPECT_FLOAT_EQ(sp.y, 0.0f);
+  EXPECT_FLOAT_EQ(sp.z, -12.0f);
+  EXPECT_FLOAT_EQ(sp.vy, 11.5f);
+  EXPECT_FLOAT_EQ(sp.acceleration[0], -2.0f);
+  EXPECT_NEAR(sp.yaw, M_PI / 2, 1e-6);
+  EXPECT_TRUE(std::isnan(sp.thrust[2]));
+  EXPECT_TRUE(std::isnan(sp.yawspeed));
+  r.lateral_axis[0] = 0.0;
+  r.lateral_axis[1] = 1.0;  // right wing East: facing North
+  EXPECT_NEAR(local_position_setpoint(r).yaw, 0.0, 1e-6);
+  r.lateral_axis[1] = 0.0;  // no lateral axis: no heading
+  EXPECT_TRUE(std::isnan(local_position_setpoint(r).yaw));
+}
+
 TEST(Px4Convert, MotorsAreNaNWhenDisarmedAndNormalizedWhenArmed) {
   msg::MotorThrust m{};
   m.timestamp = 9;
