@@ -17,6 +17,7 @@ publications:
   - {topic: wind_estimate, rate_hz: 10, qos: telemetry}
   - {topic: mpc_status, rate_hz: 10, qos: telemetry}
   - {topic: mpc_timing, rate_hz: 10, qos: telemetry}
+  - {topic: battery_status, rate_hz: 1, qos: telemetry}
   - {topic: dds_bridge_status, rate_hz: 0, qos: event}
   - {topic: vehicle_command_ack, rate_hz: 0, qos: event}
   - {topic: log_message, rate_hz: 0, qos: event}

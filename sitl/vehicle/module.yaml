@@ -61,3 +61,43 @@ parameters:
     min: 0
     max: 1
     description: Plant truth. The vehicle carries a pitot-static airspeed sensor along x_b (sensor_airspeed, 50 Hz; sitl/sensors/airspeed.hpp). Most tail-sitters carry none.
+  SIM_BAT_CELLS:
+    type: int32
+    default: 4
+    min: 1
+    max: 14
+    description: Plant truth. LiPo cells in series of the flight battery (4S 16.8 V full).
+  SIM_BAT_CAP:
+    type: float
+    default: 5000.0
+    min: 10.0
+    max: 50000.0
+    unit: mAh
+    description: Plant truth. Capacity of the flight battery.
+  SIM_BAT_R:
+    type: float
+    default: 0.025
+    min: 0.001
+    max: 1.0
+    unit: Ohm
+    description: Plant truth. Internal resistance of the whole pack (the voltage sags by R I under load).
+  SIM_BAT_AVI_W:
+    type: float
+    default: 15.0
+    min: 0.0
+    max: 200.0
+    unit: W
+    description: Plant truth. Power of the avionics (companion computer, radio, sensors) drawn besides the motors.
+  SIM_PROP_D:
+    type: float
+    default: 0.254
+    min: 0.05
+    max: 1.0
+    unit: m
+    description: Plant truth. Propeller diameter, for the rotors' electrical power (momentum theory).
+  SIM_PWR_EFF:
+    type: float
+    default: 0.5
+    min: 0.1
+    max: 1.0
+    description: Plant truth. Rotor figure of merit times motor and ESC efficiency (electrical power = ideal induced power / this).

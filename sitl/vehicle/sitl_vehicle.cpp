@@ -1,5 +1,6 @@
 #include "vehicle/sitl_vehicle.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "aero/airframe_loader.hpp"
@@ -21,6 +22,12 @@ SitlVehicleConfig SitlVehicleConfig::from_params() {
   c.plant.geometry.torque_coefficient_m = param::get(param::Id::SIM_CM);
   c.dshot_timeout_s = param::get(param::Id::SIM_DSHOT_TOUT);
   c.pitot = param::get_bool(param::Id::SIM_PITOT_EN);
+  c.battery.cells = param::get_int(param::Id::SIM_BAT_CELLS);
+  c.battery.capacity_mah = param::get(param::Id::SIM_BAT_CAP);
+  c.battery.internal_resistance_ohm = param::get(param::Id::SIM_BAT_R);
+  c.battery.avionics_w = param::get(param::Id::SIM_BAT_AVI_W);
+  c.rotor_power.rotor_diameter_m = param::get(param::Id::SIM_PROP_D);
+  c.rotor_power.efficiency = param::get(param::Id::SIM_PWR_EFF);
   return c;
 }
 
@@ -30,6 +37,12 @@ bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
     *error = std::string("plant parameters: ") + e;
     return false;
   }
+  if (const char* e = battery::pack_params_error(cfg.battery)) {
+    *error = std::string("battery: ") + e;
+    return false;
+  }
+  battery_ = std::make_unique<battery::Pack>(cfg.battery);
+  battery_drawn_us_ = next_battery_us_ = 0;
   const double steps = 1e6 / cfg.physics_rate_hz;
   if (!(cfg.physics_rate_hz > 0.0) || std::fabs(steps - std::round(steps)) > 1e-9) {
     *error = "physics rate must give a whole number of microseconds per step";
@@ -214,6 +227,7 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
     for (int i = 0; i < 3; ++i) m.field_gauss[i] = static_cast<float>(field[i]);
     mag_pub_.publish(m);
   }
+  update_battery(t_us);
   if (pitot_) {
     const double air_x = (tr.attitude_b_to_ned.conjugate() * (tr.velocity_ned_mps - wind_ned_)).x();
     if (auto s = pitot_->update(t_us, air_x, faults_.pitot)) {
@@ -225,6 +239,28 @@ void SitlVehicle::publish_sensors(uint64_t t_us) {
       airspeed_pub_.publish(m);
     }
   }
+}
+
+void SitlVehicle::update_battery(uint64_t t_us) {
+  const PlantOutputs& o = plant_->outputs();
+  double motors_w = 0.0;
+  for (int i = 0; i < kNumMotors; ++i)
+    motors_w += battery::rotor_power_w(o.motor_thrust_n[i], cfg_.rotor_power);
+  if (t_us > battery_drawn_us_)
+    battery_->draw(motors_w, static_cast<double>(t_us - battery_drawn_us_) * 1e-6);
+  battery_drawn_us_ = t_us;
+  if (t_us < next_battery_us_) return;
+  next_battery_us_ = t_us + 100000;  // 10 Hz, as a power module reports
+  msg::BatteryStatus b{};
+  b.timestamp = t_us;
+  b.voltage_v = static_cast<float>(battery_->voltage_v());
+  b.current_a = static_cast<float>(battery_->current_a());
+  b.discharged_mah = static_cast<float>(battery_->discharged_mah());
+  b.remaining = static_cast<float>(battery_->state_of_charge());
+  b.capacity = static_cast<uint16_t>(std::min(65535.0, cfg_.battery.capacity_mah));
+  b.cell_count = static_cast<uint8_t>(cfg_.battery.cells);
+  b.connected = true;
+  battery_pub_.publish(b);
 }
 
 void SitlVehicle::apply_actuators(uint64_t t_us) {

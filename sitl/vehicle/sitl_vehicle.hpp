@@ -1,7 +1,8 @@
 #pragma once
 // The simulated vehicle as the firmware sees it: a CVODE plant, its sensors and the wind,
 // connected to the firmware only through bus topics. Inputs: dshot_frames (decoded, CRC
-// checked). Outputs: sensor_imu, sensor_gnss, sensor_baro, sensor_mag, sim_ground_truth.
+// checked). Outputs: sensor_imu, sensor_gnss, sensor_baro, sensor_mag, sensor_airspeed,
+// battery_status (the power module's reading of the simulated pack), sim_ground_truth.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "aero/aero_model.hpp"
 #include "apflight/msg/topics.hpp"
+#include "battery/battery.hpp"
 #include "bus/topic.hpp"
 #include "plant/plant.hpp"
 #include "sensors/airspeed.hpp"
@@ -36,6 +38,8 @@ struct SitlVehicleConfig {
   double start_motor_thrust_n = 0.0;
   bool pitot = false;  // a pitot-static airspeed sensor along x_b (SIM_PITOT_EN)
   sensors::AirspeedParams pitot_params;
+  battery::PackParams battery;
+  battery::RotorPowerParams rotor_power;
 
   // Plant geometry, motors and physics rate from the SIM_* parameters.
   static SitlVehicleConfig from_params();
@@ -92,6 +96,8 @@ class SitlVehicle {
 
  private:
   sensors::VehicleTruth truth(uint64_t t_us);
+  // Draws the motors' and avionics' power from the pack up to t_us; publishes at 10 Hz.
+  void update_battery(uint64_t t_us);
   // The IMU's specific force with the injected bias step, vibration and clipping.
   Eigen::Vector3d faulty_accel_mps2(const Eigen::Vector3d& accel_b_mps2, uint64_t t_us,
                                     bool* clipped) const;
@@ -115,12 +121,16 @@ class SitlVehicle {
   std::array<uint64_t, kNumMotors> last_valid_frame_us_{};
   SensorFaults faults_;
   SitlVehicleStats stats_;
+  std::unique_ptr<battery::Pack> battery_;
+  uint64_t battery_drawn_us_ = 0;  // the pack has supplied the motors up to this time
+  uint64_t next_battery_us_ = 0;
   bus::Subscription<msg::DshotFrames> dshot_sub_{0};
   bus::Publication<msg::SensorImu> imu_pub_{0};
   bus::Publication<msg::SensorGnss> gnss_pub_{0};
   bus::Publication<msg::SensorBaro> baro_pub_{0};
   bus::Publication<msg::SensorMag> mag_pub_{0};
   bus::Publication<msg::SensorAirspeed> airspeed_pub_{0};
+  bus::Publication<msg::BatteryStatus> battery_pub_{0};
   bus::Publication<msg::SimGroundTruth> truth_pub_{0};
 };
 

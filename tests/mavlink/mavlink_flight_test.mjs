@@ -28,7 +28,7 @@ function check(cond, what) {
   if (!cond) failures.push(what);
 }
 const TELEMETRY = ['HEARTBEAT', 'SYS_STATUS', 'GPS_RAW_INT', 'ATTITUDE', 'ATTITUDE_QUATERNION',
-  'LOCAL_POSITION_NED', 'GLOBAL_POSITION_INT', 'VFR_HUD', 'EXTENDED_SYS_STATE'];
+  'LOCAL_POSITION_NED', 'GLOBAL_POSITION_INT', 'VFR_HUD', 'EXTENDED_SYS_STATE', 'BATTERY_STATUS'];
 const MAV = { ARM: 400, TAKEOFF: 22, LAND: 21, RTL: 20, MISSION_START: 300 };
 
 const nextOf = (gcs, name, pred = () => true, ms = 5000) => gcs.waitFor((n, d) => n === name && pred(d), ms, name).then((r) => r.data);
@@ -109,6 +109,14 @@ async function flight(gcs) {
   check(pos.z < -2.5 && pos.z > -3.5, `holds the take-off height set at run time (3 m): z ${pos.z.toFixed(2)} m`);
   const ext = await nextOf(gcs, 'EXTENDED_SYS_STATE');
   check(ext.landedState === 2 && ext.vtolState === 3, `EXTENDED_SYS_STATE in air, multicopter: ${ext.landedState}, ${ext.vtolState}`);
+  // The simulated 4S pack in the hover: under load below its 16.8 V, drawing motor current.
+  const bat = await nextOf(gcs, 'BATTERY_STATUS');
+  const sys = await nextOf(gcs, 'SYS_STATUS');
+  check(bat.voltages[0] > 13200 && bat.voltages[0] < 16800 && bat.currentBattery > 500 &&
+        bat.batteryRemaining > 0 && bat.batteryRemaining <= 100 && bat.currentConsumed >= 0,
+        `BATTERY_STATUS in the hover: ${bat.voltages[0]} mV, ${bat.currentBattery} cA, ${bat.batteryRemaining} %, ${bat.currentConsumed} mAh`);
+  check(Math.abs(sys.voltageBattery - bat.voltages[0]) < 500 && Math.abs(sys.batteryRemaining - bat.batteryRemaining) <= 1,
+        `SYS_STATUS battery: ${sys.voltageBattery} mV, ${sys.batteryRemaining} %`);
   const notInFlight = statusText(gcs, /COM_TKO_HEIGHT: cannot change in flight/);
   await gcs.send(paramSetMessage('COM_TKO_HEIGHT', 4, PARAM_TYPE_REAL32));
   check(!!(await notInFlight.catch(() => null)), 'PARAM_SET in the air of a parameter not declared in_flight: refused');

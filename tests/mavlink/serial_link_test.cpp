@@ -132,7 +132,7 @@ TEST(MavlinkSerial, TelemetryParametersAndCommandsOverAPty) {
   EXPECT_EQ(ack.result, mav::kResultUnsupported);
   EXPECT_EQ(ack.target_system, 255);
   EXPECT_EQ(ground.stats().bad_checksum, 0u);  // nothing the vehicle sent was damaged
-  EXPECT_NE(vehicle.log().find("telemetry 3575 of 5760 bytes/s (62 %)"), std::string::npos)
+  EXPECT_NE(vehicle.log().find("telemetry 3671 of 5760 bytes/s (64 %)"), std::string::npos)
       << vehicle.log();
 }
 
@@ -144,7 +144,7 @@ TEST(MavlinkSerial, ALinkBudgetOverTheBaudRateIsWarnedAtStartUp) {
   ASSERT_TRUE(start_vehicle(ground, 9600, 67, &vehicle, &hb));
   EXPECT_NE(vehicle->log().find("WARNING: serial " + ground.device() +
                                 " at 9600 baud carries 960 bytes/s, the telemetry streams need "
-                                "3575 (372 %)"),
+                                "3671 (382 %)"),
             std::string::npos)
       << vehicle->log();
 }

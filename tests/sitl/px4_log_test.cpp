@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -94,7 +95,8 @@ class Px4Log {
         std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js --samples " +
             "vehicle_local_position,vehicle_attitude,vehicle_angular_velocity," +
             "vehicle_rates_setpoint,vehicle_attitude_setpoint,vehicle_gps_position," +
-            "vehicle_status,actuator_motors,vehicle_local_position_setpoint " + ulog + " > " + dump,
+            "vehicle_status,actuator_motors,vehicle_local_position_setpoint,battery_status " +
+            ulog + " > " + dump,
         &out);
     EXPECT_EQ(rc, 0) << out;
     if (rc != 0) return false;
@@ -114,6 +116,7 @@ class Px4Log {
   static void check_position_setpoint();
   static void check_gps();
   static void check_status();
+  static void check_battery();
 
  private:
   // The foxglove subscription of a PX4 topic (fails the test if absent).
@@ -161,6 +164,8 @@ void Px4Log::check_topics_and_field_names() {
        {"timestamp", "arming_state", "nav_state", "vehicle_type", "is_vtol", "is_vtol_tailsitter",
         "in_transition_mode", "in_transition_to_fw"}},
       {"actuator_motors", {"timestamp", "control"}},
+      {"battery_status",
+       {"timestamp", "voltage_v", "current_a", "discharged_mah", "remaining", "connected"}},
   };
   for (const auto& [topic, fields] : expected) {
     const json& sub = px4(topic);
@@ -318,6 +323,30 @@ void Px4Log::check_gps() {
   EXPECT_EQ(matched, static_cast<int>(px4("vehicle_gps_position")["samples"].size()));
 }
 
+// The simulated 4S pack over the flight: it sags under load and recovers at rest, its charge
+// falls, and the mAh drawn are the current integrated over time.
+void Px4Log::check_battery() {
+  const json& b = px4("battery_status")["samples"];
+  ASSERT_GT(b.size(), 10u);
+  double integrated_mah = 0.0, max_current_a = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const json& s = b[i];
+    EXPECT_TRUE(s["connected"].get<bool>());
+    EXPECT_GT(num(s["voltage_v"]), 4 * 3.3);
+    EXPECT_LE(num(s["voltage_v"]), 16.8);
+    max_current_a = std::max(max_current_a, num(s["current_a"]));
+    if (i == 0) continue;
+    const json& p = b[i - 1];
+    EXPECT_LE(num(s["remaining"]), num(p["remaining"]));
+    const double dt_s = (num(s["timestamp"]) - num(p["timestamp"])) * 1e-6;
+    integrated_mah += 0.5 * (num(s["current_a"]) + num(p["current_a"])) * dt_s / 3.6;
+  }
+  const double drawn_mah = num(b.back()["discharged_mah"]) - num(b.front()["discharged_mah"]);
+  EXPECT_NEAR(drawn_mah, integrated_mah, 0.05 * drawn_mah);
+  EXPECT_GT(max_current_a, 10.0);  // the motors in flight, not only the avionics
+  EXPECT_LT(num(b.back()["remaining"]), num(b.front()["remaining"]));
+}
+
 void Px4Log::check_status() {
   // commander NAV_* -> PX4 NAVIGATION_STATE_*: hold/idle -> AUTO_LOITER, take-off, mission, land.
   const std::map<int, int> px4_mode = {{0, 4}, {1, 4}, {2, 17}, {3, 4}, {4, 3}, {5, 18}};
@@ -375,6 +404,37 @@ TEST(Px4Log, DefaultFlightLogsPx4TopicsThatMatchTheProjectTopics) {
     SCOPED_TRACE("vehicle_status");
     Px4Log::check_status();
   }
+  {
+    SCOPED_TRACE("battery_status");
+    Px4Log::check_battery();
+  }
+}
+
+// A pack too small for the flight: the commander warns once at BAT_LOW_THR and once at
+// BAT_CRIT_THR; the warnings are in the log (and so on STATUSTEXT and DDS log_message).
+TEST(Px4Log, LowBatteryIsWarnedOnceAtEachLevel) {
+  const apflight::test_support::FlightRun f =
+      apflight::test_support::fly("battery_low", "--scenario hover --param SIM_BAT_CAP=60");
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  const char* src = std::getenv("APFLIGHT_SOURCE_DIR");
+  ASSERT_NE(src, nullptr);
+  std::string out;
+  ASSERT_EQ(apflight::test_support::run_command(std::string("node ") + src +
+                                                    "/tools/ulog_reader/dump_ulog.js " + f.out_dir +
+                                                    "/flight_000.ulg",
+                                                &out),
+            0)
+      << out;
+  const json dump = json::parse(out.substr(0, out.find('\n')), nullptr, false);
+  ASSERT_TRUE(dump.is_object()) << out;
+  int low = 0, critical = 0;
+  for (const auto& l : dump["logs"]) {
+    const std::string m = l["message"].get<std::string>();
+    low += m.rfind("battery low: ", 0) == 0 ? 1 : 0;
+    critical += m.rfind("battery critical: ", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(low, 1) << dump["logs"].dump();
+  EXPECT_EQ(critical, 1) << dump["logs"].dump();
 }
 
 }  // namespace

@@ -1,2 +1,3 @@
-apflight_library(NAME commander SOURCES commander.cpp DEPENDS Eigen3::Eigen)
-apflight_test(NAME commander SOURCES test/commander_test.cpp DEPENDS apflight::commander)
+apflight_library(NAME commander SOURCES commander.cpp battery_warning.cpp DEPENDS Eigen3::Eigen)
+apflight_test(NAME commander SOURCES test/commander_test.cpp test/battery_warning_test.cpp
+  DEPENDS apflight::commander)

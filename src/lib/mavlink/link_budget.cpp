@@ -19,7 +19,7 @@ constexpr std::size_t frames_bytes() {
 std::size_t stream_frame_bytes(Stream s) {
   switch (s) {
     case Stream::kHeartbeat: return frames_bytes<Heartbeat>();
-    case Stream::kSysStatus: return frames_bytes<SysStatus, ExtendedSysState>();
+    case Stream::kSysStatus: return frames_bytes<SysStatus, ExtendedSysState, BatteryStatus>();
     case Stream::kAttitude: return frames_bytes<Attitude, AttitudeQuaternion>();
     case Stream::kPosition: return frames_bytes<LocalPositionNed, GlobalPositionInt>();
     case Stream::kGps: return frames_bytes<GpsRawInt>();

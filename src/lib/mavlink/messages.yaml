@@ -203,3 +203,16 @@ STATUSTEXT:
   extensions:
     - [id, uint16_t]
     - [chunk_seq, uint8_t]
+BATTERY_STATUS:
+  id: 147
+  crc_extra: 154
+  fields:
+    - [id, uint8_t]
+    - [battery_function, uint8_t]
+    - [type, uint8_t]
+    - [temperature, int16_t]
+    - [voltages, uint16_t, 10]
+    - [current_battery, int16_t]
+    - [current_consumed, int32_t]
+    - [energy_consumed, int32_t]
+    - [battery_remaining, int8_t]

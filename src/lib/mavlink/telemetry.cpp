@@ -104,11 +104,45 @@ SysStatus sys_status(const VehicleView& v) {
   if (!v.state_valid) health &= ~(kSensorAttitudeStabilization | kSensorXyPositionControl);
   if (!v.gnss.present || v.gnss.fix_type < 3) health &= ~kSensorGps;
   m.onboard_control_sensors_health = health;
-  m.voltage_battery = std::numeric_limits<uint16_t>::max();  // the simulator has no battery
-  m.current_battery = -1;
-  m.battery_remaining = -1;
+  const BatteryStatus b = battery_status(v);
+  m.voltage_battery = b.voltages[0];
+  m.current_battery = b.current_battery;
+  m.battery_remaining = b.battery_remaining;
   m.drop_rate_comm = v.comm_drop_rate_centipercent;
   m.errors_comm = v.comm_errors;
+  return m;
+}
+
+namespace {
+// value * scale rounded into T's range; `unknown` when not finite or out of it.
+template <class T>
+T scaled(double value, double scale, T unknown) {
+  const double x = std::round(value * scale);
+  if (!std::isfinite(x) || x < std::numeric_limits<T>::lowest() ||
+      x > std::numeric_limits<T>::max())
+    return unknown;
+  return static_cast<T>(x);
+}
+}  // namespace
+
+BatteryStatus battery_status(const VehicleView& v) {
+  constexpr uint16_t kNoVoltage = std::numeric_limits<uint16_t>::max();
+  BatteryStatus m;
+  m.battery_function = 1;  // MAV_BATTERY_FUNCTION_ALL
+  m.type = 3;              // MAV_BATTERY_TYPE_LIPO
+  m.temperature = std::numeric_limits<int16_t>::max();
+  for (uint16_t& cell : m.voltages) cell = kNoVoltage;
+  m.current_battery = -1;
+  m.current_consumed = -1;
+  m.energy_consumed = -1;
+  m.battery_remaining = -1;
+  if (!v.battery.present) return m;
+  // The pack's voltage in the first cell field (as PX4 sends a pack without cell readings).
+  m.voltages[0] = scaled<uint16_t>(v.battery.voltage_v, 1000.0, kNoVoltage);
+  m.current_battery = scaled<int16_t>(v.battery.current_a, 100.0, -1);
+  m.current_consumed = scaled<int32_t>(v.battery.discharged_mah, 1.0, -1);
+  const double pct = std::clamp(v.battery.remaining, 0.0, 1.0) * 100.0;
+  m.battery_remaining = std::isfinite(v.battery.remaining) ? scaled<int8_t>(pct, 1.0, -1) : -1;
   return m;
 }
 

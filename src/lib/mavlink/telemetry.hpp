@@ -20,6 +20,14 @@ struct Home {
   double altitude_m = 0.0;  // above mean sea level, of the local NED origin
 };
 
+struct BatteryView {
+  bool present = false;
+  double voltage_v = 0.0;
+  double current_a = 0.0;
+  double discharged_mah = 0.0;
+  double remaining = 0.0;  // 0 .. 1
+};
+
 struct GnssView {
   bool present = false;
   uint8_t fix_type = 0;  // GPS_FIX_TYPE (0 none, 3 3-D, 6 RTK fixed): as sensor_gnss
@@ -43,6 +51,7 @@ struct VehicleView {
   bool airspeed_present = false;
   double airspeed_mps = 0.0;
   double throttle_fraction = 0.0;  // mean motor thrust over the maximum, 0 .. 1
+  BatteryView battery;
   Home home;
   uint16_t comm_drop_rate_centipercent = 0;
   uint16_t comm_errors = 0;
@@ -56,6 +65,8 @@ LocalPositionNed local_position_ned(const VehicleView& v);
 GlobalPositionInt global_position_int(const VehicleView& v);
 GpsRawInt gps_raw_int(const VehicleView& v);
 VfrHud vfr_hud(const VehicleView& v);
+// The flight battery (id 0, all-flight, LiPo); without a reading every value is "unknown".
+BatteryStatus battery_status(const VehicleView& v);
 
 // VTOL state from the thrust axis' tilt from vertical, with hysteresis: the transitions are the
 // band between the hover and the level-flight tilt, named by where the vehicle came from.

@@ -8,6 +8,7 @@
 
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
+#include "commander/battery_warning.hpp"
 #include "commander/commander.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -100,6 +101,25 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
       changed_ = true;
     }
     if (changed_ || now - last_status_us_ >= kStatusPeriodUs) publish_status(now);
+    check_battery();
+  }
+
+  // A warning each time the flight battery's charge falls through BAT_LOW_THR / BAT_CRIT_THR.
+  void check_battery() {
+    msg::BatteryStatus b{};
+    if (!battery_sub_.update(&b) || !b.connected) return;
+    const double remaining = static_cast<double>(b.remaining);
+    if (!battery_warning_.update(remaining, param::get(param::Id::BAT_LOW_THR),
+                                 param::get(param::Id::BAT_CRIT_THR)))
+      return;
+    const bool critical = battery_warning_.level() == commander::BatteryWarning::kCritical;
+    msg::LogMessage lm{};
+    lm.timestamp = b.timestamp;
+    lm.severity = critical ? 2 : 4;  // critical, warning
+    std::snprintf(lm.text, sizeof(lm.text), "battery %s: %.0f %% remaining, %.2f V",
+                  commander::to_string(battery_warning_.level()), 100.0 * remaining,
+                  static_cast<double>(b.voltage_v));
+    log_pub_.publish(lm);
   }
 
   bool reconfigure() {
@@ -295,6 +315,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::MpcStatus> mpc_status_sub_{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};
+  bus::Subscription<msg::BatteryStatus> battery_sub_{0};
+  commander::BatteryWarningLatch battery_warning_;
   bus::Publication<msg::CommanderStatus> status_pub_{0};
   bus::Publication<msg::VehicleCommandAck> ack_pub_{0};
   bus::Publication<msg::LogMessage> log_pub_{0};

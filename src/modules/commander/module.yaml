@@ -73,3 +73,17 @@ parameters:
     type: bool
     default: false
     description: Accept failure injection commands (vehicle_command CMD_INJECT_FAILURE, for SITL fault tests); never enable on a vehicle that flies people or property.
+  BAT_LOW_THR:
+    type: float
+    default: 0.15
+    min: 0.05
+    max: 0.5
+    description: Battery state of charge (battery_status.remaining) at which the commander warns "battery low" (log_message, STATUSTEXT); as PX4's BAT_LOW_THR. A warning only.
+    in_flight: true
+  BAT_CRIT_THR:
+    type: float
+    default: 0.07
+    min: 0.01
+    max: 0.5
+    description: Battery state of charge at which the commander warns "battery critical"; as PX4's BAT_CRIT_THR. A warning only (no return or landing is triggered).
+    in_flight: true

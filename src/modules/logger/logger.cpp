@@ -51,6 +51,7 @@ constexpr ProfileEntry kProfile[] = {
     {TopicId::vehicle_gps_position, 0, false},
     {TopicId::vehicle_status, 0, false},
     {TopicId::actuator_motors, 10000, false},
+    {TopicId::battery_status, 200000, false},
 };
 }  // namespace
 

@@ -235,6 +235,7 @@ class MavlinkModule final : public module::Module {
     if (schedule_.due(mav::Stream::kSysStatus, now)) {
       broadcast(mav::sys_status(v), now);
       broadcast(mav::extended_sys_state(v, vtol), now);
+      broadcast(mav::battery_status(v), now);
     }
     if (schedule_.due(mav::Stream::kAttitude, now)) {
       broadcast(mav::attitude(v), now);

@@ -65,6 +65,12 @@ void VehicleViewReader::read(uint64_t now_us, mavlink::VehicleView* v) {
   for (float t : motors_.thrust_n) thrust_n += std::isfinite(t) ? static_cast<double>(t) : 0.0;
   const double max_n = 4.0 * vehicle::motor_curve().max_thrust_n;
   v->throttle_fraction = fresh(motors_.timestamp, now_us) && max_n > 0.0 ? thrust_n / max_n : 0.0;
+  battery_sub_.copy(&battery_);
+  v->battery.present = battery_.connected && fresh(battery_.timestamp, now_us);
+  v->battery.voltage_v = static_cast<double>(battery_.voltage_v);
+  v->battery.current_a = static_cast<double>(battery_.current_a);
+  v->battery.discharged_mah = static_cast<double>(battery_.discharged_mah);
+  v->battery.remaining = static_cast<double>(battery_.remaining);
 }
 
 bool VehicleViewReader::airborne() const {

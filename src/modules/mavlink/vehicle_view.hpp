@@ -19,11 +19,13 @@ class VehicleViewReader {
   msg::SensorGnss gnss_{};
   msg::SensorAirspeed airspeed_{};
   msg::MotorThrust motors_{};
+  msg::BatteryStatus battery_{};
   bus::Subscription<msg::CommanderStatus> status_sub_{0};
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::SensorGnss> gnss_sub_{0};
   bus::Subscription<msg::SensorAirspeed> airspeed_sub_{0};
   bus::Subscription<msg::MotorThrust> motors_sub_{0};
+  bus::Subscription<msg::BatteryStatus> battery_sub_{0};
 };
 
 }  // namespace apflight::mavlink_module

@@ -17,7 +17,8 @@ std::array<double, StreamSchedule::kCount> rates(double hb, double sys, double a
 // 2-byte checksum, for every message of the stream.
 TEST(MavlinkLinkBudget, StreamFramesAreHeaderPayloadAndChecksum) {
   EXPECT_EQ(stream_frame_bytes(Stream::kHeartbeat), 10u + 9u + 2u);
-  EXPECT_EQ(stream_frame_bytes(Stream::kSysStatus), (10u + 31u + 2u) + (10u + 2u + 2u));
+  EXPECT_EQ(stream_frame_bytes(Stream::kSysStatus),
+            (10u + 31u + 2u) + (10u + 2u + 2u) + (10u + 36u + 2u));
   EXPECT_EQ(stream_frame_bytes(Stream::kAttitude), (10u + 28u + 2u) + (10u + 48u + 2u));
   EXPECT_EQ(stream_frame_bytes(Stream::kPosition), (10u + 28u + 2u) + (10u + 28u + 2u));
   EXPECT_EQ(stream_frame_bytes(Stream::kGps), 10u + 52u + 2u);
@@ -27,7 +28,7 @@ TEST(MavlinkLinkBudget, StreamFramesAreHeaderPayloadAndChecksum) {
 TEST(MavlinkLinkBudget, RatesAgainstTheBaudRate) {
   // The module's defaults: 1, 2, 20, 10, 5, 10 Hz.
   const auto defaults = rates(1.0, 2.0, 20.0, 10.0, 5.0, 10.0);
-  const double need = 21.0 + 2.0 * 57.0 + 20.0 * 100.0 + 10.0 * 80.0 + 5.0 * 64.0 + 10.0 * 32.0;
+  const double need = 21.0 + 2.0 * 105.0 + 20.0 * 100.0 + 10.0 * 80.0 + 5.0 * 64.0 + 10.0 * 32.0;
   const LinkBudget at_57600 = link_budget(defaults, 57600);
   EXPECT_DOUBLE_EQ(at_57600.needed_bytes_per_s, need);
   EXPECT_DOUBLE_EQ(at_57600.capacity_bytes_per_s, 5760.0);  // 8N1: 10 bits a byte

@@ -116,3 +116,31 @@ TEST(MavlinkTelemetry, NonFiniteValuesBecomeUnknownNotGarbage) {
   EXPECT_EQ(global_position_int(v).lat, INT32_MAX);
   EXPECT_EQ(gps_raw_int(v).eph, UINT16_MAX);
 }
+
+TEST(MavlinkTelemetry, BatteryInMavlinkUnitsOrUnknown) {
+  VehicleView v;
+  BatteryStatus none = battery_status(v);
+  EXPECT_EQ(none.voltages[0], 65535);
+  EXPECT_EQ(none.current_battery, -1);
+  EXPECT_EQ(none.battery_remaining, -1);
+  EXPECT_EQ(sys_status(v).voltage_battery, 65535);
+  v.battery = {true, 15.234, 21.57, 812.4, 0.634};
+  const BatteryStatus b = battery_status(v);
+  EXPECT_EQ(b.voltages[0], 15234);  // mV
+  for (int i = 1; i < 10; ++i) EXPECT_EQ(b.voltages[i], 65535);
+  EXPECT_EQ(b.current_battery, 2157);  // cA
+  EXPECT_EQ(b.current_consumed, 812);  // mAh
+  EXPECT_EQ(b.battery_remaining, 63);  // %
+  EXPECT_EQ(b.type, 3);                // LiPo
+  const SysStatus s = sys_status(v);
+  EXPECT_EQ(s.voltage_battery, 15234);
+  EXPECT_EQ(s.current_battery, 2157);
+  EXPECT_EQ(s.battery_remaining, 63);
+  // Not finite or out of the field's range: unknown, never a wrapped value.
+  v.battery = {true, std::nan(""), 1e6, std::nan(""), std::nan("")};
+  const BatteryStatus bad = battery_status(v);
+  EXPECT_EQ(bad.voltages[0], 65535);
+  EXPECT_EQ(bad.current_battery, -1);
+  EXPECT_EQ(bad.current_consumed, -1);
+  EXPECT_EQ(bad.battery_remaining, -1);
+}
