@@ -17,7 +17,7 @@ const [mode, sitl, out, secondsArg] = process.argv.slice(2);
 const seconds = secondsArg !== undefined ? Number(secondsArg) : mode === 'flood' ? 30 : 20;
 const sleep = (ms) => new Promise((res) => setTimeout(res, ms));
 // The configured rates (module.yaml defaults of MAV_RATE_*; HEARTBEAT is fixed at 1 Hz).
-const RATES = { HEARTBEAT: 1, SYS_STATUS: 2, EXTENDED_SYS_STATE: 2, ATTITUDE: 20, ATTITUDE_QUATERNION: 20,
+const RATES = { HEARTBEAT: 1, SYS_STATUS: 2, EXTENDED_SYS_STATE: 2, BATTERY_STATUS: 2, ATTITUDE: 20, ATTITUDE_QUATERNION: 20,
   LOCAL_POSITION_NED: 10, GLOBAL_POSITION_INT: 10, GPS_RAW_INT: 5, VFR_HUD: 10 };
 
 // Rate of the arrivals in [t0, t1]: intervals over the time they span (no count quantization).
