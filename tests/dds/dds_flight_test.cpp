@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "apflight_gcs/gcs_link.hpp"
 #include "apflight_gcs/param_command.hpp"
@@ -270,8 +271,36 @@ TEST(DdsFlight, ParametersNotDeclaredInFlightAreRefusedInTheAir) {
   EXPECT_EQ(apflight::gcs::param_set(link, "MAV_SYS_ID", "2", 10.0), 1);
   EXPECT_EQ(apflight::gcs::param_set(link, "MAV_RATE_POS", "5", 10.0), 0);
   EXPECT_EQ(apflight::gcs::param_get(link, "MAV_RATE_POS", 10.0), 0);
-  // Malformed requests never reach the parameter table.
+  // By index (how apflight-gcs asks again for a value a list lost): the table's parameter, or
+  // a refusal past its end.
   using apflight::msg::ParameterRequest;
+  using apflight::msg::ParameterValue;
+  std::vector<ParameterValue> values;
+  link.set_observer([&](const apflight::gcs::Received& r) {
+    if (r.entry->id == apflight::msg::TopicId::parameter_value)
+      values.push_back(*static_cast<const ParameterValue*>(r.data));
+  });
+  auto answer_to = [&](uint32_t seq, ParameterValue* out) {
+    for (const ParameterValue& v : values) {
+      if (v.sequence != seq) continue;
+      *out = v;
+      return true;
+    }
+    return false;
+  };
+  ParameterValue v{};
+  const uint32_t by_index = link.send_parameter_request(ParameterRequest::KIND_GET, "", 3);
+  ASSERT_TRUE(poll_until(link, 10.0, [&] { return answer_to(by_index, &v); }));
+  EXPECT_EQ(v.result, ParameterValue::RESULT_ACCEPTED);
+  EXPECT_STREQ(v.name, apflight::param::kDefs[3].name);
+  EXPECT_EQ(v.index, 3);
+  const uint32_t past_end = link.send_parameter_request(
+      ParameterRequest::KIND_GET, "", static_cast<uint16_t>(apflight::param::kParamCount));
+  ASSERT_TRUE(poll_until(link, 10.0, [&] { return answer_to(past_end, &v); }));
+  EXPECT_EQ(v.result, ParameterValue::RESULT_UNKNOWN);
+  EXPECT_NE(std::string(v.reason_text).find("no parameter at index"), std::string::npos);
+  link.set_observer({});
+  // Malformed requests never reach the parameter table.
   const uint32_t rejected_before = link.bridge.rejected_in;
   const uint32_t bad_kind = link.send_parameter_request(9, "MAV_SYS_ID");
   ASSERT_NE(bad_kind, 0u);
