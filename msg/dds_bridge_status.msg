@@ -17,3 +17,4 @@ uint8 last_reason           # offboard_validation::Reason of the latest rejectio
 uint8 last_rejected_topic   # TOPIC_* of the latest rejection
 uint8 TOPIC_VEHICLE_COMMAND = 1
 uint8 TOPIC_TRAJECTORY = 2
+uint8 TOPIC_MISSION_REQUEST = 3

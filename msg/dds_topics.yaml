@@ -21,6 +21,8 @@ publications:
   - {topic: vehicle_command_ack, rate_hz: 0, qos: event}
   - {topic: log_message, rate_hz: 0, qos: event}
   - {topic: trajectory, rate_hz: 0, qos: state}
+  - {topic: mission_ack, rate_hz: 0, qos: event}
 subscriptions:
   - {topic: vehicle_command, qos: command}
   - {topic: trajectory, qos: state}
+  - {topic: mission_request, qos: command}

@@ -5,5 +5,7 @@ uint64 timestamp            # [us]
 float64[64] duration_s
 float64[1536] coefficients  # 64 pieces x 8 coefficients x 3 axes
 float64[3] start_position_m # p(0), for the commander's start-distance check [m]
+uint64 start_time_us        # vehicle time of p(0) when the trajectory takes over in flight [us]; 0: CMD_MISSION_START sets it
 uint32 trajectory_id        # changes with every upload
+uint32 continues_trajectory_id  # the active trajectory this one takes over from at start_time_us (0: none)
 uint16 piece_count

@@ -15,6 +15,8 @@ uint16 CMD_MISSION_START = 4    # fly the loaded trajectory
 uint16 CMD_HOLD = 5
 uint16 CMD_LAND = 6
 uint16 CMD_LINK_HEARTBEAT = 7   # offboard link keep-alive
+uint16 CMD_GOTO = 9               # replan to param[0..2] = N, E, D [m] and hold there (planner module)
+uint16 CMD_RETURN = 10            # replan back to the first mission's start point and hold (planner module)
 uint16 CMD_INJECT_FAILURE = 8   # test only, needs SYS_FAILURE_EN: param[0] FAILURE_UNIT_*, [1] FAILURE_TYPE_*, [2] cycles
 uint8 FAILURE_UNIT_MPC = 1      # the MPC module's solver
 uint8 FAILURE_TYPE_FAIL = 1     # the solve reports failure (its result is discarded)

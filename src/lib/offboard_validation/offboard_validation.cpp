@@ -64,6 +64,20 @@ Verdict check_command(uint16_t command, const double (&param)[4], const CommandR
   return Verdict{};
 }
 
+Verdict check_mission_request(uint8_t kind, uint8_t max_kind, long text_length, long capacity,
+                              const double (&target_ned_m)[3]) {
+  if (kind > max_kind) return refuse(Reason::kParamOutOfRange, "mission kind %u unknown", kind);
+  if (text_length < 0 || text_length >= capacity) {
+    return refuse(Reason::kParamOutOfRange, "mission text length %ld not in 0..%ld", text_length,
+                  capacity - 1);
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(target_ned_m[i]))
+      return refuse(Reason::kNonFinite, "target_ned_m[%d] is not finite", i);
+  }
+  return Verdict{};
+}
+
 Verdict check_trajectory(const TrajectoryView& t, const VehiclePosition& vehicle,
                          const TrajectoryLimits& limits) {
   if (t.piece_count < 1 || t.piece_count > t.capacity) {

@@ -75,4 +75,10 @@ struct VehiclePosition {
 Verdict check_trajectory(const TrajectoryView& t, const VehiclePosition& vehicle,
                          const TrajectoryLimits& limits);
 
+// A mission request (the planner parses and plans it; here only what the bridge can check
+// without planning): a known kind (0..max_kind), a text length within the capacity (leaving
+// room for the NUL), a finite goto target.
+Verdict check_mission_request(uint8_t kind, uint8_t max_kind, long text_length, long capacity,
+                              const double (&target_ned_m)[3]);
+
 }  // namespace apflight::offboard_validation

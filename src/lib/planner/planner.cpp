@@ -162,12 +162,19 @@ PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense
   if (!finite_vec(problem.start_ned_m) || !finite_vec(problem.end_ned_m)) {
     return fail("start/end position is not finite");
   }
+  const bool start_at_rest = problem.start_velocity_mps.isZero(0.0) &&
+                             problem.start_acceleration_mps2.isZero(0.0) &&
+                             problem.start_jerk_mps3.isZero(0.0);
+  if (!finite_vec(problem.start_velocity_mps) || !finite_vec(problem.start_acceleration_mps2) ||
+      !finite_vec(problem.start_jerk_mps3)) {
+    return fail("start velocity/acceleration/jerk is not finite");
+  }
   const size_t nw = problem.waypoints_ned_m.size();
   if (nw + 1 > static_cast<size_t>(trajectory::kMaxPieces))
     return fail("more than 64 pieces requested");
   if (problem.corridors.size() != nw)
     return fail("need exactly one corridor per intermediate waypoint");
-  if (nw == 0 && (problem.start_ned_m - problem.end_ned_m).norm() < 1e-9) {
+  if (nw == 0 && start_at_rest && (problem.start_ned_m - problem.end_ned_m).norm() < 1e-9) {
     // Hover: nothing to optimise, the vehicle holds the start point.
     if (!std::isfinite(problem.hover_duration_s) || problem.hover_duration_s <= 0.0 ||
         problem.hover_duration_s > trajectory::kMaxPieceDuration_s) {

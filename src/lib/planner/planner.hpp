@@ -70,9 +70,14 @@ struct PlannerConfig {
 // Returns an empty string when cfg is usable, else what is wrong.
 std::string validate(const PlannerConfig& cfg);
 
-// The optimisation problem: rest-to-rest from start to end through M-1 intermediate waypoints.
+// The optimisation problem: from start to end (at rest) through M-1 intermediate waypoints.
+// The start is at rest too unless a start velocity, acceleration or jerk is given (a replan in
+// flight starts from the state of the reference it takes over from, planner/replan.hpp).
 struct PlanProblem {
   Eigen::Vector3d start_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d start_velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d start_acceleration_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d start_jerk_mps3 = Eigen::Vector3d::Zero();
   Eigen::Vector3d end_ned_m = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> waypoints_ned_m;  // initial guess of the intermediate waypoints
   std::vector<HPolytope> corridors;              // one per intermediate waypoint, must contain it

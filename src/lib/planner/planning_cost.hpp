@@ -36,6 +36,9 @@ class PlanningCost {
     num_pieces_ = static_cast<int>(maps_.size()) + 1;
     minco::BoundaryPvaj head = minco::BoundaryPvaj::Zero(), tail = minco::BoundaryPvaj::Zero();
     head.col(0) = problem.start_ned_m;
+    head.col(1) = problem.start_velocity_mps;
+    head.col(2) = problem.start_acceleration_mps2;
+    head.col(3) = problem.start_jerk_mps3;
     tail.col(0) = problem.end_ned_m;
     mc_.setup(head, tail, num_pieces_);
     int off = 0;

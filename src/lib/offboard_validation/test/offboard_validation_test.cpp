@@ -155,3 +155,18 @@ TEST(OffboardValidation, Commands) {
   p[0] = kNaN;  // NaN must not slip through the range comparison
   EXPECT_EQ(ov::check_command(3, p, rules, 2).reason, ov::Reason::kNonFinite);
 }
+
+TEST(OffboardValidation, MissionRequests) {
+  const double target[3] = {10.0, 0.0, -10.0};
+  EXPECT_TRUE(ov::check_mission_request(0, 2, 100, 3072, target).ok());
+  EXPECT_TRUE(ov::check_mission_request(2, 2, 0, 3072, target).ok());
+  EXPECT_EQ(ov::check_mission_request(3, 2, 0, 3072, target).reason, ov::Reason::kParamOutOfRange);
+  // The text must leave room for its NUL.
+  EXPECT_EQ(ov::check_mission_request(0, 2, 3072, 3072, target).reason,
+            ov::Reason::kParamOutOfRange);
+  EXPECT_TRUE(ov::check_mission_request(0, 2, 3071, 3072, target).ok());
+  const double nan_target[3] = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+  const ov::Verdict v = ov::check_mission_request(1, 2, 0, 3072, nan_target);
+  EXPECT_EQ(v.reason, ov::Reason::kNonFinite);
+  EXPECT_NE(std::strstr(v.text, "target_ned_m[1]"), nullptr) << v.text;
+}
