@@ -21,16 +21,18 @@
 
 namespace apflight::wq {
 
-enum class QueueId : uint8_t { kRateCtrl, kEstimator, kMpc, kLpDefault, kLogger, kCount };
+enum class QueueId : uint8_t { kRateCtrl, kEstimator, kMpc, kLpDefault, kLogger, kPlanner, kCount };
 inline constexpr int kQueueCount = static_cast<int>(QueueId::kCount);
 
 struct QueueConfig {
   const char* name;
   int rt_priority;  // SCHED_FIFO priority in threaded real-time mode (higher runs first)
 };
-// PX4-like order: the inner loop first, logging last.
-inline constexpr QueueConfig kQueueConfigs[kQueueCount] = {
-    {"rate_ctrl", 90}, {"estimator", 80}, {"mpc", 70}, {"lp_default", 30}, {"logger", 10}};
+// PX4-like order: the inner loop first, logging last; the onboard planner's optimisations
+// (tens of ms) run below everything, logging included.
+inline constexpr QueueConfig kQueueConfigs[kQueueCount] = {{"rate_ctrl", 90}, {"estimator", 80},
+                                                           {"mpc", 70},       {"lp_default", 30},
+                                                           {"logger", 10},    {"lp_planner", 5}};
 
 class WorkQueue;
 
@@ -135,8 +137,8 @@ class WorkQueue {
 };
 
 struct ThreadOptions {
-  bool realtime = false;                                 // SCHED_FIFO priorities + mlockall
-  std::array<int, kQueueCount> cpu{-1, -1, -1, -1, -1};  // CPU to pin each queue to, -1: any
+  bool realtime = false;                                     // SCHED_FIFO priorities + mlockall
+  std::array<int, kQueueCount> cpu{-1, -1, -1, -1, -1, -1};  // CPU to pin each queue to, -1: any
 };
 
 // What start_threads could not grant (each also reported on stderr).

@@ -180,7 +180,7 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     Eigen::Vector3d rate = Eigen::Vector3d::Zero();
     double thrust = 0.0;
     if (lt_ && mission_.active(status_)) {
-      const double t = trajectory_msg::MissionTrajectory::mission_time_s(status_, now);
+      const double t = mission_.mission_time_s(status_, now);
       const trajectory::TrajectorySample r = reference(now, 0.0, p, true);
       const linear_transition::LinearTransitionOutput out =
           lt_->update(schedule_, t, p, v, q, r.position_m.z(), r.velocity_mps.z(),
@@ -279,7 +279,7 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
                                          bool record) {
     trajectory::TrajectorySample r;
     if (mission_.active(status_)) {
-      const double t = trajectory_msg::MissionTrajectory::mission_time_s(status_, now) + dt_s;
+      const double t = mission_.mission_time_s(status_, now) + dt_s;
       const double T = mission_.trajectory().total_duration_s();
       r = mission_.trajectory().sample(std::clamp(t, 0.0, T));
       if (t > T) r.velocity_mps.setZero(), r.acceleration_mps2.setZero(), r.jerk_mps3.setZero();

@@ -130,7 +130,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
                                ms.status == msg::MpcStatus::STATUS_QP_MAX_ITER);
     s.mpc_command_fresh =
         have_cmd && mc.valid && time::age_us(mc.timestamp, now) <= mpc_timeout_us_;
-    if (trajectory_sub_.update(&trajectory_) || trajectory_.piece_count > 0) {
+    if (trajectory_sub_.update(&trajectory_)) adopt_handover(now);
+    if (trajectory_.piece_count > 0) {
       s.trajectory_loaded = trajectory_.piece_count > 0;
       s.trajectory_start_ned_m =
           Eigen::Vector3d(trajectory_.start_position_m[0], trajectory_.start_position_m[1],
@@ -152,12 +153,32 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     return s;
   }
 
+  // A trajectory that continues the active one (a replan in flight) becomes the mission's,
+  // on its own clock; it equals the old reference up to its hand-over, so nothing steps.
+  void adopt_handover(uint64_t now) {
+    if (commander_.state() != State::kMission || trajectory_.start_time_us == 0 ||
+        trajectory_.continues_trajectory_id != mission_trajectory_id_)
+      return;
+    mission_start_us_ = trajectory_.start_time_us;
+    mission_trajectory_id_ = trajectory_.trajectory_id;
+    changed_ = true;
+    msg::LogMessage lm{};
+    lm.timestamp = now;
+    lm.severity = 6;
+    std::snprintf(lm.text, sizeof(lm.text), "commander: hand-over to trajectory %u (from %u)",
+                  trajectory_.trajectory_id, trajectory_.continues_trajectory_id);
+    log_pub_.publish(lm);
+  }
+
   void handle(const msg::VehicleCommand& c, const commander::CommanderStatus& s) {
     if (c.source == msg::VehicleCommand::SOURCE_OFFBOARD) {
       link_seen_ = true;
       last_heartbeat_us_ = time::now_us();
     }
     if (c.command == msg::VehicleCommand::CMD_LINK_HEARTBEAT) return;
+    // Planned and answered (mission_ack) by the planner module.
+    if (c.command == msg::VehicleCommand::CMD_GOTO || c.command == msg::VehicleCommand::CMD_RETURN)
+      return;
     if (c.command == msg::VehicleCommand::CMD_INJECT_FAILURE) {
       // Acted on by the module that owns the unit (e.g. mpc); only acknowledged here.
       const bool enabled = param::get_bool(param::Id::SYS_FAILURE_EN);

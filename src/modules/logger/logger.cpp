@@ -37,6 +37,10 @@ constexpr ProfileEntry kProfile[] = {
     {TopicId::sensor_mag, 0, false},
     {TopicId::dshot_frames, 10000, false},
     {TopicId::trajectory, 0, false},
+    // Every plan asked for and its answer. The answer's plan_ms is wall-clock, but a log
+    // without the plans would not show them: a flight with replans is not bit-reproducible.
+    {TopicId::mission_request, 0, false},
+    {TopicId::mission_ack, 0, false},
     {TopicId::work_queue_status, 0, true},
     {TopicId::wind_estimate, 50000, false},
     {TopicId::sensor_airspeed, 0, false},

@@ -273,7 +273,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   void set_references(uint64_t t_us, const mpc::MpcState& ms) {
     const double dt = mpc_.stage_dt_s();
     if (mission_.active(status_)) {
-      const double t0 = trajectory_msg::MissionTrajectory::mission_time_s(status_, t_us);
+      const double t0 = mission_.mission_time_s(status_, t_us);
       for (int k = 0; k <= mpc_.num_stages(); ++k) {
         const mpc::StageReference r =
             mpc::sample_stage_reference(mission_.trajectory(), t0 + k * dt, flat_cfg_, wind_ned_);

@@ -13,17 +13,23 @@ bool MissionTrajectory::take(const msg::Trajectory& m) {
   if (from_message(m, &t) != trajectory::TrajectoryError::kNone) return false;
   trajectory_ = t;
   trajectory_id_ = m.trajectory_id;
+  continues_id_ = m.start_time_us != 0 ? m.continues_trajectory_id : 0;
+  start_time_us_ = m.start_time_us;
   phases_ = trajectory::flight_phase_times(trajectory_);
   return true;
 }
 
 bool MissionTrajectory::active(const msg::CommanderStatus& status) const {
-  return status.nav_state == msg::CommanderStatus::NAV_MISSION && !trajectory_.empty() &&
-         status.trajectory_id == trajectory_id_ && status.mission_start_us != 0;
+  const bool ours = status.trajectory_id == trajectory_id_ ||
+                    (continues_id_ != 0 && status.trajectory_id == continues_id_);
+  return status.nav_state == msg::CommanderStatus::NAV_MISSION && !trajectory_.empty() && ours &&
+         status.mission_start_us != 0;
 }
 
-double MissionTrajectory::mission_time_s(const msg::CommanderStatus& status, uint64_t now_us) {
-  return static_cast<double>(static_cast<int64_t>(now_us - status.mission_start_us)) * 1e-6;
+double MissionTrajectory::mission_time_s(const msg::CommanderStatus& status,
+                                         uint64_t now_us) const {
+  const uint64_t start_us = start_time_us_ != 0 ? start_time_us_ : status.mission_start_us;
+  return static_cast<double>(static_cast<int64_t>(now_us - start_us)) * 1e-6;
 }
 
 bool MissionTrajectory::departure_heading_rad(double* heading_rad) const {

@@ -21,11 +21,14 @@ class MissionTrajectory {
   const trajectory::PolyTrajectory& trajectory() const { return trajectory_; }
   bool empty() const { return trajectory_.empty(); }
 
-  // The commander flies this trajectory now: a started mission with its id.
+  // The commander flies this trajectory now: a started mission with its id, or a hand-over
+  // that continues the commander's trajectory (taken here before the commander adopted it:
+  // the two are the same reference up to the hand-over).
   bool active(const msg::CommanderStatus& status) const;
 
-  // Seconds since the mission start at now_us (negative before it).
-  static double mission_time_s(const msg::CommanderStatus& status, uint64_t now_us);
+  // This trajectory's time at now_us: seconds since its start (a hand-over's start time, else
+  // the mission start; negative before it).
+  double mission_time_s(const msg::CommanderStatus& status, uint64_t now_us) const;
 
   // The direction the trajectory departs in (its first second), so that a hover reference
   // agrees with how the vehicle will leave; false if it departs vertically or is empty.
@@ -40,6 +43,8 @@ class MissionTrajectory {
   trajectory::PolyTrajectory trajectory_;
   trajectory::FlightPhaseTimes phases_;
   uint32_t trajectory_id_ = 0;
+  uint32_t continues_id_ = 0;
+  uint64_t start_time_us_ = 0;
 };
 
 // The point to hold outside a mission: the commander's hold point in NAV_HOLD, else (take-off,

@@ -38,7 +38,7 @@ parameters:
     default: -1
     min: -1
     max: 255
-    description: CPU the lp_default queue thread is pinned to (-1 any CPU).
+    description: CPU the lp_default and lp_planner queue threads are pinned to (-1 any CPU).
   WQ_CPU_LOG:
     type: int32
     default: -1

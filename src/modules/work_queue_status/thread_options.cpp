@@ -14,6 +14,7 @@ wq::ThreadOptions thread_options_from_params(bool realtime) {
   opt.cpu[static_cast<int>(wq::QueueId::kMpc)] = param::get_int(param::Id::WQ_CPU_MPC);
   opt.cpu[static_cast<int>(wq::QueueId::kLpDefault)] = param::get_int(param::Id::WQ_CPU_LP);
   opt.cpu[static_cast<int>(wq::QueueId::kLogger)] = param::get_int(param::Id::WQ_CPU_LOG);
+  opt.cpu[static_cast<int>(wq::QueueId::kPlanner)] = param::get_int(param::Id::WQ_CPU_LP);
   return opt;
 }
 

@@ -44,6 +44,27 @@ TEST(MissionTrajectory, ActiveOnlyForTheCommandersStartedMission) {
   EXPECT_FALSE(mt.active(hold));
 }
 
+// A replan in flight: trajectory 8 continues 7 from 5 s (vehicle time). It is active while the
+// commander still reports 7 and after it adopted 8, on its own clock either way; a trajectory
+// that continues another one is not active.
+TEST(MissionTrajectory, HandOverIsActiveOnItsOwnClockBeforeAndAfterTheCommanderAdoptsIt) {
+  MissionTrajectory mt;
+  msg::Trajectory handover = line_message(8);
+  handover.start_time_us = 5'000'000;
+  handover.continues_trajectory_id = 7;
+  ASSERT_TRUE(mt.take(handover));
+  const msg::CommanderStatus before = in_mission(7, 2'000'000);
+  EXPECT_TRUE(mt.active(before));
+  EXPECT_NEAR(mt.mission_time_s(before, 6'000'000), 1.0, 1e-12);
+  const msg::CommanderStatus after = in_mission(8, 5'000'000);
+  EXPECT_TRUE(mt.active(after));
+  EXPECT_NEAR(mt.mission_time_s(after, 6'000'000), 1.0, 1e-12);
+  EXPECT_FALSE(mt.active(in_mission(6, 2'000'000)));
+  handover.start_time_us = 0;  // not a hand-over: continues_trajectory_id means nothing
+  ASSERT_TRUE(mt.take(handover));
+  EXPECT_FALSE(mt.active(before));
+}
+
 TEST(MissionTrajectory, KeepsThePreviousTrajectoryOnABadMessage) {
   MissionTrajectory mt;
   ASSERT_TRUE(mt.take(line_message(7)));
@@ -57,9 +78,9 @@ TEST(MissionTrajectory, KeepsThePreviousTrajectoryOnABadMessage) {
 
 TEST(MissionTrajectory, ClockHeadingAndPhases) {
   const msg::CommanderStatus s = in_mission(7, 2'000'000);
-  EXPECT_NEAR(MissionTrajectory::mission_time_s(s, 3'500'000), 1.5, 1e-12);
-  EXPECT_NEAR(MissionTrajectory::mission_time_s(s, 1'000'000), -1.0, 1e-12);  // before the start
   MissionTrajectory mt;
+  EXPECT_NEAR(mt.mission_time_s(s, 3'500'000), 1.5, 1e-12);
+  EXPECT_NEAR(mt.mission_time_s(s, 1'000'000), -1.0, 1e-12);  // before the start
   double heading = 123.0;
   EXPECT_FALSE(mt.departure_heading_rad(&heading));
   EXPECT_EQ(heading, 123.0);
