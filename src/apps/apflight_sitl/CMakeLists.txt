@@ -1,6 +1,6 @@
 # apflight-sitl: the stack + the simulated vehicle in lockstep.
 add_executable(apflight_sitl main.cpp flight_operator.cpp flight_metrics.cpp faults.cpp invariants.cpp
-  offboard_flight.cpp)
+  offboard_flight.cpp active_reference.cpp replan_script.cpp)
 target_include_directories(apflight_sitl PRIVATE ${CMAKE_SOURCE_DIR}/src/apps)
 target_link_libraries(apflight_sitl PRIVATE apflight_modules apflight::sitl_vehicle apflight::planner
   apflight::trajectory apflight::trajectory_json apflight::trajectory_msg apflight::work_queue_options apflight::cli nlohmann_json::nlohmann_json

@@ -24,17 +24,20 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "aero/airframe_loader.hpp"
 #include "apflight/msg/topics.hpp"
+#include "apflight_sitl/active_reference.hpp"
 #include "apflight_sitl/crash_check.hpp"
 #include "apflight_sitl/faults.hpp"
 #include "apflight_sitl/flight_metrics.hpp"
 #include "apflight_sitl/flight_operator.hpp"
 #include "apflight_sitl/invariants.hpp"
 #include "apflight_sitl/offboard_flight.hpp"
+#include "apflight_sitl/replan_script.hpp"
 #include "bus/topic.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -82,6 +85,9 @@ struct Options {
   bool quiet = false;
   bool offboard = false;
   sitl_app::OffboardOptions offboard_options;
+  double replan_every_s = 0.0;
+  int replan_count = 1;
+  std::string replan_mission;  // scenario name or path; empty: the flight's scenario
 };
 
 // --controller names in the order of the CTL_CONTROLLER values.
@@ -210,6 +216,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-time", o.offboard_options.max_sim_s,
                  "--offboard: stop after this many simulated seconds")
       ->check(CLI::Range(1.0, 36000.0));
+  app.add_option("--replan-every", o.replan_every_s,
+                 "upload a mission every S s of the mission (0: never): the vehicle replans in "
+                 "flight from its active reference")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--replan-count", o.replan_count, "number of --replan-every uploads")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--replan-mission", o.replan_mission,
+                 "scenario name or YAML path uploaded by --replan-every, sent as it is (its own "
+                 "speed_mps) (default: the flight's scenario file)");
   if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
     return rc;
 
@@ -262,6 +277,20 @@ int main(int argc, char** argv) {
   const planner::ScenarioLoadResult sc =
       planner::load_scenario_file(planner::scenario_path(o.scenario_dir, o.scenario), ov);
   if (!sc.ok) return fail_input(sc.error);
+  sitl_app::ReplanOptions replan_options;
+  replan_options.every_s = o.replan_every_s;
+  replan_options.count = o.replan_count;
+  if (o.replan_every_s > 0.0) {
+    const std::string path = planner::scenario_path(
+        o.scenario_dir, o.replan_mission.empty() ? o.scenario : o.replan_mission);
+    std::ifstream f(path);
+    std::stringstream text;
+    text << f.rdbuf();
+    if (!f || text.str().empty()) return fail_input("cannot read --replan-mission " + path);
+    if (text.str().size() >= sizeof(msg::MissionRequest::scenario_yaml))
+      return fail_input(path + " is longer than a mission_request holds");
+    replan_options.mission_yaml = text.str();
+  }
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) return fail_input("cannot create " + o.out + ": " + ec.message());
@@ -332,6 +361,8 @@ int main(int argc, char** argv) {
   sitl_app::FlightOperator op(traj, -start.z());
   sitl_app::FlightMetrics metrics;
   metrics.set_phases(phase_times, traj.total_duration_s());
+  sitl_app::ActiveReference reference;
+  sitl_app::ReplanScript replans(replan_options);
   bus::Subscription<msg::MpcTiming> timing_sub{0};
   bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
   bus::Subscription<msg::VehicleState> state_sub{0};
@@ -345,8 +376,13 @@ int main(int argc, char** argv) {
   // metric samples fall on plant steps (the mission's start, stamped by the commander's
   // thread, is not on that grid: tracking is sampled on the plant's grid instead).
   const uint64_t t_start_us = o.realtime ? (time::now_us() / 10000 + 2) * 10000 : 0;
+  // Each replan may restart a mission as long as the first.
+  const double replan_allowance_s =
+      replans.enabled() ? o.replan_count * (o.replan_every_s + traj.total_duration_s() + 30.0)
+                        : 0.0;
   const uint64_t max_us =
-      t_start_us + static_cast<uint64_t>((traj.total_duration_s() + 150.0) * 1e6);
+      t_start_us +
+      static_cast<uint64_t>((traj.total_duration_s() + 150.0 + replan_allowance_s) * 1e6);
   if (o.realtime) {
     mgr.start_threads(work_queue_status::thread_options_from_params(true));
     raise_simulator_priority();
@@ -370,6 +406,8 @@ int main(int argc, char** argv) {
     vehicle.apply_actuators(t_us);
     invariants.step(t_us);
     op.step(t_us);
+    reference.update();
+    replans.step(t_us, op.mission_start_us(), reference);
 
     msg::MpcTiming mt{};
     while (timing_sub.update(&mt)) metrics.add_mpc_timing(static_cast<double>(mt.total_us));
@@ -392,9 +430,11 @@ int main(int argc, char** argv) {
     if (op.in_mission() && t_us >= op.mission_start_us() &&
         (t_us - (o.realtime ? t_start_us : op.mission_start_us())) % 10000 == 0) {
       const double tt = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
-      if (tt <= traj.total_duration_s()) {
-        metrics.add_tracking(tt, ps.position_ned_m, traj.position(tt), po.air.beta_rad,
-                             po.air.alpha_rad, po.air.airspeed_mps, ps.velocity_ned_mps.norm());
+      Eigen::Vector3d p_ref;
+      if (reference.position_at(t_us, &p_ref)) {
+        metrics.add_tracking(tt, ps.position_ned_m, p_ref, po.air.beta_rad, po.air.alpha_rad,
+                             po.air.airspeed_mps, ps.velocity_ned_mps.norm());
+        replans.add_tracking(t_us, (ps.position_ned_m - p_ref).norm());
         msg::WindEstimate we{};
         if (wind_sub.copy(&we)) {
           metrics.add_wind_estimate(
@@ -470,7 +510,8 @@ int main(int argc, char** argv) {
                           {"estimator", deadline_misses(wq::QueueId::kEstimator)},
                           {"mpc", deadline_misses(wq::QueueId::kMpc)},
                           {"lp_default", deadline_misses(wq::QueueId::kLpDefault)},
-                          {"logger", deadline_misses(wq::QueueId::kLogger)}};
+                          {"logger", deadline_misses(wq::QueueId::kLogger)},
+                          {"lp_planner", deadline_misses(wq::QueueId::kPlanner)}};
   j["dshot"] = {{"frames", vehicle.stats().dshot_frames},
                 {"bad_crc", vehicle.stats().dshot_bad_crc}};
   const double sim_s = static_cast<double>(t_us - t_start_us) * 1e-6;
@@ -484,6 +525,7 @@ int main(int argc, char** argv) {
                                    {"max", sim_wake_late.max_us()}};
   }
   j["plan_ms"] = plan_ms;
+  if (replans.enabled()) j["replans"] = replans.to_json();
   j["invariants"] = invariants.to_json();
   if (!injector.empty()) {
     j["faults"] = injector.to_json(flight_safe);
@@ -532,6 +574,7 @@ int main(int argc, char** argv) {
                 static_cast<double>(sim_wake_late.max_us()));
     std::printf("  work queues (real-time mode):\n%s", status);
   }
+  replans.print(stdout);
   if (metrics.crashed()) std::printf("  CRASHED: %s\n", metrics.crash_reason().c_str());
   if (!op.failure().empty()) std::printf("  operator: %s\n", op.failure().c_str());
   if (!invariants.ok()) {
