@@ -38,6 +38,8 @@ if(TARGET apflight_sitl)
   else()
     apflight_test(NAME sitl_flight SOURCES sitl/sitl_flight_test.cpp DEPENDS nlohmann_json::nlohmann_json apflight_test_support apflight::ulog TIMEOUT 600 LABELS integration)
     add_dependencies(test_sitl_flight apflight_sitl apflight_ulog_tool)
+    apflight_test(NAME replan_flight SOURCES sitl/replan_flight_test.cpp DEPENDS nlohmann_json::nlohmann_json apflight_test_support TIMEOUT 300 LABELS integration)
+    add_dependencies(test_replan_flight apflight_sitl)
     apflight_test(NAME px4_log SOURCES sitl/px4_log_test.cpp DEPENDS nlohmann_json::nlohmann_json apflight_test_support apflight::ulog apflight::geo Eigen3::Eigen TIMEOUT 600 LABELS integration)
     add_dependencies(test_px4_log apflight_sitl)
     if(TARGET apflight_gcs AND TARGET apflight_plan)
@@ -57,6 +59,9 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
     DEPENDS apflight_gcs_lib apflight::offboard_validation nlohmann_json::nlohmann_json apflight_test_support
     TIMEOUT 300 LABELS integration SERIAL)
   add_dependencies(test_dds_flight apflight_sitl apflight_gcs)
+  apflight_test(NAME dds_mission SOURCES dds/dds_mission_test.cpp DEPENDS apflight_gcs_lib
+    TIMEOUT 200 LABELS integration SERIAL)
+  add_dependencies(test_dds_mission apflight_sitl apflight_gcs)
   apflight_test(NAME dds_security SOURCES dds/dds_security_test.cpp
     DEPENDS apflight_gcs_lib apflight_test_support TIMEOUT 120 LABELS integration)
   add_dependencies(test_dds_security apflight_sitl apflight_gcs)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 
@@ -131,10 +132,24 @@ void GcsLink::handle_answers(const dds::TopicEntry& e, const void* data) {
     answers_.push_back(
         {a->sequence, a->result == msg::VehicleCommandAck::RESULT_ACCEPTED,
          std::string(a->reason_text, strnlen(a->reason_text, sizeof(a->reason_text)))});
+  } else if (e.id == msg::TopicId::mission_ack) {
+    const auto* a = static_cast<const msg::MissionAck*>(data);
+    const bool ok = a->result == msg::MissionAck::RESULT_ACCEPTED;
+    char text[256];
+    if (ok) {
+      std::snprintf(text, sizeof text, "trajectory %u, %.1f s, planned in %.1f ms%s",
+                    a->trajectory_id, a->duration_s, a->plan_ms,
+                    a->handover_us != 0 ? ", takes over in flight" : ", start it with `start`");
+    } else {
+      std::snprintf(text, sizeof text, "%.*s", static_cast<int>(sizeof(a->reason_text)),
+                    a->reason_text);
+    }
+    answers_.push_back({a->sequence, ok, text});
   } else if (e.id == msg::TopicId::dds_bridge_status) {
     const auto* b = static_cast<const msg::DdsBridgeStatus*>(data);
     if (b->last_rejected_us != 0 && b->last_rejected_us != last_rejection_us_ &&
-        b->last_rejected_topic == msg::DdsBridgeStatus::TOPIC_VEHICLE_COMMAND) {
+        (b->last_rejected_topic == msg::DdsBridgeStatus::TOPIC_VEHICLE_COMMAND ||
+         b->last_rejected_topic == msg::DdsBridgeStatus::TOPIC_MISSION_REQUEST)) {
       answers_.push_back(
           {b->last_rejected_sequence, false, std::string("bridge: ") + b->last_reason_text});
     }
@@ -169,10 +184,33 @@ int GcsLink::poll(const std::function<void(const Received&)>& on_sample) {
 }
 
 uint32_t GcsLink::send_command(uint16_t command, double param0) {
+  const double param[4] = {param0, 0.0, 0.0, 0.0};
+  return send_command_params(command, param);
+}
+
+uint32_t GcsLink::send_mission_request(uint8_t kind, const std::string& scenario_yaml,
+                                       const double (&target_ned_m)[3]) {
+  msg::MissionRequest m{};
+  if (scenario_yaml.size() >= sizeof(m.scenario_yaml)) return 0;
+  m.timestamp = monotonic_us();
+  m.kind = kind;
+  m.source = msg::VehicleCommand::SOURCE_OFFBOARD;
+  m.sequence = next_sequence_++;
+  m.text_length = static_cast<uint16_t>(scenario_yaml.size());
+  std::memcpy(m.scenario_yaml, scenario_yaml.data(), scenario_yaml.size());
+  for (int a = 0; a < 3; ++a) m.target_ned_m[a] = target_ned_m[a];
+  for (const Endpoint& ep : endpoints_) {
+    if (ep.entry->id == msg::TopicId::mission_request && ep.entry->direction == dds::Direction::kIn)
+      return dds_write(ep.endpoint, &m) == DDS_RETCODE_OK ? m.sequence : 0;
+  }
+  return 0;
+}
+
+uint32_t GcsLink::send_command_params(uint16_t command, const double (&param)[4]) {
   msg::VehicleCommand c{};
   c.timestamp = monotonic_us();
   c.command = command;
-  c.param[0] = param0;
+  for (int i = 0; i < 4; ++i) c.param[i] = param[i];
   c.source = msg::VehicleCommand::SOURCE_OFFBOARD;
   c.sequence = next_sequence_++;
   for (const Endpoint& ep : endpoints_) {

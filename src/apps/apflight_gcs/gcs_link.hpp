@@ -50,6 +50,13 @@ class GcsLink {
   // Sends a command (source offboard); returns its sequence number, 0 if the write failed.
   uint32_t send_command(uint16_t command, double param0 = 0.0);
   bool send_trajectory(const msg::Trajectory& t);
+  // Sends a mission_request (the scenario YAML text for KIND_MISSION, the target for
+  // KIND_GOTO); returns its sequence number (answered in mission_ack), 0 if the write failed
+  // or the text does not fit.
+  uint32_t send_mission_request(uint8_t kind, const std::string& scenario_yaml,
+                                const double (&target_ned_m)[3]);
+  // Sends a command with all four parameters.
+  uint32_t send_command_params(uint16_t command, const double (&param)[4]);
   // Waits (polling, heartbeating) for the answer to a command: the commander's ack or
   // the bridge's rejection. True if accepted; *text says why not.
   bool wait_answer(uint32_t sequence, double timeout_s, std::string* text);

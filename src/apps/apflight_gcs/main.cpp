@@ -3,6 +3,8 @@
 //   apflight-gcs watch                      live telemetry page (a few times a second)
 //   apflight-gcs arm | takeoff [--height H] | land | hold | start
 //   apflight-gcs upload traj.json           upload a trajectory (trajectory_json format)
+//   apflight-gcs mission upload FILE.yaml   the vehicle plans the scenario (in flight: replans)
+//   apflight-gcs goto N E D | return        replan to a point / back to the first mission's start
 //   apflight-gcs record FILE                every received sample as JSON lines
 //   apflight-gcs plan-and-fly --scenario circle --speed 12   plan on the ground, fly it
 //   apflight-gcs list                       vehicles on the domain
@@ -15,8 +17,10 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "apflight_gcs/fly.hpp"
 #include "apflight_gcs/gcs_link.hpp"
@@ -87,6 +91,21 @@ int upload(gcs::GcsLink& link, const trajectory::PolyTrajectory& t, double timeo
   return 1;
 }
 
+// Sends a mission_request and prints the planner's answer (mission_ack) or the bridge's
+// rejection.
+int send_mission(gcs::GcsLink& link, uint8_t kind, const std::string& yaml,
+                 const double (&target)[3], const char* what, double timeout_s) {
+  const uint32_t seq = link.send_mission_request(kind, yaml, target);
+  if (seq == 0) {
+    std::printf("%s: DDS write failed\n", what);
+    return 1;
+  }
+  std::string text;
+  const bool ok = link.wait_answer(seq, timeout_s, &text);
+  std::printf("%s: %s (%s)\n", what, ok ? "accepted" : "REFUSED", text.c_str());
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -124,6 +143,20 @@ int main(int argc, char** argv) {
   app.add_subcommand("upload", "upload a trajectory JSON file")
       ->add_option("file", traj_file, "trajectory JSON")
       ->required();
+  std::string mission_file;
+  auto* mission = app.add_subcommand("mission", "onboard planning");
+  mission->require_subcommand(1);
+  mission
+      ->add_subcommand("upload",
+                       "upload a scenario YAML: the vehicle plans it (in flight: replans)")
+      ->add_option("file", mission_file, "scenario YAML (sitl/scenarios format)")
+      ->required();
+  std::vector<double> goto_ned;
+  app.add_subcommand("goto", "replan to a point (NED, m) and hold there")
+      ->add_option("ned", goto_ned, "N E D [m]")
+      ->expected(3)
+      ->required();
+  app.add_subcommand("return", "replan back to the start point of the flight's first mission");
   std::string record_file;
   auto* rec = app.add_subcommand("record", "record telemetry as JSON lines");
   rec->add_option("file", record_file, "output file")->required();
@@ -154,6 +187,16 @@ int main(int argc, char** argv) {
 
   // Plan before joining the domain: planning errors are input errors.
   trajectory::PolyTrajectory traj;
+  std::string mission_yaml;
+  if (cmd == "mission") {
+    std::ifstream f(mission_file);
+    std::stringstream text;
+    text << f.rdbuf();
+    if (!f || text.str().empty()) return bad_input("cannot read " + mission_file);
+    if (text.str().size() >= sizeof(msg::MissionRequest::scenario_yaml))
+      return bad_input(mission_file + " is longer than a mission_request holds");
+    mission_yaml = text.str();
+  }
   if (cmd == "upload" || (cmd == "plan-and-fly" && !traj_file.empty())) {
     const auto r = trajectory::read_trajectory_file(traj_file);
     if (!r.ok) return bad_input(r.error);
@@ -209,6 +252,22 @@ int main(int argc, char** argv) {
   if (cmd == "start")
     return send_one(link, VehicleCommand::CMD_MISSION_START, 0.0, "start", timeout_s);
   if (cmd == "upload") return upload(link, traj, timeout_s);
+  const double no_target[3] = {0.0, 0.0, 0.0};
+  if (cmd == "mission") {
+    return send_mission(link, msg::MissionRequest::KIND_MISSION, mission_yaml, no_target,
+                        "mission upload", timeout_s);
+  }
+  if (cmd == "goto") {
+    const double p[4] = {goto_ned[0], goto_ned[1], goto_ned[2], 0.0};
+    const uint32_t seq = link.send_command_params(VehicleCommand::CMD_GOTO, p);
+    std::string text;
+    const bool ok = seq != 0 && link.wait_answer(seq, timeout_s, &text);
+    std::printf("goto: %s (%s)\n", ok ? "accepted" : "REFUSED", text.c_str());
+    return ok ? 0 : 1;
+  }
+  if (cmd == "return") {
+    return send_mission(link, msg::MissionRequest::KIND_RETURN, "", no_target, "return", timeout_s);
+  }
   // plan-and-fly
   const nlohmann::json summary = gcs::fly(link, traj, fly_opts);
   if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2) << "\n";

@@ -506,6 +506,9 @@ int main(int argc, char** argv) {
   j["turbulence"] = o.turbulence;
   j["turbulence_w20_mps"] = turbulence_w20_mps;
   j["trajectory_s"] = traj.total_duration_s();
+  // Mission time flown against the active reference (tracking samples every 10 ms): longer
+  // than trajectory_s when a replan extended the mission.
+  j["tracking_s"] = static_cast<double>(metrics.whole().n) * 0.01;
   j["deadline_misses"] = {{"rate_ctrl", deadline_misses(wq::QueueId::kRateCtrl)},
                           {"estimator", deadline_misses(wq::QueueId::kEstimator)},
                           {"mpc", deadline_misses(wq::QueueId::kMpc)},

@@ -53,6 +53,8 @@ constexpr ov::CommandRule kCommandRules[] = {
     {VehicleCommand::CMD_HOLD, 0.0, 0.0},
     {VehicleCommand::CMD_LAND, 0.0, 0.0},
     {VehicleCommand::CMD_LINK_HEARTBEAT, 0.0, 0.0},
+    {VehicleCommand::CMD_GOTO, -20000.0, 20000.0},  // param[0..2]: N, E, D [m]
+    {VehicleCommand::CMD_RETURN, 0.0, 0.0},
 };
 constexpr int kCommandRuleCount =
     static_cast<int>(sizeof(kCommandRules) / sizeof(kCommandRules[0]));
@@ -309,6 +311,23 @@ class DdsBridge final : public module::Module {
         std::fill(t->duration_s + t->piece_count, t->duration_s + 64, 0.0);
         std::fill(t->coefficients + t->piece_count * 24, t->coefficients + 64 * 24, 0.0);
         t->timestamp = now;
+        // A trajectory from the ground is a mission to start, never a hand-over in flight
+        // (only the onboard planner cuts the active reference).
+        t->start_time_us = 0;
+        t->continues_trajectory_id = 0;
+      }
+    } else if (ep.entry->id == msg::TopicId::mission_request) {
+      auto* m = static_cast<msg::MissionRequest*>(sample);
+      topic = msg::DdsBridgeStatus::TOPIC_MISSION_REQUEST;
+      sequence = m->sequence;
+      v = ov::check_mission_request(m->kind, msg::MissionRequest::KIND_RETURN, m->text_length,
+                                    static_cast<long>(sizeof(m->scenario_yaml)), m->target_ned_m);
+      if (v.ok()) {
+        // The text ends at text_length, whatever follows it in the sample.
+        std::fill(m->scenario_yaml + m->text_length, m->scenario_yaml + sizeof(m->scenario_yaml),
+                  '\0');
+        m->source = VehicleCommand::SOURCE_OFFBOARD;
+        m->timestamp = now;
       }
     } else {
       // A subscription in dds_topics.yaml without a validation rule is never put on the bus.
