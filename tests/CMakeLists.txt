@@ -1,7 +1,7 @@
 # Integration tests that span several libraries, modules and processes, and the support code
 # shared by the libraries' own tests.
 add_library(apflight_test_support STATIC support/allocation_counter.cpp support/run_command.cpp
-  support/sitl_flight.cpp)
+  support/sitl_flight.cpp support/offboard_vehicle.cpp)
 target_link_libraries(apflight_test_support PUBLIC apflight_build_flags nlohmann_json::nlohmann_json)
 if(TARGET apflight_sitl)
   apflight_test(NAME rate_step SOURCES sitl/rate_step_test.cpp DEPENDS apflight_modules apflight::sitl_vehicle LABELS integration)
@@ -59,7 +59,7 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
     DEPENDS apflight_gcs_lib apflight::offboard_validation nlohmann_json::nlohmann_json apflight_test_support
     TIMEOUT 300 LABELS integration SERIAL)
   add_dependencies(test_dds_flight apflight_sitl apflight_gcs)
-  apflight_test(NAME dds_mission SOURCES dds/dds_mission_test.cpp DEPENDS apflight_gcs_lib
+  apflight_test(NAME dds_mission SOURCES dds/dds_mission_test.cpp DEPENDS apflight_gcs_lib apflight_test_support
     TIMEOUT 200 LABELS integration SERIAL)
   add_dependencies(test_dds_mission apflight_sitl apflight_gcs)
   apflight_test(NAME dds_security SOURCES dds/dds_security_test.cpp

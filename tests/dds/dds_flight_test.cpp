@@ -20,6 +20,7 @@
 
 #include "apflight_gcs/gcs_link.hpp"
 #include "offboard_validation/offboard_validation.hpp"
+#include "tests/support/offboard_vehicle.hpp"
 #include "tests/support/run_command.hpp"
 
 extern char** environ;
@@ -30,70 +31,15 @@ using apflight::gcs::monotonic_us;
 using apflight::msg::CommanderStatus;
 using apflight::msg::DdsBridgeStatus;
 using apflight::msg::VehicleCommand;
+using apflight::test_support::poll_until;
+using apflight::test_support::VehicleProcess;
 namespace ov = apflight::offboard_validation;
 
 namespace {
 
-std::string source_dir() {
-  const char* s = std::getenv("APFLIGHT_SOURCE_DIR");
-  return s ? s : "..";
-}
-
 std::string dds_env() {
-  return "CYCLONEDDS_URI=file://" + source_dir() + "/config/dds/cyclonedds_loopback.xml ";
+  return apflight::test_support::loopback_dds_env();
 }
-
-// A vehicle process in the background, killed (if still running) when the test ends.
-class VehicleProcess {
- public:
-  VehicleProcess(const std::string& name, int domain, const std::string& extra) {
-    out_ = "test_runs/" + name;
-    fs::remove_all(out_);
-    fs::create_directories(out_);
-    const std::string cmd = dds_env() + "exec bin/apflight-sitl --offboard --quiet --out " + out_ +
-                            " --param DDS_DOMAIN=" + std::to_string(domain) + " " + extra + " > " +
-                            out_ + "/sitl.log 2>&1";
-    const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-    if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-      pid_ = -1;
-  }
-  ~VehicleProcess() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool started() const { return pid_ > 0; }
-  // Waits up to timeout_s for the process to end; its exit status, or -1.
-  int wait(double timeout_s) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return -1;
-  }
-  nlohmann::json metrics() const {
-    std::ifstream f(out_ + "/metrics.json");
-    return f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
-  }
-  std::string log() const {
-    std::ifstream f(out_ + "/sitl.log");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  }
-  const std::string& out() const { return out_; }
-
- private:
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  std::string out_;
-};
 
 }  // namespace
 
@@ -141,19 +87,6 @@ TEST(DdsFlight, GcsPlansAndFliesTheVehicleOverDds) {
 
 namespace {
 
-// Polls the link until pred() or timeout_s (wall); heartbeats meanwhile.
-template <class Pred>
-bool poll_until(GcsLink& link, double timeout_s, Pred pred) {
-  const uint64_t until = monotonic_us() + static_cast<uint64_t>(timeout_s * 1e6);
-  while (monotonic_us() < until) {
-    link.poll();
-    if (pred()) return true;
-    link.heartbeat();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return false;
-}
-
 // A two-piece trajectory that hovers at p for 2 x 5 s.
 apflight::msg::Trajectory hover_at(const double p[3], uint32_t id) {
   apflight::msg::Trajectory t{};
@@ -175,8 +108,7 @@ TEST(DdsFlight, MalformedInboundSamplesAreRejectedAndTheVehicleKeepsFlying) {
   VehicleProcess vehicle("dds_malformed", 62,
                          "--airframe phi_theory --time-factor 4 --max-time 200");
   ASSERT_TRUE(vehicle.started());
-  setenv("CYCLONEDDS_URI",
-         ("file://" + source_dir() + "/config/dds/cyclonedds_loopback.xml").c_str(), 1);
+  setenv("CYCLONEDDS_URI", apflight::test_support::loopback_dds_uri().c_str(), 1);
   GcsLink link;
   std::string err;
   ASSERT_TRUE(link.open(62, "", 20.0, &err)) << err << vehicle.log();

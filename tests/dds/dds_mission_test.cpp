@@ -4,87 +4,24 @@
 // a goto replans it in flight, and bad requests are refused with the reason while the flight
 // in progress continues. Every wait is bounded in wall time.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
-#include <thread>
 
 #include "apflight_gcs/gcs_link.hpp"
+#include "tests/support/offboard_vehicle.hpp"
 
-extern char** environ;
-
-namespace fs = std::filesystem;
 using apflight::gcs::GcsLink;
-using apflight::gcs::monotonic_us;
 using apflight::msg::CommanderStatus;
 using apflight::msg::DdsBridgeStatus;
 using apflight::msg::MissionRequest;
 using apflight::msg::VehicleCommand;
+using apflight::test_support::poll_until;
+using apflight::test_support::VehicleProcess;
 
 namespace {
-
-std::string source_dir() {
-  const char* s = std::getenv("APFLIGHT_SOURCE_DIR");
-  return s ? s : "..";
-}
-
-// The vehicle process, killed (if still running) when the test ends.
-class Vehicle {
- public:
-  Vehicle(const std::string& name, int domain) {
-    out_ = "test_runs/" + name;
-    fs::remove_all(out_);
-    fs::create_directories(out_);
-    const std::string cmd = "CYCLONEDDS_URI=file://" + source_dir() +
-                            "/config/dds/cyclonedds_loopback.xml exec bin/apflight-sitl "
-                            "--offboard --quiet --airframe phi_theory --time-factor 4 "
-                            "--max-time 200 --out " +
-                            out_ + " --param DDS_DOMAIN=" + std::to_string(domain) + " > " + out_ +
-                            "/sitl.log 2>&1";
-    const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-    if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-      pid_ = -1;
-  }
-  ~Vehicle() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool started() const { return pid_ > 0; }
-  std::string log() const {
-    std::ifstream f(out_ + "/sitl.log");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::string out_;
-};
-
-template <class Pred>
-bool poll_until(GcsLink& link, double timeout_s, Pred pred) {
-  const uint64_t until = monotonic_us() + static_cast<uint64_t>(timeout_s * 1e6);
-  while (monotonic_us() < until) {
-    link.poll();
-    if (pred()) return true;
-    link.heartbeat();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return false;
-}
 
 // A 120 m line north at 10 m/s from the hover point 10 m up.
 const char* kLineMission =
@@ -94,10 +31,9 @@ const char* kLineMission =
 }  // namespace
 
 TEST(DdsMission, UploadPlanAndReplanInFlightOverDds) {
-  Vehicle vehicle("dds_mission", 63);
+  VehicleProcess vehicle("dds_mission", 63, "--airframe phi_theory --time-factor 4 --max-time 200");
   ASSERT_TRUE(vehicle.started());
-  setenv("CYCLONEDDS_URI",
-         ("file://" + source_dir() + "/config/dds/cyclonedds_loopback.xml").c_str(), 1);
+  setenv("CYCLONEDDS_URI", apflight::test_support::loopback_dds_uri().c_str(), 1);
   GcsLink link;
   std::string err, text;
   ASSERT_TRUE(link.open(63, "", 20.0, &err)) << err << vehicle.log();

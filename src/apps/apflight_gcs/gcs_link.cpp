@@ -1,5 +1,7 @@
 #include "apflight_gcs/gcs_link.hpp"
 
+#include "trajectory_msg/mission_text.hpp"
+
 #include <time.h>
 
 #include <algorithm>
@@ -191,13 +193,11 @@ uint32_t GcsLink::send_command(uint16_t command, double param0) {
 uint32_t GcsLink::send_mission_request(uint8_t kind, const std::string& scenario_yaml,
                                        const double (&target_ned_m)[3]) {
   msg::MissionRequest m{};
-  if (scenario_yaml.size() >= sizeof(m.scenario_yaml)) return 0;
+  if (!trajectory_msg::set_mission_text(scenario_yaml, &m)) return 0;
   m.timestamp = monotonic_us();
   m.kind = kind;
   m.source = msg::VehicleCommand::SOURCE_OFFBOARD;
   m.sequence = next_sequence_++;
-  m.text_length = static_cast<uint16_t>(scenario_yaml.size());
-  std::memcpy(m.scenario_yaml, scenario_yaml.data(), scenario_yaml.size());
   for (int a = 0; a < 3; ++a) m.target_ned_m[a] = target_ned_m[a];
   for (const Endpoint& ep : endpoints_) {
     if (ep.entry->id == msg::TopicId::mission_request && ep.entry->direction == dds::Direction::kIn)

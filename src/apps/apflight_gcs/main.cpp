@@ -17,7 +17,6 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -28,6 +27,7 @@
 #include "planner/planner.hpp"
 #include "planner/scenario.hpp"
 #include "trajectory/trajectory_json.hpp"
+#include "trajectory_msg/mission_text.hpp"
 #include "trajectory_msg/trajectory_msg.hpp"
 
 #ifndef APFLIGHT_SOURCE_DIR
@@ -189,13 +189,9 @@ int main(int argc, char** argv) {
   trajectory::PolyTrajectory traj;
   std::string mission_yaml;
   if (cmd == "mission") {
-    std::ifstream f(mission_file);
-    std::stringstream text;
-    text << f.rdbuf();
-    if (!f || text.str().empty()) return bad_input("cannot read " + mission_file);
-    if (text.str().size() >= sizeof(msg::MissionRequest::scenario_yaml))
-      return bad_input(mission_file + " is longer than a mission_request holds");
-    mission_yaml = text.str();
+    std::string err;
+    if (!trajectory_msg::read_mission_text(mission_file, &mission_yaml, &err))
+      return bad_input(err);
   }
   if (cmd == "upload" || (cmd == "plan-and-fly" && !traj_file.empty())) {
     const auto r = trajectory::read_trajectory_file(traj_file);

@@ -24,7 +24,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -46,6 +45,7 @@
 #include "time/clock.hpp"
 #include "trajectory/flight_phases.hpp"
 #include "trajectory/trajectory_json.hpp"
+#include "trajectory_msg/mission_text.hpp"
 #include "vehicle/sitl_vehicle.hpp"
 #include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
@@ -283,13 +283,8 @@ int main(int argc, char** argv) {
   if (o.replan_every_s > 0.0) {
     const std::string path = planner::scenario_path(
         o.scenario_dir, o.replan_mission.empty() ? o.scenario : o.replan_mission);
-    std::ifstream f(path);
-    std::stringstream text;
-    text << f.rdbuf();
-    if (!f || text.str().empty()) return fail_input("cannot read --replan-mission " + path);
-    if (text.str().size() >= sizeof(msg::MissionRequest::scenario_yaml))
-      return fail_input(path + " is longer than a mission_request holds");
-    replan_options.mission_yaml = text.str();
+    if (!trajectory_msg::read_mission_text(path, &replan_options.mission_yaml, &err))
+      return fail_input("--replan-mission: " + err);
   }
   std::error_code ec;
   fs::create_directories(o.out, ec);

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "time/clock.hpp"
+#include "trajectory_msg/mission_text.hpp"
 
 namespace apflight::sitl_app {
 
@@ -25,9 +26,7 @@ void ReplanScript::step(uint64_t now_us, uint64_t mission_start_us, const Active
   request_.kind = msg::MissionRequest::KIND_MISSION;
   request_.source = msg::VehicleCommand::SOURCE_CLI;
   request_.sequence = static_cast<uint32_t>(events_.size()) + 1;
-  const size_t n = std::min(o_.mission_yaml.size(), sizeof(request_.scenario_yaml) - 1);
-  std::memcpy(request_.scenario_yaml, o_.mission_yaml.data(), n);
-  request_.text_length = static_cast<uint16_t>(n);
+  trajectory_msg::set_mission_text(o_.mission_yaml, &request_);  // main() checked its length
   request_pub_.publish(request_);
   Event e;
   e.sequence = request_.sequence;
