@@ -8,8 +8,8 @@ the sideslip figure is left out.
 
 Writes into RUN_DIR:
   top_view.png        reference vs flown path (north-east)
-  position_error.png  |p - p_ref| vs time, phases shaded
-  speed.png           speed vs time (flown, reference)
+  position_error.png  |p - p_ref| vs time, phases shaded, in-flight hand-overs marked
+  speed.png           speed vs time (flown, reference), in-flight hand-overs marked
   attitude.png        pitch of the thrust axis and tilt of the lateral axis (flown, reference)
   sideslip.png        sideslip angle vs time
   wind.png            onboard wind estimate (and the share the models use) vs the plant's wind
@@ -77,6 +77,19 @@ def shade_phases(ax, ref):
             start = i
 
 
+def handover_times(run):
+    """Times [s] of the accepted in-flight replans (mission_ack.handover_us), for markers."""
+    acks = load(run, "mission_ack")
+    if acks is None:
+        return []
+    return [h * 1e-6 for h, r in zip(acks["handover_us"], acks["result"]) if r == 0 and h > 0]
+
+
+def mark_handovers(ax, times):
+    for i, t in enumerate(times):
+        ax.axvline(t, color="k", ls=":", lw=1.0, label="hand-over (replan)" if i == 0 else None)
+
+
 def quat_to_axes(w, x, y, z):
     # columns x_b and y_b of R (body -> world)
     xb = (1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y))
@@ -100,6 +113,7 @@ def main():
     # A real flight has no simulator truth: the state estimate stands in (same field names);
     # the figures that need the truth (sideslip, the plant's wind) are left out.
     gt = truth if truth is not None else load(run, "vehicle_state")
+    handovers = handover_times(run)
     if gt is None:
         print(f"plot_flight: neither sim_ground_truth nor vehicle_state in {run}/csv", file=sys.stderr)
         return 1
@@ -126,6 +140,7 @@ def main():
         norm = [math.sqrt(ex * ex + ey * ey + ez * ez) for ex, ey, ez in zip(*err)]
         fig, ax = plt.subplots(figsize=(9, 4))
         shade_phases(ax, ref)
+        mark_handovers(ax, handovers)
         ax.plot(t, norm, "C3", lw=1.0, label="|p - p_ref|")
         for k, name in enumerate("NED"):
             ax.plot(t, err[k], lw=0.7, alpha=0.7, label=f"error {name}")
@@ -139,6 +154,7 @@ def main():
              zip(gt["velocity_mps[0]"], gt["velocity_mps[1]"], gt["velocity_mps[2]"])]
     fig, ax = plt.subplots(figsize=(9, 4))
     shade_phases(ax, ref)
+    mark_handovers(ax, handovers)
     ax.plot(gt["t_s"], speed, "C0", label="flown")
     if ref is not None:
         rs = [math.sqrt(a * a + b * b + c * c) for a, b, c in
