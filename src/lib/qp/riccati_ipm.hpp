@@ -218,7 +218,9 @@ class RiccatiIpm {
 
  private:
   static constexpr int kMaxIneq = 2 * NMAX * (NU + NX);
-  static constexpr double kStepToBoundary = 0.995;
+  static constexpr double kStepToBoundary = 0.995;  // fraction to boundary far from the solution
+  // A longer step is taken only if no pair ends below this fraction of their mean (centrality).
+  static constexpr double kMinCentrality = 1e-2;
   static constexpr double kRefineBelowMu = 1e-2;  // refine Newton steps once mu is small
   static constexpr double kInitSlack = 1.0;       // t, s (and multipliers) start at >= this
 
@@ -254,7 +256,13 @@ class RiccatiIpm {
                      std::array<VecX, NMAX + 1>& dx, std::array<VecU, NMAX>& du,
                      std::array<VecX, NMAX>& dpi);
   void refine(const Problem& qp);
-  double max_step(const Iterate& it) const;
+  // Largest a in (0, cap] that keeps t, lam, s, nu + a * step non-negative.
+  double max_step(const Iterate& it, double cap = 1.0) const;
+  // Step length of the corrector for the current barrier parameter mu (see the definition).
+  double step_length(const Iterate& it, double mu) const;
+  // Whether every complementarity product of it + alpha * step is at least kMinCentrality times
+  // their mean.
+  bool centred_after(const Iterate& it, double alpha) const;
   bool infeasibility_certificate(const Problem& qp, const Iterate& it, double rel_tol) const;
   void write_solution(const Problem& qp, const Iterate& it, Solution& sol) const;
 
@@ -862,8 +870,8 @@ void RiccatiIpm<NX, NU, NMAX>::solve_newton(const Problem& qp, const Iterate& it
 }
 
 template <int NX, int NU, int NMAX>
-double RiccatiIpm<NX, NU, NMAX>::max_step(const Iterate& it) const {
-  double a = 1.0;
+double RiccatiIpm<NX, NU, NMAX>::max_step(const Iterate& it, double cap) const {
+  double a = cap;
   for (int j = 0; j < m_; ++j) {
     // v + a d >= 0 limits a only where d < 0; the division is done only when it can lower a
     // (v < -a d). ds = dnu = 0 for hard bounds (set by solve_newton): no test of soft_ needed.
@@ -873,6 +881,39 @@ double RiccatiIpm<NX, NU, NMAX>::max_step(const Iterate& it) const {
     if (dnu_[j] < 0.0 && it.nu[j] < -a * dnu_[j]) a = std::min(a, -it.nu[j] / dnu_[j]);
   }
   return a;
+}
+
+template <int NX, int NU, int NMAX>
+double RiccatiIpm<NX, NU, NMAX>::step_length(const Iterate& it, double mu) const {
+  // Fraction to boundary tau = max(0.995, 1 - mu): 0.995 far from the solution, tending to 1 as
+  // the complementarity vanishes, so that the last iterations are not each cut to 99.5 % of
+  // their progress (which caps the reduction of mu at a factor of 200 per iteration). A step
+  // that stays feasible up to 1 / tau is taken whole. The longer step is kept only if it leaves
+  // every pair near the central path; a pair driven to zero ahead of the others would make the
+  // next Newton systems ill-conditioned (seen on the recorded gust QP at mu ~ 1e-14).
+  const double safe = std::min(1.0, kStepToBoundary * max_step(it));
+  const double tau = 1.0 - mu;
+  if (!(tau > kStepToBoundary)) return safe;
+  const double alpha = std::min(1.0, tau * max_step(it, 1.0 / tau));
+  if (alpha <= safe) return safe;
+  return centred_after(it, alpha) ? alpha : safe;
+}
+
+template <int NX, int NU, int NMAX>
+bool RiccatiIpm<NX, NU, NMAX>::centred_after(const Iterate& it, double alpha) const {
+  double min_product = std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  for (int j = 0; j < m_; ++j) {
+    const double p = (it.t[j] + alpha * dt_[j]) * (it.lam[j] + alpha * dlam_[j]);
+    min_product = std::min(min_product, p);
+    sum += p;
+    if (soft_[j]) {
+      const double q = (it.s[j] + alpha * ds_[j]) * (it.nu[j] + alpha * dnu_[j]);
+      min_product = std::min(min_product, q);
+      sum += q;
+    }
+  }
+  return min_product >= kMinCentrality * sum / (m_ + m_soft_);
 }
 
 template <int NX, int NU, int NMAX>
@@ -1065,7 +1106,7 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
         rc2_[j] = soft_[j] ? it.s[j] * it.nu[j] + ds_[j] * dnu_[j] - sigma * mu : 0.0;
       }
       solve_newton(qp, it, mu < kRefineBelowMu);
-      alpha = std::min(1.0, kStepToBoundary * max_step(it));
+      alpha = step_length(it, mu);
     } else {
       solve_newton(qp, it, true);
     }
