@@ -322,7 +322,7 @@ void FaultInjector::track_sensor_fault(Fault& f, const FaultObservation& obs) {
   // World-frame attitude error (the EKF's convention): its vertical part is the heading error.
   const Eigen::Quaterniond q_est(est.q[0], est.q[1], est.q[2], est.q[3]);
   const double heading_deg =
-      std::abs(ekf::quatLog(obs.true_attitude * q_est.normalized().conjugate()).z()) / kDegToRad;
+      std::abs(ekf::quat_log(obs.true_attitude * q_est.normalized().conjugate()).z()) / kDegToRad;
   f.max_heading_error_deg = std::max(f.max_heading_error_deg, heading_deg);
   f.heading_error_at_watch_end_deg = heading_deg;  // the last value is at the watch end
   if (!obs.have_estimator) return;

@@ -15,7 +15,7 @@ namespace {
 
 constexpr double kNeverS = 1e9;  // "time since" for something that never happened
 
-std::uint64_t toMicros(double seconds) {
+std::uint64_t to_micros(double seconds) {
   return static_cast<std::uint64_t>(std::llround(std::max(seconds, 0.0) * 1e6));
 }
 
@@ -33,7 +33,7 @@ constexpr VarianceBounds kBounds[kNumStates] = {
     {1e-12, 4.0},  {1e-12, 4.0},  {1e-12, 4.0},   // accel bias, (m/s^2)^2
     {1e-9, 1e4}};                                 // baro offset, m^2
 
-double stdOrFallback(double reported, double floor, double fallback) {
+double std_or_fallback(double reported, double floor, double fallback) {
   return (std::isfinite(reported) && reported > 0.0) ? std::max(reported, floor) : fallback;
 }
 
@@ -114,14 +114,14 @@ const char* validate(const EkfConfig& c) {
 Ekf::Ekf(const EkfConfig& config) : config_error_(validate(config)) {
   config_ = config_error_ == nullptr ? config : EkfConfig{};
   earth_field_dir_ned_ =
-      earthFieldDirection(config_.mag_declination_rad, config_.mag_inclination_rad);
+      earth_field_direction(config_.mag_declination_rad, config_.mag_inclination_rad);
   reset();
 }
 
 void Ekf::reset() {
   state_ = NominalState{};
   output_state_ = NominalState{};
-  P_ = initialCovariance();
+  P_ = initial_covariance();
   output_ = EkfOutput{};
   status_ = EkfStatus{};
   status_.time_since_gnss_s = kNeverS;
@@ -149,7 +149,7 @@ void Ekf::reset() {
   adapting_gyro_bias_ = false;
 }
 
-Covariance Ekf::initialCovariance() const {
+Covariance Ekf::initial_covariance() const {
   StateVector sd;
   const auto& c = config_;
   sd << Vector3d::Constant(c.init_pos_std_m), Vector3d::Constant(c.init_vel_std_mps),
@@ -188,35 +188,35 @@ void Ekf::update(const ImuSample& imu) {
       static_cast<double>(imu.time_us - last_clip_us_) * 1e-6 <= config_.clipping_hold_s;
 
   if (!status_.initialized) {
-    accumulateAlignment(delta);
-    if (status_.initialized) writeOutput(delta);
+    accumulate_alignment(delta);
+    if (status_.initialized) write_output(delta);
     return;
   }
 
   imu_buffer_.push_back(delta);
-  output_state_ = propagateNominal(output_state_, delta, config_.gravity_mps2);
+  output_state_ = propagate_nominal(output_state_, delta, config_.gravity_mps2);
 
   // Advance the fusion horizon; keep the buffer below capacity whatever the IMU rate.
-  const std::uint64_t delay_us = toMicros(config_.fusion_delay_s);
+  const std::uint64_t delay_us = to_micros(config_.fusion_delay_s);
   bool corrected = false;
   while (!imu_buffer_.empty() && (imu.time_us - imu_buffer_.front().time_us >= delay_us ||
                                   imu_buffer_.size() >= kImuBufferSize - 1)) {
     const ImuDelta oldest = imu_buffer_.front();
     imu_buffer_.pop_front();
     predict(oldest);
-    corrected = fuseDueMeasurements() || corrected;
+    corrected = fuse_due_measurements() || corrected;
   }
   if (corrected) {
     output_state_ = state_;
     for (std::size_t i = 0; i < imu_buffer_.size(); ++i) {
-      output_state_ = propagateNominal(output_state_, imu_buffer_[i], config_.gravity_mps2);
+      output_state_ = propagate_nominal(output_state_, imu_buffer_[i], config_.gravity_mps2);
     }
   }
-  updateStatusFlags();
-  writeOutput(delta);
+  update_status_flags();
+  write_output(delta);
 }
 
-void Ekf::accumulateAlignment(const ImuDelta& imu) {
+void Ekf::accumulate_alignment(const ImuDelta& imu) {
   const bool at_rest =
       std::abs(imu.accel_mps2.norm() - config_.gravity_mps2) < config_.align_accel_tol_mps2 &&
       imu.gyro_radps.norm() < config_.align_gyro_tol_radps;
@@ -240,7 +240,7 @@ void Ekf::accumulateAlignment(const ImuDelta& imu) {
       gyro_mean.norm() < config_.align_mean_gyro_tol_radps;
   Eigen::Quaterniond att;
   if (!mean_at_rest ||
-      !alignAttitude(accel_mean, align_mag_.field_body, earth_field_dir_ned_, att)) {
+      !align_attitude(accel_mean, align_mag_.field_body, earth_field_dir_ned_, att)) {
     align_count_ = 0;
     align_accel_sum_.setZero();
     align_gyro_sum_.setZero();
@@ -250,7 +250,7 @@ void Ekf::accumulateAlignment(const ImuDelta& imu) {
   state_.att = att;
   state_.gyro_bias_radps = gyro_mean;  // at rest the true rate is ~0 (earth rate neglected)
   state_.baro_bias_m = have_align_baro_ ? align_baro_.height_m : 0.0;  // p_z = 0 at start
-  P_ = initialCovariance();
+  P_ = initial_covariance();
   output_state_ = state_;
   imu_buffer_.clear();
   status_.initialized = true;
@@ -259,12 +259,12 @@ void Ekf::accumulateAlignment(const ImuDelta& imu) {
   horizon_dt_s_ = imu.dt_s;
   last_fake_pos_us_ = imu.time_us;
   fake_pos_ned_m_ = state_.pos_ned_m;
-  updateStatusFlags();
+  update_status_flags();
 }
 
 void Ekf::predict(const ImuDelta& imu) {
-  const Covariance phi = errorTransition(state_, imu);
-  state_ = propagateNominal(state_, imu, config_.gravity_mps2);
+  const Covariance phi = error_transition(state_, imu);
+  state_ = propagate_nominal(state_, imu, config_.gravity_mps2);
   Covariance phi_p;
   phi_p.noalias() = phi * P_;
   P_.noalias() = phi_p * phi.transpose();
@@ -280,63 +280,63 @@ void Ekf::predict(const ImuDelta& imu) {
   const double accel_bias_rw =
       accel_adapt ? std::hypot(c.accel_bias_rw_mps3_rthz, c.accel_bias_adapt_rw_mps3_rthz)
                   : c.accel_bias_rw_mps3_rthz;
-  addProcessNoise(P_, imu.dt_s, c.gyro_noise_radps_rthz, accel_noise, gyro_bias_rw, accel_bias_rw,
-                  c.baro_bias_rw_mps_rthz);
-  conditionCovariance();
+  add_process_noise(P_, imu.dt_s, c.gyro_noise_radps_rthz, accel_noise, gyro_bias_rw, accel_bias_rw,
+                    c.baro_bias_rw_mps_rthz);
+  condition_covariance();
   status_.horizon_time_us = imu.time_us;
   horizon_gyro_radps_ = imu.gyro_radps;
   horizon_dt_s_ = imu.dt_s;
 }
 
-bool Ekf::isStale(std::uint64_t time_us) const {
-  return time_us + toMicros(config_.max_measurement_late_s) < status_.horizon_time_us;
+bool Ekf::is_stale(std::uint64_t time_us) const {
+  return time_us + to_micros(config_.max_measurement_late_s) < status_.horizon_time_us;
 }
 
-double Ekf::secondsSince(std::uint64_t then_us) const {
+double Ekf::seconds_since(std::uint64_t then_us) const {
   const std::uint64_t now = status_.horizon_time_us;
   return now >= then_us ? static_cast<double>(now - then_us) * 1e-6 : 0.0;
 }
 
-bool Ekf::fuseDueMeasurements() {
+bool Ekf::fuse_due_measurements() {
   // A sample is due when the horizon is within half an IMU period of its time of validity.
-  const std::uint64_t due_us = status_.horizon_time_us + toMicros(0.5 * horizon_dt_s_);
+  const std::uint64_t due_us = status_.horizon_time_us + to_micros(0.5 * horizon_dt_s_);
   bool corrected = false;
   while (!gnss_buffer_.empty() && gnss_buffer_.front().time_us <= due_us) {
     const GnssSample s = gnss_buffer_.front();
     gnss_buffer_.pop_front();
-    if (isStale(s.time_us)) {
+    if (is_stale(s.time_us)) {
       ++status_.gnss_pos.stale;
     } else {
-      corrected = fuseGnss(s) || corrected;
+      corrected = fuse_gnss(s) || corrected;
     }
   }
   while (!baro_buffer_.empty() && baro_buffer_.front().time_us <= due_us) {
     const BaroSample s = baro_buffer_.front();
     baro_buffer_.pop_front();
-    if (isStale(s.time_us)) {
+    if (is_stale(s.time_us)) {
       ++status_.baro.stale;
     } else {
-      corrected = fuseBaro(s) || corrected;
+      corrected = fuse_baro(s) || corrected;
     }
   }
   while (!mag_buffer_.empty() && mag_buffer_.front().time_us <= due_us) {
     const MagSample s = mag_buffer_.front();
     mag_buffer_.pop_front();
-    if (isStale(s.time_us)) {
+    if (is_stale(s.time_us)) {
       ++status_.mag.stale;
     } else {
-      corrected = fuseMag(s) || corrected;
+      corrected = fuse_mag(s) || corrected;
     }
   }
   // Not GNSS aided (never, or for longer than dead reckoning is trusted): a weak pseudo
   // measurement of a held position bounds velocity and keeps tilt observable (on the ground
   // waiting for a fix, or after a long outage), while position/velocity are flagged invalid.
   const bool gnss_aided =
-      gnss_aligned_ && secondsSince(last_gnss_fused_us_) <= config_.dead_reckoning_max_s;
+      gnss_aligned_ && seconds_since(last_gnss_fused_us_) <= config_.dead_reckoning_max_s;
   if (gnss_aided) {
     fake_pos_ned_m_ = state_.pos_ned_m;
-  } else if (secondsSince(last_fake_pos_us_) >= config_.fake_pos_interval_s) {
-    fuseFakePosition();
+  } else if (seconds_since(last_fake_pos_us_) >= config_.fake_pos_interval_s) {
+    fuse_fake_position();
     corrected = true;
   }
   return corrected;
@@ -362,7 +362,7 @@ bool Ekf::fuse(const Eigen::Matrix<double, M, kNumStates>& H, const Eigen::Matri
     stats->test_ratio = nis / gate;
     // Rejected samples count too (capped): a run of them is the clearest sign of a model
     // that has become too confident, e.g. after a bias step.
-    monitorInnovation(nis / M, &stats->nis_lpf, &stats->nis_lpf_time_us);
+    monitor_innovation(nis / M, &stats->nis_lpf, &stats->nis_lpf_time_us);
   }
   if (!(nis <= gate)) {
     if (stats != nullptr) ++stats->rejected;
@@ -376,7 +376,7 @@ bool Ekf::fuse(const Eigen::Matrix<double, M, kNumStates>& H, const Eigen::Matri
     if (stats != nullptr) ++stats->invalid;
     return false;
   }
-  state_ = boxPlus(state_, dx);
+  state_ = box_plus(state_, dx);
   // Joseph form (I - KH) P (I - KH)^T + K R K^T: positive semi-definite for any gain.
   // Evaluated as factored products without forming I - KH (16 M^2-wide instead of 16^3):
   //   AP = P - K (H P),   AP A^T = AP - (AP H^T) K^T.
@@ -386,12 +386,12 @@ bool Ekf::fuse(const Eigen::Matrix<double, M, kNumStates>& H, const Eigen::Matri
   P_ = AP;
   P_.noalias() -= APHt * K.transpose();
   P_.noalias() += K * R * K.transpose();
-  conditionCovariance();
+  condition_covariance();
   if (stats != nullptr) ++stats->accepted;
   return true;
 }
 
-bool Ekf::fuseGnss(const GnssSample& s) {
+bool Ekf::fuse_gnss(const GnssSample& s) {
   const Vector3d& lever = config_.gnss_antenna_pos_body_m;
   const std::uint64_t now = status_.horizon_time_us;
   bool fused = false;
@@ -399,11 +399,11 @@ bool Ekf::fuseGnss(const GnssSample& s) {
   if (s.pos_ned_m.allFinite()) {
     Vector3d var;
     for (int i = 0; i < 3; ++i) {
-      const double sd = stdOrFallback(s.pos_std_m(i), config_.gnss_pos_std_floor_m,
-                                      config_.gnss_pos_std_fallback_m);
+      const double sd = std_or_fallback(s.pos_std_m(i), config_.gnss_pos_std_floor_m,
+                                        config_.gnss_pos_std_fallback_m);
       var(i) = sd * sd;
     }
-    const MeasurementModel<3> m = gnssPositionModel(state_, lever);
+    const MeasurementModel<3> m = gnss_position_model(state_, lever);
     const Vector3d r = s.pos_ned_m - m.predicted;
     bool accepted = false;
     if (gnss_aligned_) {
@@ -411,10 +411,10 @@ bool Ekf::fuseGnss(const GnssSample& s) {
           fuse<3>(m.H, r, Matrix3d(var.asDiagonal()), config_.gnss_pos_gate, &status_.gnss_pos);
     }
     if (!accepted &&
-        (!gnss_aligned_ || secondsSince(last_gnss_pos_fused_us_) > config_.gnss_reset_timeout_s)) {
+        (!gnss_aligned_ || seconds_since(last_gnss_pos_fused_us_) > config_.gnss_reset_timeout_s)) {
       // A reset after a rejection timeout: the likeliest cause is an accelerometer bias change.
-      if (gnss_aligned_) reopenBias(kAccelBias, config_.init_accel_bias_std_mps2);
-      resetPosition(s.pos_ned_m - state_.att * lever, var);
+      if (gnss_aligned_) reopen_bias(kAccelBias, config_.init_accel_bias_std_mps2);
+      reset_position(s.pos_ned_m - state_.att * lever, var);
       accepted = true;
     }
     if (accepted) last_gnss_pos_fused_us_ = now;
@@ -426,11 +426,11 @@ bool Ekf::fuseGnss(const GnssSample& s) {
   if (s.vel_ned_mps.allFinite()) {
     Vector3d var;
     for (int i = 0; i < 3; ++i) {
-      const double sd = stdOrFallback(s.vel_std_mps(i), config_.gnss_vel_std_floor_mps,
-                                      config_.gnss_vel_std_fallback_mps);
+      const double sd = std_or_fallback(s.vel_std_mps(i), config_.gnss_vel_std_floor_mps,
+                                        config_.gnss_vel_std_fallback_mps);
       var(i) = sd * sd;
     }
-    const MeasurementModel<3> m = gnssVelocityModel(state_, horizon_gyro_radps_, lever);
+    const MeasurementModel<3> m = gnss_velocity_model(state_, horizon_gyro_radps_, lever);
     const Vector3d r = s.vel_ned_mps - m.predicted;
     bool accepted = false;
     if (gnss_aligned_) {
@@ -438,10 +438,10 @@ bool Ekf::fuseGnss(const GnssSample& s) {
           fuse<3>(m.H, r, Matrix3d(var.asDiagonal()), config_.gnss_vel_gate, &status_.gnss_vel);
     }
     if (!accepted &&
-        (!gnss_aligned_ || secondsSince(last_gnss_vel_fused_us_) > config_.gnss_reset_timeout_s)) {
+        (!gnss_aligned_ || seconds_since(last_gnss_vel_fused_us_) > config_.gnss_reset_timeout_s)) {
       // A reset after a rejection timeout: the likeliest cause is an accelerometer bias change.
-      if (gnss_aligned_) reopenBias(kAccelBias, config_.init_accel_bias_std_mps2);
-      resetVelocity(s.vel_ned_mps - (m.predicted - state_.vel_ned_mps), var);
+      if (gnss_aligned_) reopen_bias(kAccelBias, config_.init_accel_bias_std_mps2);
+      reset_velocity(s.vel_ned_mps - (m.predicted - state_.vel_ned_mps), var);
       accepted = true;
     }
     if (accepted) last_gnss_vel_fused_us_ = now;
@@ -457,7 +457,7 @@ bool Ekf::fuseGnss(const GnssSample& s) {
   return fused;
 }
 
-void Ekf::resetPosition(const Vector3d& pos_ned_m, const Vector3d& var_m2) {
+void Ekf::reset_position(const Vector3d& pos_ned_m, const Vector3d& var_m2) {
   // Keep the predicted baro height unchanged: the offset absorbs the vertical jump.
   state_.baro_bias_m += pos_ned_m.z() - state_.pos_ned_m.z();
   state_.pos_ned_m = pos_ned_m;
@@ -467,7 +467,7 @@ void Ekf::resetPosition(const Vector3d& pos_ned_m, const Vector3d& var_m2) {
   ++status_.gnss_resets;
 }
 
-void Ekf::resetVelocity(const Vector3d& vel_ned_mps, const Vector3d& var_m2ps2) {
+void Ekf::reset_velocity(const Vector3d& vel_ned_mps, const Vector3d& var_m2ps2) {
   state_.vel_ned_mps = vel_ned_mps;
   P_.middleRows<3>(kVel).setZero();
   P_.middleCols<3>(kVel).setZero();
@@ -475,12 +475,12 @@ void Ekf::resetVelocity(const Vector3d& vel_ned_mps, const Vector3d& var_m2ps2) 
   ++status_.gnss_resets;
 }
 
-bool Ekf::fuseBaro(const BaroSample& s) {
+bool Ekf::fuse_baro(const BaroSample& s) {
   if (!std::isfinite(s.height_m)) {
     ++status_.baro.invalid;
     return false;
   }
-  const MeasurementModel<1> m = baroModel(state_);
+  const MeasurementModel<1> m = baro_model(state_);
   const Eigen::Matrix<double, 1, 1> r(s.height_m - m.predicted(0));
   const Eigen::Matrix<double, 1, 1> R(config_.baro_noise_m * config_.baro_noise_m);
   const std::uint64_t now = status_.horizon_time_us;
@@ -491,7 +491,7 @@ bool Ekf::fuseBaro(const BaroSample& s) {
   }
   // Rejected for too long: the offset state is what is wrong (a locked-out barometer never
   // comes back otherwise). Re-reference it to this sample; the height states are untouched.
-  if (secondsSince(last_baro_fused_us_) > config_.baro_reset_timeout_s) {
+  if (seconds_since(last_baro_fused_us_) > config_.baro_reset_timeout_s) {
     state_.baro_bias_m += r(0);
     P_.row(kBaroBias).setZero();
     P_.col(kBaroBias).setZero();
@@ -502,7 +502,7 @@ bool Ekf::fuseBaro(const BaroSample& s) {
   return false;
 }
 
-void Ekf::reopenBias(int first_state, double std) {
+void Ekf::reopen_bias(int first_state, double std) {
   // Forget what the filter believed about this bias (it was confidently wrong) and give it
   // the uncertainty of a step, so the next measurements can correct it. Dropping the
   // cross-covariances and raising the diagonal keeps P positive semi-definite.
@@ -512,10 +512,10 @@ void Ekf::reopenBias(int first_state, double std) {
   P_.block<3, 3>(first_state, first_state) = Eigen::Matrix3d::Identity() * var;
 }
 
-bool Ekf::fuseMag(const MagSample& s) {
+bool Ekf::fuse_mag(const MagSample& s) {
   const MagHeadingInnovation h =
-      magHeadingInnovation(state_, s.field_body, earth_field_dir_ned_, config_.mag_noise,
-                           config_.mag_min_horizontal_ratio);
+      mag_heading_innovation(state_, s.field_body, earth_field_dir_ned_, config_.mag_noise,
+                             config_.mag_min_horizontal_ratio);
   if (!h.valid) {
     ++status_.mag.invalid;
     return false;
@@ -525,7 +525,7 @@ bool Ekf::fuseMag(const MagSample& s) {
   return fuse<1>(h.H, r, R, config_.mag_gate, &status_.mag);
 }
 
-void Ekf::fuseFakePosition() {
+void Ekf::fuse_fake_position() {
   Eigen::Matrix<double, 3, kNumStates> H = Eigen::Matrix<double, 3, kNumStates>::Zero();
   H.block<3, 3>(0, kPos).setIdentity();
   const Vector3d r = fake_pos_ned_m_ - state_.pos_ned_m;
@@ -538,10 +538,10 @@ void Ekf::fuseFakePosition() {
   last_fake_pos_us_ = status_.horizon_time_us;
 }
 
-void Ekf::conditionCovariance() {
+void Ekf::condition_covariance() {
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   if (!P_.allFinite()) {
-    P_ = initialCovariance();
+    P_ = initial_covariance();
     ++status_.covariance_resets;
     return;
   }
@@ -560,7 +560,7 @@ void Ekf::conditionCovariance() {
   }
 }
 
-void Ekf::monitorInnovation(double nis_per_dof, double* lpf, std::uint64_t* lpf_time_us) {
+void Ekf::monitor_innovation(double nis_per_dof, double* lpf, std::uint64_t* lpf_time_us) {
   const std::uint64_t now = status_.horizon_time_us;
   const double dt_s = *lpf_time_us == 0 || now < *lpf_time_us
                           ? 0.0
@@ -570,7 +570,7 @@ void Ekf::monitorInnovation(double nis_per_dof, double* lpf, std::uint64_t* lpf_
   *lpf_time_us = now;
 }
 
-void Ekf::updateBiasAdaptation() {
+void Ekf::update_bias_adaptation() {
   const EkfStatus& s = status_;
   const double gnss = std::max(s.gnss_pos.nis_lpf, s.gnss_vel.nis_lpf);
   const double mag = s.mag.nis_lpf;
@@ -587,9 +587,9 @@ void Ekf::updateBiasAdaptation() {
     ++status_.bias_adaptations;
     adapting_gyro_bias_ = mag > off;
     if (adapting_gyro_bias_) {
-      reopenBias(kGyroBias, config_.gyro_bias_step_std_radps);
+      reopen_bias(kGyroBias, config_.gyro_bias_step_std_radps);
     } else {
-      reopenBias(kAccelBias, config_.accel_bias_step_std_mps2);
+      reopen_bias(kAccelBias, config_.accel_bias_step_std_mps2);
     }
   } else if (s.bias_adapting && std::max(gnss, mag) < off) {
     status_.bias_adapting = false;
@@ -607,9 +607,9 @@ EkfHealth Ekf::health() const {
                                                                               : EkfHealth::kOk;
 }
 
-void Ekf::updateStatusFlags() {
+void Ekf::update_status_flags() {
   const auto& c = config_;
-  status_.time_since_gnss_s = gnss_aligned_ ? secondsSince(last_gnss_fused_us_) : kNeverS;
+  status_.time_since_gnss_s = gnss_aligned_ ? seconds_since(last_gnss_fused_us_) : kNeverS;
   const double att_sd = std::sqrt(P_.diagonal().segment<3>(kAtt).maxCoeff());
   const double vel_sd = std::sqrt(P_.diagonal().segment<3>(kVel).maxCoeff());
   const double pos_sd = std::sqrt(P_.diagonal().segment<3>(kPos).maxCoeff());
@@ -622,11 +622,11 @@ void Ekf::updateStatusFlags() {
       status_.attitude_valid && aided_recently && vel_sd <= c.velocity_valid_std_mps;
   status_.position_valid = status_.velocity_valid && pos_sd <= c.position_valid_std_m;
   status_.dead_reckoning = aided_recently && status_.time_since_gnss_s > c.gnss_timeout_s;
-  updateBiasAdaptation();
+  update_bias_adaptation();
   status_.health = health();
 }
 
-void Ekf::writeOutput(const ImuDelta& newest) {
+void Ekf::write_output(const ImuDelta& newest) {
   output_.time_us = newest.time_us;
   output_.pos_ned_m = output_state_.pos_ned_m;
   output_.vel_ned_mps = output_state_.vel_ned_mps;
@@ -648,13 +648,13 @@ void Ekf::writeOutput(const ImuDelta& newest) {
   output_.att_std_rad = sd.segment<3>(kAtt);
 }
 
-void Ekf::pushGnss(const GnssSample& s) {
+void Ekf::push_gnss(const GnssSample& s) {
   if (!status_.initialized) return;  // nothing to fuse into before alignment
   if (!s.pos_ned_m.allFinite() && !s.vel_ned_mps.allFinite()) {
     ++status_.gnss_pos.invalid;
     return;
   }
-  if (isStale(s.time_us)) {
+  if (is_stale(s.time_us)) {
     ++status_.gnss_pos.stale;
     return;
   }
@@ -665,7 +665,7 @@ void Ekf::pushGnss(const GnssSample& s) {
   if (!gnss_buffer_.push_back(s)) ++status_.buffer_overflows;
 }
 
-void Ekf::pushBaro(const BaroSample& s) {
+void Ekf::push_baro(const BaroSample& s) {
   if (!std::isfinite(s.height_m)) {
     ++status_.baro.invalid;
     return;
@@ -675,7 +675,7 @@ void Ekf::pushBaro(const BaroSample& s) {
     have_align_baro_ = true;
     return;
   }
-  if (isStale(s.time_us)) {
+  if (is_stale(s.time_us)) {
     ++status_.baro.stale;
     return;
   }
@@ -686,7 +686,7 @@ void Ekf::pushBaro(const BaroSample& s) {
   if (!baro_buffer_.push_back(s)) ++status_.buffer_overflows;
 }
 
-void Ekf::pushMag(const MagSample& s) {
+void Ekf::push_mag(const MagSample& s) {
   if (!s.field_body.allFinite() || s.field_body.squaredNorm() <= 0.0) {
     ++status_.mag.invalid;
     return;
@@ -696,7 +696,7 @@ void Ekf::pushMag(const MagSample& s) {
     have_align_mag_ = true;
     return;
   }
-  if (isStale(s.time_us)) {
+  if (is_stale(s.time_us)) {
     ++status_.mag.stale;
     return;
   }

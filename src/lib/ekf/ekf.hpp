@@ -33,7 +33,7 @@ class Ekf {
   static constexpr std::size_t kBaroBufferSize = 32;
   static constexpr std::size_t kMagBufferSize = 32;
 
-  // An invalid configuration (see validate()) is replaced by the defaults; configError()
+  // An invalid configuration (see validate()) is replaced by the defaults; config_error()
   // then tells why. Set-up code should check it.
   explicit Ekf(const EkfConfig& config = EkfConfig{});
 
@@ -41,46 +41,46 @@ class Ekf {
   void reset();
 
   void update(const ImuSample& imu);
-  void pushGnss(const GnssSample& sample);
-  void pushBaro(const BaroSample& sample);
-  void pushMag(const MagSample& sample);
+  void push_gnss(const GnssSample& sample);
+  void push_baro(const BaroSample& sample);
+  void push_mag(const MagSample& sample);
   // Landed / on the ground (from the commander). Only tightens the pseudo position fusion
   // used while no GNSS is available; the filter is otherwise unchanged. Default: false.
-  void setOnGround(bool on_ground) { on_ground_ = on_ground; }
+  void set_on_ground(bool on_ground) { on_ground_ = on_ground; }
 
   const EkfOutput& output() const { return output_; }
   const EkfStatus& status() const { return status_; }
   const EkfConfig& config() const { return config_; }
-  const char* configError() const { return config_error_; }
+  const char* config_error() const { return config_error_; }
 
   // Filter state and covariance at the fusion horizon (time status().horizon_time_us).
-  const NominalState& horizonState() const { return state_; }
+  const NominalState& horizon_state() const { return state_; }
   const Covariance& covariance() const { return P_; }
 
  private:
-  void accumulateAlignment(const ImuDelta& imu);
+  void accumulate_alignment(const ImuDelta& imu);
   void predict(const ImuDelta& imu);
-  bool fuseDueMeasurements();
-  bool fuseGnss(const GnssSample& sample);
-  bool fuseBaro(const BaroSample& sample);
-  void reopenBias(int first_state, double std);
-  bool fuseMag(const MagSample& sample);
-  void fuseFakePosition();
+  bool fuse_due_measurements();
+  bool fuse_gnss(const GnssSample& sample);
+  bool fuse_baro(const BaroSample& sample);
+  void reopen_bias(int first_state, double std);
+  bool fuse_mag(const MagSample& sample);
+  void fuse_fake_position();
   template <int M>
   bool fuse(const Eigen::Matrix<double, M, kNumStates>& H, const Eigen::Matrix<double, M, 1>& r,
             const Eigen::Matrix<double, M, M>& R, double gate, FusionStats<M>* stats);
-  void resetPosition(const Eigen::Vector3d& pos_ned_m, const Eigen::Vector3d& var_m2);
-  void resetVelocity(const Eigen::Vector3d& vel_ned_mps, const Eigen::Vector3d& var_m2ps2);
-  void conditionCovariance();
-  Covariance initialCovariance() const;
-  bool isStale(std::uint64_t time_us) const;
-  double secondsSince(std::uint64_t then_us) const;
-  void updateStatusFlags();
+  void reset_position(const Eigen::Vector3d& pos_ned_m, const Eigen::Vector3d& var_m2);
+  void reset_velocity(const Eigen::Vector3d& vel_ned_mps, const Eigen::Vector3d& var_m2ps2);
+  void condition_covariance();
+  Covariance initial_covariance() const;
+  bool is_stale(std::uint64_t time_us) const;
+  double seconds_since(std::uint64_t then_us) const;
+  void update_status_flags();
   // Low-pass of one sensor's NIS per dof (see EkfConfig::bias_adapt_*).
-  void monitorInnovation(double nis_per_dof, double* lpf, std::uint64_t* lpf_time_us);
-  void updateBiasAdaptation();
+  void monitor_innovation(double nis_per_dof, double* lpf, std::uint64_t* lpf_time_us);
+  void update_bias_adaptation();
   EkfHealth health() const;
-  void writeOutput(const ImuDelta& newest);
+  void write_output(const ImuDelta& newest);
 
   EkfConfig config_;
   const char* config_error_ = nullptr;

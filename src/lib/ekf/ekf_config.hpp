@@ -48,7 +48,7 @@ struct EkfConfig {
   // of freedom averages 1 while the model holds. When the low-pass of the GNSS ones (time
   // constant bias_adapt_tau_s, each sample capped at bias_adapt_nis_cap) exceeds
   // bias_adapt_on (or the heading's does, GNSS above bias_adapt_off), the bias the heading
-  // monitor points to (Ekf::updateBiasAdaptation) gets the uncertainty of a step
+  // monitor points to (Ekf::update_bias_adaptation) gets the uncertainty of a step
   // (*_bias_step_std) and the extra random walks below until it falls below bias_adapt_off:
   // the covariance is inflated only while the data shows it is too small, so the filter stays
   // consistent in nominal flight.

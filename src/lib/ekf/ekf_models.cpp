@@ -15,7 +15,7 @@ Matrix3d skew(const Vector3d& v) {
   return m;
 }
 
-Quaterniond quatExp(const Vector3d& rotvec_rad) {
+Quaterniond quat_exp(const Vector3d& rotvec_rad) {
   const double angle = rotvec_rad.norm();
   if (angle < 1e-9) {
     // Second-order series; normalised so the result stays unit length.
@@ -27,7 +27,7 @@ Quaterniond quatExp(const Vector3d& rotvec_rad) {
                      s * rotvec_rad.z());
 }
 
-Vector3d quatLog(const Quaterniond& q_in) {
+Vector3d quat_log(const Quaterniond& q_in) {
   // Shortest rotation: q and -q are the same attitude.
   const Quaterniond q = q_in.w() < 0.0 ? Quaterniond(-q_in.coeffs()) : q_in;
   const Vector3d v = q.vec();
@@ -36,33 +36,33 @@ Vector3d quatLog(const Quaterniond& q_in) {
   return (2.0 * std::atan2(n, q.w()) / n) * v;
 }
 
-NominalState boxPlus(const NominalState& x, const StateVector& dx) {
+NominalState box_plus(const NominalState& x, const StateVector& dx) {
   NominalState y = x;
   y.pos_ned_m += dx.segment<3>(kPos);
   y.vel_ned_mps += dx.segment<3>(kVel);
-  y.att = (quatExp(dx.segment<3>(kAtt)) * x.att).normalized();
+  y.att = (quat_exp(dx.segment<3>(kAtt)) * x.att).normalized();
   y.gyro_bias_radps += dx.segment<3>(kGyroBias);
   y.accel_bias_mps2 += dx.segment<3>(kAccelBias);
   y.baro_bias_m += dx(kBaroBias);
   return y;
 }
 
-StateVector boxMinus(const NominalState& a, const NominalState& b) {
+StateVector box_minus(const NominalState& a, const NominalState& b) {
   StateVector d;
   d.segment<3>(kPos) = a.pos_ned_m - b.pos_ned_m;
   d.segment<3>(kVel) = a.vel_ned_mps - b.vel_ned_mps;
-  d.segment<3>(kAtt) = quatLog(a.att * b.att.conjugate());
+  d.segment<3>(kAtt) = quat_log(a.att * b.att.conjugate());
   d.segment<3>(kGyroBias) = a.gyro_bias_radps - b.gyro_bias_radps;
   d.segment<3>(kAccelBias) = a.accel_bias_mps2 - b.accel_bias_mps2;
   d(kBaroBias) = a.baro_bias_m - b.baro_bias_m;
   return d;
 }
 
-NominalState propagateNominal(const NominalState& x, const ImuDelta& imu, double gravity_mps2) {
+NominalState propagate_nominal(const NominalState& x, const ImuDelta& imu, double gravity_mps2) {
   const double dt = imu.dt_s;
   const Vector3d dtheta = (imu.gyro_radps - x.gyro_bias_radps) * dt;
   const Vector3d f_body = imu.accel_mps2 - x.accel_bias_mps2;
-  const Quaterniond half_step = quatExp(0.5 * dtheta);
+  const Quaterniond half_step = quat_exp(0.5 * dtheta);
   const Quaterniond q_mid = x.att * half_step;
   const Vector3d accel_ned = q_mid * f_body + Vector3d(0.0, 0.0, gravity_mps2);
   NominalState y = x;
@@ -72,10 +72,10 @@ NominalState propagateNominal(const NominalState& x, const ImuDelta& imu, double
   return y;
 }
 
-Covariance errorTransition(const NominalState& x, const ImuDelta& imu) {
+Covariance error_transition(const NominalState& x, const ImuDelta& imu) {
   const double dt = imu.dt_s;
   const Vector3d dtheta = (imu.gyro_radps - x.gyro_bias_radps) * dt;
-  const Matrix3d r_mid = (x.att * quatExp(0.5 * dtheta)).toRotationMatrix();
+  const Matrix3d r_mid = (x.att * quat_exp(0.5 * dtheta)).toRotationMatrix();
   const Vector3d f_ned = r_mid * (imu.accel_mps2 - x.accel_bias_mps2);
   const Matrix3d f_skew = skew(f_ned);
   const Matrix3d I3 = Matrix3d::Identity();
@@ -91,8 +91,8 @@ Covariance errorTransition(const NominalState& x, const ImuDelta& imu) {
   return phi;
 }
 
-void addProcessNoise(Covariance& P, double dt_s, double gyro_noise, double accel_noise,
-                     double gyro_bias_rw, double accel_bias_rw, double baro_bias_rw) {
+void add_process_noise(Covariance& P, double dt_s, double gyro_noise, double accel_noise,
+                       double gyro_bias_rw, double accel_bias_rw, double baro_bias_rw) {
   // Isotropic white noise: the body->world rotation drops out of G Q G^T.
   const double qa = accel_noise * accel_noise;
   const double qg = gyro_noise * gyro_noise * dt_s;
@@ -110,7 +110,7 @@ void addProcessNoise(Covariance& P, double dt_s, double gyro_noise, double accel
   P(kBaroBias, kBaroBias) += baro_bias_rw * baro_bias_rw * dt_s;
 }
 
-MeasurementModel<3> gnssPositionModel(const NominalState& x, const Vector3d& lever_body_m) {
+MeasurementModel<3> gnss_position_model(const NominalState& x, const Vector3d& lever_body_m) {
   MeasurementModel<3> m;
   const Vector3d lever_ned = x.att * lever_body_m;
   m.predicted = x.pos_ned_m + lever_ned;
@@ -119,8 +119,8 @@ MeasurementModel<3> gnssPositionModel(const NominalState& x, const Vector3d& lev
   return m;
 }
 
-MeasurementModel<3> gnssVelocityModel(const NominalState& x, const Vector3d& gyro_radps,
-                                      const Vector3d& lever_body_m) {
+MeasurementModel<3> gnss_velocity_model(const NominalState& x, const Vector3d& gyro_radps,
+                                        const Vector3d& lever_body_m) {
   MeasurementModel<3> m;
   const Matrix3d R = x.att.toRotationMatrix();
   const Vector3d rate = gyro_radps - x.gyro_bias_radps;
@@ -132,7 +132,7 @@ MeasurementModel<3> gnssVelocityModel(const NominalState& x, const Vector3d& gyr
   return m;
 }
 
-MeasurementModel<1> baroModel(const NominalState& x) {
+MeasurementModel<1> baro_model(const NominalState& x) {
   MeasurementModel<1> m;
   m.predicted(0) = -x.pos_ned_m.z() + x.baro_bias_m;
   m.H(0, kPos + 2) = -1.0;
@@ -140,14 +140,14 @@ MeasurementModel<1> baroModel(const NominalState& x) {
   return m;
 }
 
-Vector3d earthFieldDirection(double declination_rad, double inclination_rad) {
+Vector3d earth_field_direction(double declination_rad, double inclination_rad) {
   return Vector3d(std::cos(inclination_rad) * std::cos(declination_rad),
                   std::cos(inclination_rad) * std::sin(declination_rad), std::sin(inclination_rad));
 }
 
-MagHeadingInnovation magHeadingInnovation(const NominalState& x, const Vector3d& field_body,
-                                          const Vector3d& earth_field_dir_ned, double mag_noise,
-                                          double min_horizontal_ratio) {
+MagHeadingInnovation mag_heading_innovation(const NominalState& x, const Vector3d& field_body,
+                                            const Vector3d& earth_field_dir_ned, double mag_noise,
+                                            double min_horizontal_ratio) {
   MagHeadingInnovation out;
   const Vector3d m_ned = x.att * field_body;
   const double horiz = std::hypot(m_ned.x(), m_ned.y());
@@ -168,8 +168,8 @@ MagHeadingInnovation magHeadingInnovation(const NominalState& x, const Vector3d&
   return out;
 }
 
-bool alignAttitude(const Vector3d& accel_body_mps2, const Vector3d& field_body,
-                   const Vector3d& earth_field_dir_ned, Quaterniond& att_out) {
+bool align_attitude(const Vector3d& accel_body_mps2, const Vector3d& field_body,
+                    const Vector3d& earth_field_dir_ned, Quaterniond& att_out) {
   const double f_norm = accel_body_mps2.norm();
   if (!std::isfinite(f_norm) || f_norm < 1e-3 || !field_body.allFinite()) return false;
   // At rest the specific force is -g: "down" in body axes is -f / |f|.

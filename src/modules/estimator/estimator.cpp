@@ -79,8 +79,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
   bool start(const module::StartContext&) override {
     use_truth_ = param::get_int(param::Id::EST_SOURCE) == 1;
     ekf_ = ekf::Ekf(config_from_params());
-    if (ekf_.configError() != nullptr) {
-      std::fprintf(stderr, "estimator: invalid EKF configuration: %s\n", ekf_.configError());
+    if (ekf_.config_error() != nullptr) {
+      std::fprintf(stderr, "estimator: invalid EKF configuration: %s\n", ekf_.config_error());
       return false;
     }
     aero_estimator::CzEstimatorParams cp;
@@ -139,8 +139,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
     msg::CommanderStatus vs{};
     if (status_sub_.copy(&vs)) {
       // On the ground before take-off and after landing: lets the EKF hold position tightly.
-      ekf_.setOnGround(vs.nav_state == msg::CommanderStatus::NAV_DISARMED ||
-                       vs.nav_state == msg::CommanderStatus::NAV_ARMED);
+      ekf_.set_on_ground(vs.nav_state == msg::CommanderStatus::NAV_DISARMED ||
+                         vs.nav_state == msg::CommanderStatus::NAV_ARMED);
     }
     if (use_truth_) {
       publish_truth(imu);
@@ -234,18 +234,18 @@ class Estimator final : public module::Module, public wq::WorkItem {
           Eigen::Vector3f(g.velocity_mps[0], g.velocity_mps[1], g.velocity_mps[2]).cast<double>();
       s.pos_std_m.setConstant(static_cast<double>(g.position_std_m));
       s.vel_std_mps.setConstant(static_cast<double>(g.velocity_std_mps));
-      ekf_.pushGnss(s);
+      ekf_.push_gnss(s);
     }
     msg::SensorBaro b{};
     while (baro_sub_.update(&b))
-      ekf_.pushBaro({b.timestamp_sample, static_cast<double>(b.altitude_m)});
+      ekf_.push_baro({b.timestamp_sample, static_cast<double>(b.altitude_m)});
     msg::SensorMag m{};
     while (mag_sub_.update(&m)) {
       ekf::MagSample s;
       s.time_us = m.timestamp_sample;
       s.field_body =
           Eigen::Vector3f(m.field_gauss[0], m.field_gauss[1], m.field_gauss[2]).cast<double>();
-      ekf_.pushMag(s);
+      ekf_.push_mag(s);
     }
   }
 
@@ -291,7 +291,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
     es.mag_rejected = st.mag.rejected;
     es.imu_rejected = st.imu_rejected_nan + st.imu_rejected_time;
     es.innovation_nis_lpf = static_cast<float>(st.innovation_nis_lpf);
-    const ekf::NominalState& x = ekf_.horizonState();
+    const ekf::NominalState& x = ekf_.horizon_state();
     put3f(x.gyro_bias_radps, es.gyro_bias_radps);
     put3f(x.accel_bias_mps2, es.accel_bias_mps2);
     es.baro_bias_m = static_cast<float>(x.baro_bias_m);

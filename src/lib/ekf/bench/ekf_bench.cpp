@@ -69,12 +69,12 @@ void BM_EkfFuseGnss(benchmark::State& state) {
     GnssSample g;
     g.time_us = warm.status().horizon_time_us + 2500;
     const Eigen::Vector3d& lever = warm.config().gnss_antenna_pos_body_m;
-    g.pos_ned_m = apflight::ekf::gnssPositionModel(warm.horizonState(), lever).predicted;
+    g.pos_ned_m = apflight::ekf::gnss_position_model(warm.horizon_state(), lever).predicted;
     g.vel_ned_mps =
-        apflight::ekf::gnssVelocityModel(warm.horizonState(), imu.gyro_radps, lever).predicted;
+        apflight::ekf::gnss_velocity_model(warm.horizon_state(), imu.gyro_radps, lever).predicted;
     g.pos_std_m.setConstant(0.02);
     g.vel_std_mps.setConstant(0.05);
-    ekf.pushGnss(g);
+    ekf.push_gnss(g);
     // Manual time (thread CPU time, robust on a shared machine): only the update() call is
     // measured, not the copy and set-up above.
     const double t0 = threadCpuSeconds();
@@ -100,7 +100,7 @@ void BM_EkfPropagateNominal(benchmark::State& state) {
   const apflight::ekf::ImuDelta imu{0, Eigen::Vector3d(0.1, -0.2, 0.5),
                                     Eigen::Vector3d(9.8, 0.3, -0.2), 0.0025};
   for (auto _ : state) {
-    x = apflight::ekf::propagateNominal(x, imu, 9.80665);
+    x = apflight::ekf::propagate_nominal(x, imu, 9.80665);
     benchmark::DoNotOptimize(x);
   }
 }

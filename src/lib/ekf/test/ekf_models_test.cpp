@@ -25,7 +25,7 @@ NominalState randomState(std::mt19937_64& rng) {
   NominalState x;
   x.pos_ned_m = v3(20.0);
   x.vel_ned_mps = v3(8.0);
-  x.att = quatExp(v3(1.5));
+  x.att = quat_exp(v3(1.5));
   x.gyro_bias_radps = v3(0.01);
   x.accel_bias_mps2 = v3(0.2);
   x.baro_bias_m = 2.0 * n(rng);
@@ -42,12 +42,12 @@ TEST(EkfModels, QuaternionExpLogRoundTrip) {
   for (int k = 0; k < 200; ++k) {
     Vector3d v(u(rng), u(rng), u(rng));
     v *= (k % 4 == 0 ? 1e-10 : 3.0) / std::max(v.norm(), 1e-12) * std::abs(u(rng));
-    const Vector3d back = quatLog(quatExp(v));
+    const Vector3d back = quat_log(quat_exp(v));
     EXPECT_LT((back - v).norm(), 1e-12 + 1e-12 * v.norm()) << v.transpose();
     // Against Eigen's angle-axis.
     if (v.norm() > 1e-6) {
       const Quaterniond ref(Eigen::AngleAxisd(v.norm(), v.normalized()));
-      EXPECT_LT(quatExp(v).angularDistance(ref), 1e-12);
+      EXPECT_LT(quat_exp(v).angularDistance(ref), 1e-12);
     }
   }
 }
@@ -57,7 +57,7 @@ TEST(EkfModels, StrapdownAtRestAndConstantRate) {
   NominalState x;
   x.att = Quaterniond::FromTwoVectors(Vector3d::UnitX(), Vector3d(0, 0, -1));
   ImuDelta imu{0, Vector3d::Zero(), Vector3d(kG, 0, 0), 0.0025};
-  for (int i = 0; i < 4000; ++i) x = propagateNominal(x, imu, kG);
+  for (int i = 0; i < 4000; ++i) x = propagate_nominal(x, imu, kG);
   EXPECT_LT(x.vel_ned_mps.norm(), 1e-9);
   EXPECT_LT(x.pos_ned_m.norm(), 1e-9);
 
@@ -71,13 +71,13 @@ TEST(EkfModels, StrapdownAtRestAndConstantRate) {
     // Mean specific force over the step in body axes (Simpson on the rotating frame).
     const double t0 = i * dt;
     const auto f_at = [&](double t) {
-      return Vector3d(quatExp(w * t).conjugate() * (a_ned - Vector3d(0, 0, kG)));
+      return Vector3d(quat_exp(w * t).conjugate() * (a_ned - Vector3d(0, 0, kG)));
     };
     const Vector3d f = (f_at(t0) + 4.0 * f_at(t0 + 0.5 * dt) + f_at(t0 + dt)) / 6.0;
-    y = propagateNominal(y, ImuDelta{0, w, f, dt}, kG);
+    y = propagate_nominal(y, ImuDelta{0, w, f, dt}, kG);
   }
   const double T = n * dt;
-  EXPECT_LT(y.att.angularDistance(quatExp(w * T)), 1e-12);
+  EXPECT_LT(y.att.angularDistance(quat_exp(w * T)), 1e-12);
   EXPECT_LT((y.vel_ned_mps - a_ned * T).norm(), 1e-5);
   EXPECT_LT((y.pos_ned_m - 0.5 * a_ned * T * T).norm(), 1e-5);
 }
@@ -89,13 +89,13 @@ TEST(EkfModels, ErrorTransitionMatchesFiniteDifferences) {
     std::normal_distribution<double> n(0.0, 1.0);
     const ImuDelta imu{0, Vector3d(n(rng), n(rng), n(rng)) * 2.0,
                        Vector3d(kG, 0, 0) + 5.0 * Vector3d(n(rng), n(rng), n(rng)), 0.0025};
-    const Covariance phi = errorTransition(x, imu);
+    const Covariance phi = error_transition(x, imu);
     const double eps = 1e-6;
     for (int i = 0; i < kNumStates; ++i) {
-      const NominalState yp = propagateNominal(boxPlus(x, eps * unit(i)), imu, kG);
-      const NominalState ym = propagateNominal(boxPlus(x, -eps * unit(i)), imu, kG);
-      const NominalState y0 = propagateNominal(x, imu, kG);
-      const StateVector col = (boxMinus(yp, y0) - boxMinus(ym, y0)) / (2.0 * eps);
+      const NominalState yp = propagate_nominal(box_plus(x, eps * unit(i)), imu, kG);
+      const NominalState ym = propagate_nominal(box_plus(x, -eps * unit(i)), imu, kG);
+      const NominalState y0 = propagate_nominal(x, imu, kG);
+      const StateVector col = (box_minus(yp, y0) - box_minus(ym, y0)) / (2.0 * eps);
       // Phi drops O(dt^3) terms and the right-Jacobian of the small step rotation.
       EXPECT_LT((col - phi.col(i)).norm(), 2e-6) << "trial " << trial << " column " << i << "\n"
                                                  << col.transpose() << "\n"
@@ -110,7 +110,7 @@ void expectJacobian(const NominalState& x, const Eigen::Matrix<double, M, kNumSt
   const double eps = 1e-6;
   for (int i = 0; i < kNumStates; ++i) {
     const Eigen::Matrix<double, M, 1> col =
-        (h(boxPlus(x, eps * unit(i))) - h(boxPlus(x, -eps * unit(i)))) / (2.0 * eps);
+        (h(box_plus(x, eps * unit(i))) - h(box_plus(x, -eps * unit(i)))) / (2.0 * eps);
     EXPECT_LT((col - H.col(i)).norm(), tol) << "column " << i;
   }
 }
@@ -122,32 +122,32 @@ TEST(EkfModels, GnssAndBaroJacobians) {
   for (int trial = 0; trial < 10; ++trial) {
     const NominalState x = randomState(rng);
     expectJacobian<3>(
-        x, gnssPositionModel(x, lever).H,
-        [&](const NominalState& s) { return gnssPositionModel(s, lever).predicted; }, 1e-8);
+        x, gnss_position_model(x, lever).H,
+        [&](const NominalState& s) { return gnss_position_model(s, lever).predicted; }, 1e-8);
     expectJacobian<3>(
-        x, gnssVelocityModel(x, gyro, lever).H,
-        [&](const NominalState& s) { return gnssVelocityModel(s, gyro, lever).predicted; }, 1e-8);
+        x, gnss_velocity_model(x, gyro, lever).H,
+        [&](const NominalState& s) { return gnss_velocity_model(s, gyro, lever).predicted; }, 1e-8);
     expectJacobian<1>(
-        x, baroModel(x).H, [&](const NominalState& s) { return baroModel(s).predicted; }, 1e-8);
+        x, baro_model(x).H, [&](const NominalState& s) { return baro_model(s).predicted; }, 1e-8);
   }
 }
 
 TEST(EkfModels, MagHeadingInnovationIsLinearisedCorrectlyForAllAttitudes) {
-  const Vector3d earth = earthFieldDirection(0.2, 1.15);
+  const Vector3d earth = earth_field_direction(0.2, 1.15);
   std::vector<Quaterniond> attitudes = {
       Quaterniond::FromTwoVectors(Vector3d::UnitX(), Vector3d(0, 0, -1)),   // hover, x up
       Quaterniond::Identity(),                                              // level flight
       Quaterniond(Eigen::AngleAxisd(3.0, Vector3d(1, 1, 0).normalized())),  // near inverted
   };
   std::mt19937_64 rng(9);
-  for (int i = 0; i < 20; ++i) attitudes.push_back(quatExp(randomState(rng).att.vec() * 3.0));
+  for (int i = 0; i < 20; ++i) attitudes.push_back(quat_exp(randomState(rng).att.vec() * 3.0));
   for (const Quaterniond& att : attitudes) {
     NominalState est;
     est.att = att;
     const auto innovation = [&](const Vector3d& dtheta) {
-      const Quaterniond truth = quatExp(dtheta) * att;
+      const Quaterniond truth = quat_exp(dtheta) * att;
       const Vector3d field_body = truth.conjugate() * (0.48 * earth);
-      return magHeadingInnovation(est, field_body, earth, 0.005, 0.1);
+      return mag_heading_innovation(est, field_body, earth, 0.005, 0.1);
     };
     const MagHeadingInnovation at0 = innovation(Vector3d::Zero());
     ASSERT_TRUE(at0.valid);
@@ -166,30 +166,30 @@ TEST(EkfModels, MagHeadingInnovationIsLinearisedCorrectlyForAllAttitudes) {
   }
   // Field (nearly) vertical: no heading information, rejected.
   NominalState est;
-  EXPECT_FALSE(magHeadingInnovation(est, Vector3d(0.001, 0, 0.5), earth, 0.005, 0.1).valid);
+  EXPECT_FALSE(mag_heading_innovation(est, Vector3d(0.001, 0, 0.5), earth, 0.005, 0.1).valid);
 }
 
 TEST(EkfModels, StaticAlignmentRecoversAttitude) {
-  const Vector3d earth = earthFieldDirection(-0.3, 1.1);
+  const Vector3d earth = earth_field_direction(-0.3, 1.1);
   std::mt19937_64 rng(17);
   std::vector<Quaterniond> attitudes = {
       Quaterniond::FromTwoVectors(Vector3d::UnitX(), Vector3d(0, 0, -1)),
       Quaterniond(Eigen::AngleAxisd(2.0, Vector3d::UnitZ())) *
           Quaterniond::FromTwoVectors(Vector3d::UnitX(), Vector3d(0, 0, -1))};
-  for (int i = 0; i < 30; ++i) attitudes.push_back(quatExp(randomState(rng).att.vec() * 3.0));
+  for (int i = 0; i < 30; ++i) attitudes.push_back(quat_exp(randomState(rng).att.vec() * 3.0));
   for (const Quaterniond& truth : attitudes) {
     const Vector3d f_body = truth.conjugate() * Vector3d(0, 0, -kG);
     const Vector3d m_body = truth.conjugate() * (0.5 * earth);
     Quaterniond est;
-    ASSERT_TRUE(alignAttitude(f_body, m_body, earth, est));
+    ASSERT_TRUE(align_attitude(f_body, m_body, earth, est));
     EXPECT_LT(est.angularDistance(truth), 1e-9);
   }
   Quaterniond est;
   const Vector3d f_body(0, 0, -kG);  // level, field straight down -> no heading
-  EXPECT_FALSE(alignAttitude(f_body, Vector3d(0, 0, 0.5), earth, est));
-  EXPECT_FALSE(alignAttitude(Vector3d::Zero(), Vector3d(0.2, 0, 0.4), earth, est));
-  EXPECT_FALSE(alignAttitude(Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0),
-                             Vector3d(0.2, 0, 0.4), earth, est));
+  EXPECT_FALSE(align_attitude(f_body, Vector3d(0, 0, 0.5), earth, est));
+  EXPECT_FALSE(align_attitude(Vector3d::Zero(), Vector3d(0.2, 0, 0.4), earth, est));
+  EXPECT_FALSE(align_attitude(Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0),
+                              Vector3d(0.2, 0, 0.4), earth, est));
 }
 
 TEST(EkfModels, RingBufferFifoAndOverwrite) {
@@ -222,7 +222,7 @@ TEST(EkfModels, ConfigValidation) {
   c.mag_gate = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(validate(c), nullptr);
   const Ekf ekf(c);  // falls back to the defaults and says why
-  EXPECT_NE(ekf.configError(), nullptr);
+  EXPECT_NE(ekf.config_error(), nullptr);
   EXPECT_EQ(ekf.config().mag_gate, EkfConfig{}.mag_gate);
 }
 

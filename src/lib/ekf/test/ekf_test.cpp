@@ -57,7 +57,7 @@ TEST(Ekf, InitialisesFromAccelAndMagAtRestInTailSitterHover) {
   Ekf ekf(test::matchedEkfConfig(sim));
   Vector3d force_sum = Vector3d::Zero();
   int force_n = 0;
-  EXPECT_EQ(ekf.configError(), nullptr);
+  EXPECT_EQ(ekf.config_error(), nullptr);
   double init_time = -1.0;
   double att_err_at_1s = -1.0;
   run(sim, ekf, [&](const Ekf& f, const Scenario& s) {
@@ -86,7 +86,7 @@ TEST(Ekf, DoesNotInitialiseWhileMoving) {
   Ekf ekf;
   MagSample mag;
   mag.field_body = Vector3d(0.2, 0.0, 0.45);
-  ekf.pushMag(mag);
+  ekf.push_mag(mag);
   ImuSample imu;
   for (int i = 1; i <= 400; ++i) {
     imu.time_us = static_cast<std::uint64_t>(i) * 2500;
@@ -96,7 +96,7 @@ TEST(Ekf, DoesNotInitialiseWhileMoving) {
   }
   EXPECT_FALSE(ekf.status().initialized);
   mag.time_us = imu.time_us;
-  ekf.pushMag(mag);
+  ekf.push_mag(mag);
   for (int i = 401; i <= 480; ++i) {
     imu.time_us = static_cast<std::uint64_t>(i) * 2500;
     imu.gyro_radps.setZero();
@@ -126,9 +126,9 @@ TEST(Ekf, TracksTheTwelveMeterPerSecondCircleWithRtkGnss) {
     if (t >= 15.0 && t <= 55.0) {
       cruise.add(f.output(), s.truthNow());
       EkfOutput h;
-      h.pos_ned_m = f.horizonState().pos_ned_m;
-      h.vel_ned_mps = f.horizonState().vel_ned_mps;
-      h.att = f.horizonState().att;
+      h.pos_ned_m = f.horizon_state().pos_ned_m;
+      h.vel_ned_mps = f.horizon_state().vel_ned_mps;
+      h.att = f.horizon_state().att;
       cruise_horizon.add(h, s.truthAt(static_cast<double>(f.status().horizon_time_us) * 1e-6));
       const Vector3d rate_truth = s.trajectory().meanRate(t - 0.0025, t);
       rate_err_sq += (f.output().rate_body_radps - rate_truth).squaredNorm();
@@ -211,7 +211,7 @@ TEST(Ekf, LongGnssOutageInvalidatesPositionAfterTheDeadReckoningLimitAndRecovers
   while (scenario.step(ekf)) {
     const double t = scenario.timeS();
     if (t < 1.0) continue;
-    ekf.setOnGround(t < 3.0);
+    ekf.set_on_ground(t < 3.0);
     const auto& st = ekf.status();
     att_valid = att_valid && st.attitude_valid;
     if (std::abs(t - 25.0) < 1e-9) {
@@ -327,8 +327,8 @@ BiasStepResult flyBiasStep(const EkfConfig& config, const Vector3d& gyro_step_ra
     r.max_pos_err_m =
         std::max(r.max_pos_err_m, (ekf.output().pos_ned_m - scenario.truthNow().pos_ned_m).norm());
   }
-  const NominalState& x = ekf.horizonState();
-  const NominalState& x0 = reference.horizonState();
+  const NominalState& x = ekf.horizon_state();
+  const NominalState& x0 = reference.horizon_state();
   r.gyro_bias_err_radps = (x.gyro_bias_radps - x0.gyro_bias_radps - gyro_step_radps).norm();
   r.accel_bias_err_mps2 = (x.accel_bias_mps2 - x0.accel_bias_mps2 - accel_step_mps2).norm();
   r.adaptations = ekf.status().bias_adaptations;
@@ -442,10 +442,10 @@ TEST(Ekf, NeesOfPositionVelocityAttitudeIsConsistentOverMonteCarloSeeds) {
       const double th = static_cast<double>(f.status().horizon_time_us) * 1e-6;
       if (next >= n_samples || th + 1e-9 < kStart + next * kEvery) return;
       const TruthPoint truth = s.truthAt(th);
-      const NominalState& x = f.horizonState();
+      const NominalState& x = f.horizon_state();
       Eigen::Matrix<double, 9, 1> e;
       e << truth.pos_ned_m - x.pos_ned_m, truth.vel_ned_mps - x.vel_ned_mps,
-          quatLog(truth.att * x.att.conjugate());
+          quat_log(truth.att * x.att.conjugate());
       const Eigen::Matrix<double, 9, 9> P9 = f.covariance().topLeftCorner<9, 9>();
       nees_sum[next] += e.dot(P9.llt().solve(e));
       ++next;
@@ -524,9 +524,9 @@ TEST(Ekf, CovarianceStaysSymmetricPositiveDefiniteAndBadSamplesAreRejected) {
       g.time_us = now - 1000;
       g.pos_ned_m = Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0);
       g.vel_ned_mps = Vector3d(0, std::numeric_limits<double>::quiet_NaN(), 0);
-      ekf.pushGnss(g);
-      ekf.pushBaro(BaroSample{now - 500, std::numeric_limits<double>::quiet_NaN()});
-      ekf.pushMag(MagSample{now - 500, Vector3d(0, std::numeric_limits<double>::infinity(), 0)});
+      ekf.push_gnss(g);
+      ekf.push_baro(BaroSample{now - 500, std::numeric_limits<double>::quiet_NaN()});
+      ekf.push_mag(MagSample{now - 500, Vector3d(0, std::numeric_limits<double>::infinity(), 0)});
     }
   }
   EXPECT_TRUE(symmetric);

@@ -95,7 +95,7 @@ TruthPoint Trajectory::at(double t) const {
 }
 
 Vector3d Trajectory::meanRate(double t0, double t1) const {
-  return quatLog(at(t0).att.conjugate() * at(t1).att) / (t1 - t0);
+  return quat_log(at(t0).att.conjugate() * at(t1).att) / (t1 - t0);
 }
 
 Vector3d Trajectory::specificForceBody(double t) const {
@@ -124,7 +124,7 @@ Scenario::Scenario(const SimConfig& config) : config_(config), rng_(config.seed)
   accel_bias_ = config_.accel_bias_init_std_mps2 * gauss3();
   baro_bias_m_ = config_.baro_bias_init_m;
   earth_field_ = config_.mag_field_gauss *
-                 earthFieldDirection(config_.mag_declination_rad, config_.mag_inclination_rad);
+                 earth_field_direction(config_.mag_declination_rad, config_.mag_inclination_rad);
   truth_now_ = traj_.at(0.0);
 }
 
@@ -162,7 +162,7 @@ bool Scenario::step(Ekf& ekf) {
     gnss_in_flight_.emplace_back(arrival, g);
   }
   while (!gnss_in_flight_.empty() && gnss_in_flight_.front().first <= t + 1e-9) {
-    ekf.pushGnss(gnss_in_flight_.front().second);
+    ekf.push_gnss(gnss_in_flight_.front().second);
     gnss_in_flight_.pop_front();
     ++gnss_delivered_;
   }
@@ -177,7 +177,7 @@ bool Scenario::step(Ekf& ekf) {
       baro_step_done_ = true;
     }
     b.height_m = -traj_.at(tb).pos_ned_m.z() + baro_bias_m_ + config_.baro_noise_m * gauss();
-    ekf.pushBaro(b);
+    ekf.push_baro(b);
   }
   while (static_cast<double>(next_mag_) / config_.mag_rate_hz <= t) {
     const double tm = static_cast<double>(next_mag_) / config_.mag_rate_hz;
@@ -185,7 +185,7 @@ bool Scenario::step(Ekf& ekf) {
     MagSample m;
     m.time_us = us(tm);
     m.field_body = traj_.at(tm).att.conjugate() * earth_field_ + config_.mag_noise_gauss * gauss3();
-    ekf.pushMag(m);
+    ekf.push_mag(m);
   }
 
   // Bias random walks, then the IMU sample (interval mean + bias + white noise).
@@ -215,7 +215,7 @@ bool Scenario::step(Ekf& ekf) {
 }
 
 double attitudeErrorRad(const Quaterniond& a, const Quaterniond& b) {
-  return quatLog(a.conjugate() * b).norm();
+  return quat_log(a.conjugate() * b).norm();
 }
 
 }  // namespace apflight::ekf::test
