@@ -22,6 +22,7 @@
 #include "apflight_gcs/gcs_link.hpp"
 #include "apflight_gcs/telemetry_view.hpp"
 #include "planner/planner.hpp"
+#include "planner/route.hpp"
 #include "planner/scenario.hpp"
 #include "trajectory/trajectory_json.hpp"
 #include "trajectory_msg/trajectory_msg.hpp"
@@ -164,10 +165,10 @@ int main(int argc, char** argv) {
     if (radius_m > 0.0) ov.radius_m = radius_m;
     const auto sc = planner::load_scenario_file(planner::scenario_path(scenario_dir, scenario), ov);
     if (!sc.ok) return bad_input(sc.error);
-    const planner::ProblemBuildResult pb = planner::make_problem(sc.scenario);
-    if (!pb.ok) return bad_input(pb.error);
-    const planner::PlanResult pr = planner::plan(pb.problem, sc.scenario.planner, false);
-    if (!pr.ok) return bad_input("planning failed: " + pr.error);
+    const planner::PlanResult pr = planner::plan_scenario(sc.scenario);
+    if (!pr.ok)
+      return bad_input(std::string("plan refused (") + planner::to_string(pr.refusal) +
+                       "): " + pr.error);
     traj = pr.trajectory;
     std::printf("apflight-gcs: planned %s at %.1f m/s: %d pieces, %.1f s, %.1f ms\n",
                 sc.scenario.name.c_str(), speed_mps, traj.num_pieces(), traj.total_duration_s(),

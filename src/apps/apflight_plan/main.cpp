@@ -2,6 +2,8 @@
 // plan_metrics.json beside it. With the scenario's wind_ned_mps the tangential acceleration,
 // body rates and alpha in the metrics are air-frame values; peak_speed_mps is the ground speed.
 //   apflight-plan --scenario circle --speed 12 [--radius R] [--scenario-dir DIR] --out traj.json
+// A refused plan (route checks, bounds violated by more than 3 %, time budget) prints the reason;
+// exit 2 for a route that fails its checks, 3 for one the optimiser cannot fly.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 #include "cli/cli_parse.hpp"
 
 #include "planner/planner.hpp"
+#include "planner/route.hpp"
 #include "planner/scenario.hpp"
 #include "trajectory/trajectory_json.hpp"
 
@@ -77,15 +80,16 @@ int run(int argc, char** argv) {
     return 2;
   }
   const auto& sc = loaded.scenario;
-  const auto built = apflight::planner::make_problem(sc);
-  if (!built.ok) {
-    std::cerr << "apflight-plan: " << sc.name << ": " << built.error << '\n';
-    return 2;
-  }
-  const auto res = apflight::planner::plan(built.problem, sc.planner);
+  const auto res = apflight::planner::plan_scenario(sc);
   if (!res.ok) {
-    std::cerr << "apflight-plan: planning failed: " << res.error << '\n';
-    return 3;
+    // A route that fails its checks is bad input (2); one the optimiser cannot fly, 3.
+    using apflight::planner::Refusal;
+    const bool optimiser = res.refusal == Refusal::kConstraintViolation ||
+                           res.refusal == Refusal::kTimeBudget ||
+                           res.refusal == Refusal::kNotConverged;
+    std::cerr << "apflight-plan: " << sc.name << ": refused ("
+              << apflight::planner::to_string(res.refusal) << "): " << res.error << '\n';
+    return optimiser ? 3 : 2;
   }
   std::string err;
   // The output's folder is made if it does not exist, as apflight-sitl does with --out.
@@ -109,6 +113,7 @@ int run(int argc, char** argv) {
       {"radius_m", sc.path.radius_m},
       {"status", apflight::lbfgs::to_string(res.status)},
       {"plan_ms", res.plan_ms},
+      {"check_ms", res.check_ms},
       {"iterations", res.iterations},
       {"evaluations", res.evaluations},
       {"cost", res.cost},

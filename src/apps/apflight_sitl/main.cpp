@@ -39,6 +39,7 @@
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "planner/planner.hpp"
+#include "planner/route.hpp"
 #include "planner/scenario.hpp"
 #include "time/clock.hpp"
 #include "trajectory/flight_phases.hpp"
@@ -274,10 +275,10 @@ int main(int argc, char** argv) {
     if (!r.ok) return fail_input(r.error);
     traj = r.file.trajectory;
   } else {
-    const planner::ProblemBuildResult pb = planner::make_problem(sc.scenario);
-    if (!pb.ok) return fail_input(pb.error);
-    const planner::PlanResult pr = planner::plan(pb.problem, sc.scenario.planner, false);
-    if (!pr.ok) return fail_input("planning failed: " + pr.error);
+    const planner::PlanResult pr = planner::plan_scenario(sc.scenario);
+    if (!pr.ok)
+      return fail_input(std::string("plan refused (") + planner::to_string(pr.refusal) +
+                        "): " + pr.error);
     traj = pr.trajectory;
     plan_ms = pr.plan_ms;
   }

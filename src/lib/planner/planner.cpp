@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 #include <string>
 
@@ -40,19 +41,10 @@ std::vector<double> trapezoid_durations(const PlanProblem& p, const PlannerConfi
   }
   const TrapezoidProfile prof(length_m, 0.9 * cfg.v_max_mps, 0.8 * cfg.a_max_mps2,
                               0.8 * cfg.a_min_mps2);
-  // Invert distance_at(t) by bisection at every waypoint's arc length.
-  auto time_at = [&](double s) {
-    double lo = 0.0, hi = prof.total_s();
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (prof.distance_at(mid) < s ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-  };
   std::vector<double> d;
   double prev = 0.0;
   for (size_t i = 1; i < pts.size(); ++i) {
-    const double t = time_at(arc[i]);
+    const double t = prof.time_at_distance(arc[i]);
     d.push_back(std::max(0.05, t - prev));
     prev = t;
   }
@@ -60,6 +52,28 @@ std::vector<double> trapezoid_durations(const PlanProblem& p, const PlannerConfi
 }
 
 }  // namespace
+
+double thread_cpu_time_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+const char* to_string(Refusal r) {
+  switch (r) {
+    case Refusal::kNone: return "none";
+    case Refusal::kInvalidInput: return "invalid_input";
+    case Refusal::kOutOfBounds: return "out_of_bounds";
+    case Refusal::kRepeatedPoint: return "repeated_point";
+    case Refusal::kTurnTooTight: return "turn_too_tight";
+    case Refusal::kClimbTooSteep: return "climb_too_steep";
+    case Refusal::kTooManyPieces: return "too_many_pieces";
+    case Refusal::kConstraintViolation: return "constraint_violation";
+    case Refusal::kTimeBudget: return "time_budget";
+    case Refusal::kNotConverged: return "not_converged";
+  }
+  return "unknown";
+}
 
 std::string validate(const PlannerConfig& c) {
   auto pos = [](double x) { return std::isfinite(x) && x > 0.0; };
@@ -86,6 +100,8 @@ std::string validate(const PlannerConfig& c) {
     return "wind_ned_mps must be finite with magnitude <= " + format_g(kMaxWindSpeed_mps) + " m/s";
   }
   if (c.lbfgs.max_iterations < 1 || c.lbfgs.mem_size < 1) return "lbfgs parameters are invalid";
+  if (!std::isfinite(c.time_budget_ms) || c.time_budget_ms < 0.0)
+    return "time_budget_ms must be >= 0 (0: no budget)";
   return "";
 }
 
@@ -146,15 +162,17 @@ TrajectoryMetrics evaluate_trajectory(const trajectory::PolyTrajectory& traj,
 
 PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense_check) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0_ms = thread_cpu_time_ms();
   PlanResult r;
   auto finish = [&](PlanResult& res) -> PlanResult& {
     res.plan_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return res;
   };
-  auto fail = [&](std::string msg) {
+  auto fail = [&](std::string msg, Refusal why = Refusal::kInvalidInput) {
     r.ok = false;
     r.error = std::move(msg);
+    r.refusal = why;
     r.trajectory.clear();
     return finish(r);
   };
@@ -164,7 +182,7 @@ PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense
   }
   const size_t nw = problem.waypoints_ned_m.size();
   if (nw + 1 > static_cast<size_t>(trajectory::kMaxPieces))
-    return fail("more than 64 pieces requested");
+    return fail("more than 64 pieces requested", Refusal::kTooManyPieces);
   if (problem.corridors.size() != nw)
     return fail("need exactly one corridor per intermediate waypoint");
   if (nw == 0 && (problem.start_ned_m - problem.end_ned_m).norm() < 1e-9) {
@@ -200,11 +218,33 @@ PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense
   for (double d : durations) {
     if (!std::isfinite(d) || d <= 0.0) return fail("initial durations must be positive and finite");
   }
+  if (!problem.piece_speed_max_mps.empty()) {
+    if (problem.piece_speed_max_mps.size() != nw + 1)
+      return fail("need one piece speed bound per piece (or none)");
+    for (double v : problem.piece_speed_max_mps) {
+      if (!std::isfinite(v) || v <= 0.0 || v > cfg.v_max_mps)
+        return fail("piece speed bounds must be in (0, v_max_mps]");
+    }
+  }
 
   PlanningCost cost(problem, cfg, std::move(maps));
   Eigen::VectorXd x = cost.initial_point(problem, durations);
-  const auto res = lbfgs::minimize(
-      x, [&cost](const Eigen::VectorXd& xx, Eigen::VectorXd& g) { return cost(xx, g); }, cfg.lbfgs);
+  // Past the budget every evaluation is +inf: the line search fails at once and L-BFGS returns.
+  bool over_budget = false;
+  const auto cost_fn = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
+    if (cfg.time_budget_ms > 0.0 && !over_budget)
+      over_budget = thread_cpu_time_ms() - cpu0_ms > cfg.time_budget_ms;
+    if (over_budget) {
+      g.setZero();
+      return std::numeric_limits<double>::infinity();
+    }
+    return cost(xx, g);
+  };
+  const auto res = lbfgs::minimize(x, cost_fn, cfg.lbfgs);
+  if (over_budget) {
+    return fail("planning exceeded its CPU-time budget of " + format_g(cfg.time_budget_ms) + " ms",
+                Refusal::kTimeBudget);
+  }
   r.status = res.status;
   r.iterations = res.iterations;
   r.evaluations = res.evaluations;
@@ -213,9 +253,11 @@ PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense
     return fail("L-BFGS rejected its parameters");
   if (!cost.decode(x) || !cost.spline().to_trajectory(&r.trajectory) || !r.trajectory.is_valid()) {
     return fail(std::string("optimisation produced no valid trajectory (L-BFGS: ") +
-                lbfgs::to_string(res.status) + ")");
+                    lbfgs::to_string(res.status) + ")",
+                Refusal::kNotConverged);
   }
-  if (!std::isfinite(r.cost)) return fail("optimisation ended with a non-finite cost");
+  if (!std::isfinite(r.cost))
+    return fail("optimisation ended with a non-finite cost", Refusal::kNotConverged);
   r.ok = true;
   finish(r);
   if (dense_check) r.metrics = evaluate_trajectory(r.trajectory, cfg);

@@ -65,7 +65,44 @@ struct PlannerConfig {
   // velocity v - wind_ned_mps. Zero (the default) reproduces the still-air planner exactly.
   Eigen::Vector3d wind_ned_mps = Eigen::Vector3d::Zero();
   lbfgs::Params lbfgs = default_planner_lbfgs();
+  // Budget of CPU time (of the planning thread, thread_cpu_time_ms) for one plan() or
+  // plan_scenario() call, ms (0: none). An operator waits for the answer to a mission upload;
+  // 2 s is about 10x what a 10-waypoint route takes here, so it trips only on a route the
+  // optimiser cannot settle (or a far slower CPU). CPU time, not wall time: the planner runs at
+  // low priority and a busy CPU must not turn a good route into a refusal. Past it every cost
+  // evaluation returns +inf, L-BFGS stops at once and the plan is refused (Refusal::kTimeBudget).
+  double time_budget_ms = 2000.0;
 };
+
+// Limits of a waypoint route, checked before planning (route.hpp).
+struct RouteLimits {
+  // Steepest climb or descent of a leg, deg from the horizontal. At 12 m/s, 15 deg is 3.1 m/s of
+  // climb and m g sin(15 deg) = 0.26 g of thrust on top of the level-flight thrust, which keeps
+  // the wing near its level-flight angle of attack and leaves most of the motors' 2.4 g for
+  // control. Steeper height changes are flown in hover: hold at a point, then climb.
+  double max_flight_path_angle_deg = 15.0;
+  // Bank of a coordinated turn: lateral acceleration g tan(bank). 35 deg (6.9 m/s^2) covers the
+  // bundled 25 m circle at 12 m/s (5.8 m/s^2, 30 deg) with a margin.
+  double max_bank_deg = 35.0;
+};
+
+// Why a plan was refused (PlanResult::refusal), for the operator's acknowledgement.
+enum class Refusal {
+  kNone,
+  kInvalidInput,         // malformed problem or configuration
+  kOutOfBounds,          // a waypoint outside the geofence or flight volume
+  kRepeatedPoint,        // two consecutive points closer than kMinLegLength_m
+  kTurnTooTight,         // the turn needs a radius the corridor and speed do not allow
+  kClimbTooSteep,        // a leg steeper than RouteLimits::max_flight_path_angle_deg
+  kTooManyPieces,        // more than trajectory::kMaxPieces pieces
+  kConstraintViolation,  // the planned trajectory violates a bound by more than 3 %
+  kTimeBudget,           // planning exceeded PlannerConfig::time_budget_ms
+  kNotConverged,         // the optimiser produced no valid trajectory
+};
+const char* to_string(Refusal r);
+
+// CPU time consumed by the calling thread, ms (the clock of PlannerConfig::time_budget_ms).
+double thread_cpu_time_ms();
 
 // Returns an empty string when cfg is usable, else what is wrong.
 std::string validate(const PlannerConfig& cfg);
@@ -79,6 +116,9 @@ struct PlanProblem {
   std::vector<double> initial_durations_s;       // M entries (empty: trapezoidal speed profile)
   // For a problem with no motion (no waypoints, start == end): length of the hover trajectory.
   double hover_duration_s = 10.0;
+  // Speed bound of each piece (M entries, each <= PlannerConfig::v_max_mps); empty: v_max_mps
+  // on every piece. Waypoint speed limits bound the pieces that end and start at the point.
+  std::vector<double> piece_speed_max_mps;
 };
 
 struct ConstraintViolation {
@@ -112,12 +152,14 @@ TrajectoryMetrics evaluate_trajectory(const trajectory::PolyTrajectory& traj,
 struct PlanResult {
   bool ok = false;
   std::string error;
+  Refusal refusal = Refusal::kNone;  // kNone when ok
   trajectory::PolyTrajectory trajectory;
   lbfgs::Status status = lbfgs::Status::kInvalidParameters;
   int iterations = 0;
   int evaluations = 0;
   double cost = 0.0;
-  double plan_ms = 0.0;  // wall time of the optimisation (excludes the dense check)
+  double plan_ms = 0.0;   // wall time of the optimisation (excludes the dense check)
+  double check_ms = 0.0;  // wall time of the dense check (plan_scenario only)
   TrajectoryMetrics metrics;
 };
 

@@ -49,7 +49,9 @@ class PlanningCost {
     grad_c_.setZero(8 * num_pieces_, 3);
     grad_t_.setZero(num_pieces_);
     const double keep = 1.0 - cfg.constraint_margin;
-    v_bound_ = cfg.v_max_mps * keep;
+    v_bound_.assign(static_cast<size_t>(num_pieces_), cfg.v_max_mps * keep);
+    for (size_t i = 0; i < problem.piece_speed_max_mps.size() && i < v_bound_.size(); ++i)
+      v_bound_[i] = problem.piece_speed_max_mps[i] * keep;
     a_hi_ = cfg.a_max_mps2 * keep;
     a_lo_ = cfg.a_min_mps2 * keep;
     omega_bound_ = cfg.omega_max_radps * keep;
@@ -120,7 +122,7 @@ class PlanningCost {
 
  private:
   // Penalty of one sample and its gradient w.r.t. the ground-frame (v, a, j).
-  double sample_penalty(const Eigen::Vector3d& v, const Eigen::Vector3d& a,
+  double sample_penalty(double v_bound, const Eigen::Vector3d& v, const Eigen::Vector3d& a,
                         const Eigen::Vector3d& j, Eigen::Vector3d* gv, Eigen::Vector3d* ga,
                         Eigen::Vector3d* gj) const {
     const double mu = cfg_.penalty_smoothing;
@@ -130,9 +132,9 @@ class PlanningCost {
     double pen = 0.0, d = 0.0;
     // The speed bound is on the ground speed |v| (V_max is the cruise speed the user sets over
     // the ground), not on the air speed.
-    const double vv = v.squaredNorm() / (v_bound_ * v_bound_) - 1.0;
+    const double vv = v.squaredNorm() / (v_bound * v_bound) - 1.0;
     pen += cfg_.weight_speed * smoothed_l1(vv, mu, &d);
-    *gv += cfg_.weight_speed * d * 2.0 * v / (v_bound_ * v_bound_);
+    *gv += cfg_.weight_speed * d * 2.0 * v / (v_bound * v_bound);
 
     // a_t and Omega_B are air-frame quantities: the flatness map takes the air velocity
     // v - w with the ground acceleration and jerk (the wind is constant, so d(v - w)/dt = a).
@@ -199,7 +201,8 @@ class PlanningCost {
         }
         const Eigen::Matrix<double, 3, 4> deriv = c.transpose() * basis;  // v, a, j, snap
         Eigen::Vector3d gv, ga, gj;
-        const double pen = sample_penalty(deriv.col(0), deriv.col(1), deriv.col(2), &gv, &ga, &gj);
+        const double pen = sample_penalty(v_bound_[static_cast<size_t>(i)], deriv.col(0),
+                                          deriv.col(1), deriv.col(2), &gv, &ga, &gj);
         if (pen == 0.0 && gv.isZero() && ga.isZero() && gj.isZero()) continue;
         total += w * dt * pen;
         grad_block += w * dt *
@@ -224,7 +227,8 @@ class PlanningCost {
   Eigen::VectorXd t_;
   Eigen::MatrixX3d grad_c_;
   Eigen::VectorXd grad_t_;
-  double v_bound_ = 0.0, a_hi_ = 0.0, a_lo_ = 0.0;
+  std::vector<double> v_bound_;  // per piece
+  double a_hi_ = 0.0, a_lo_ = 0.0;
   Eigen::Vector3d omega_bound_ = Eigen::Vector3d::Zero();
 };
 

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geo/local_projection.hpp"
 #include "planner/speed_profile.hpp"
 
 namespace apflight::planner {
@@ -20,6 +21,7 @@ const char* to_string(PathType t) {
     case PathType::kFigure8: return "figure8";
     case PathType::kLine: return "line";
     case PathType::kHover: return "hover";
+    case PathType::kWaypoints: return "waypoints";
   }
   return "unknown";
 }
@@ -84,7 +86,8 @@ void read_planner(const YAML::Node& n, Scenario* s) {
   check_keys(n,
              {"a_max_mps2", "a_min_mps2", "omega_max_radps", "time_weight", "samples_per_piece",
               "piece_duration_s", "weight_speed", "weight_tangential_acc", "weight_omega",
-              "penalty_smoothing", "constraint_margin", "corridor_norm_weight", "phi", "lbfgs"},
+              "penalty_smoothing", "constraint_margin", "corridor_norm_weight", "phi", "lbfgs",
+              "time_budget_ms", "max_flight_path_angle_deg", "max_bank_deg"},
              "planner");
   PlannerConfig& c = s->planner;
   maybe(n, "a_max_mps2", "planner", &c.a_max_mps2);
@@ -106,6 +109,14 @@ void read_planner(const YAML::Node& n, Scenario* s) {
   maybe(n, "penalty_smoothing", "planner", &c.penalty_smoothing);
   maybe(n, "constraint_margin", "planner", &c.constraint_margin);
   maybe(n, "corridor_norm_weight", "planner", &c.corridor_norm_weight);
+  maybe(n, "time_budget_ms", "planner", &c.time_budget_ms);
+  RouteLimits& rl = s->route_limits;
+  maybe(n, "max_flight_path_angle_deg", "planner", &rl.max_flight_path_angle_deg);
+  maybe(n, "max_bank_deg", "planner", &rl.max_bank_deg);
+  if (!(rl.max_flight_path_angle_deg > 0.0 && rl.max_flight_path_angle_deg < 90.0))
+    throw ScenarioError("planner.max_flight_path_angle_deg must be in (0, 90)");
+  if (!(rl.max_bank_deg > 0.0 && rl.max_bank_deg < 90.0))
+    throw ScenarioError("planner.max_bank_deg must be in (0, 90)");
   if (n["phi"]) {
     const YAML::Node p = n["phi"];
     check_keys(p, {"phi11", "phi13", "phi31", "phi33"}, "planner.phi");
@@ -137,11 +148,104 @@ void read_planner(const YAML::Node& n, Scenario* s) {
   }
 }
 
+// "path.waypoints[3] (line 14)": names a waypoint field the way an editor finds it.
+std::string waypoint_where(const YAML::Node& n, size_t i) {
+  return "path.waypoints[" + std::to_string(i) + "] (line " + std::to_string(n.Mark().line + 1) +
+         ")";
+}
+
+// Largest corridor half-width and hold a waypoint may ask for (more is taken for a typo).
+constexpr double kMaxCorridorHalfWidth_m = 100.0;
+
+WaypointSpec read_waypoint(const YAML::Node& n, size_t i, const geo::LocalProjection* home,
+                           double home_alt_m) {
+  const std::string where = waypoint_where(n, i);
+  check_keys(
+      n, {"ned_m", "lat_deg", "lon_deg", "alt_m", "speed_mps", "corridor_half_width_m", "hold_s"},
+      where);
+  WaypointSpec w;
+  w.source_line = n.Mark().line + 1;
+  const bool global = n["lat_deg"] || n["lon_deg"] || n["alt_m"];
+  if (n["ned_m"] && global)
+    throw ScenarioError(where + " has both ned_m and lat_deg/lon_deg/alt_m");
+  if (n["ned_m"]) {
+    w.position_ned_m = read_vec3(n["ned_m"], where + ".ned_m");
+  } else if (global) {
+    if (!home) throw ScenarioError(where + " uses lat_deg/lon_deg/alt_m but path.home is missing");
+    if (!n["lat_deg"] || !n["lon_deg"] || !n["alt_m"])
+      throw ScenarioError(where + " needs all of lat_deg, lon_deg and alt_m");
+    geo::LatLonDeg ll{read_double(n["lat_deg"], where + ".lat_deg"),
+                      read_double(n["lon_deg"], where + ".lon_deg")};
+    if (std::abs(ll.lat_deg) > 90.0 || std::abs(ll.lon_deg) > 180.0)
+      throw ScenarioError(where + " latitude/longitude out of range");
+    double north_m = 0.0, east_m = 0.0;
+    home->to_local(ll, &north_m, &east_m);
+    w.position_ned_m = {north_m, east_m, -(read_double(n["alt_m"], where + ".alt_m") - home_alt_m)};
+  } else {
+    throw ScenarioError(where + " needs ned_m or lat_deg/lon_deg/alt_m");
+  }
+  if (n["speed_mps"]) {
+    w.speed_mps = read_double(n["speed_mps"], where + ".speed_mps");
+    if (!(*w.speed_mps > 0.0 && *w.speed_mps <= 40.0))
+      throw ScenarioError(where + ".speed_mps must be in (0, 40]");
+  }
+  if (n["corridor_half_width_m"]) {
+    w.corridor_half_width_m =
+        read_double(n["corridor_half_width_m"], where + ".corridor_half_width_m");
+    if (!(*w.corridor_half_width_m > 0.0 && *w.corridor_half_width_m <= kMaxCorridorHalfWidth_m))
+      throw ScenarioError(where + ".corridor_half_width_m must be in (0, " +
+                          format_g(kMaxCorridorHalfWidth_m) + "]");
+  }
+  if (n["hold_s"]) {
+    w.hold_s = read_double(n["hold_s"], where + ".hold_s");
+    if (!(w.hold_s >= 0.0 && w.hold_s <= trajectory::kMaxPieceDuration_s))
+      throw ScenarioError(where + ".hold_s must be in [0, 3600]");
+  }
+  return w;
+}
+
+std::vector<WaypointSpec> read_waypoints(const YAML::Node& p) {
+  std::optional<geo::LocalProjection> home;
+  double home_alt_m = 0.0;
+  if (p["home"]) {
+    const YAML::Node h = p["home"];
+    check_keys(h, {"lat_deg", "lon_deg", "alt_m"}, "path.home");
+    if (!h["lat_deg"] || !h["lon_deg"] || !h["alt_m"])
+      throw ScenarioError("path.home needs lat_deg, lon_deg and alt_m");
+    home.emplace(read_double(h["lat_deg"], "path.home.lat_deg"),
+                 read_double(h["lon_deg"], "path.home.lon_deg"));
+    if (!home->valid()) throw ScenarioError("path.home latitude/longitude out of range");
+    home_alt_m = read_double(h["alt_m"], "path.home.alt_m");
+  }
+  const YAML::Node list = p["waypoints"];
+  if (!list || !list.IsSequence() || list.size() == 0)
+    throw ScenarioError("path.waypoints must be a non-empty list (path.type waypoints)");
+  if (list.size() > static_cast<size_t>(kMaxWaypoints))
+    throw ScenarioError("path.waypoints lists " + std::to_string(list.size()) +
+                        " points; at most " + std::to_string(kMaxWaypoints));
+  std::vector<WaypointSpec> out;
+  for (size_t i = 0; i < list.size(); ++i)
+    out.push_back(read_waypoint(list[i], i, home ? &*home : nullptr, home_alt_m));
+  return out;
+}
+
+Geofence read_geofence(const YAML::Node& n) {
+  check_keys(n, {"max_distance_m", "min_height_m", "max_height_m"}, "geofence");
+  Geofence g;
+  maybe(n, "max_distance_m", "geofence", &g.max_distance_m);
+  maybe(n, "min_height_m", "geofence", &g.min_height_m);
+  maybe(n, "max_height_m", "geofence", &g.max_height_m);
+  require_positive(g.max_distance_m, "geofence.max_distance_m");
+  if (!(g.min_height_m < g.max_height_m))
+    throw ScenarioError("geofence.min_height_m must be below geofence.max_height_m");
+  return g;
+}
+
 Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
   Scenario s;
   check_keys(root,
              {"name", "description", "start_ned_m", "speed_mps", "wind_ned_mps", "path", "corridor",
-              "planner"},
+              "geofence", "planner"},
              "scenario");
   if (!root["name"]) throw ScenarioError("missing 'name'");
   s.name = root["name"].as<std::string>();
@@ -150,7 +254,10 @@ Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
   s.start_ned_m = read_vec3(root["start_ned_m"], "start_ned_m");
   if (!root["path"]) throw ScenarioError("missing 'path'");
   const YAML::Node p = root["path"];
-  check_keys(p, {"type", "radius_m", "laps", "length_m", "heading_deg", "turn", "hover_s"}, "path");
+  check_keys(p,
+             {"type", "radius_m", "laps", "length_m", "heading_deg", "turn", "hover_s", "home",
+              "waypoints"},
+             "path");
   if (!p["type"]) throw ScenarioError("missing 'path.type'");
   const std::string type = p["type"].as<std::string>();
   if (type == "circle")
@@ -161,8 +268,15 @@ Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
     s.path.type = PathType::kLine;
   else if (type == "hover")
     s.path.type = PathType::kHover;
+  else if (type == "waypoints")
+    s.path.type = PathType::kWaypoints;
   else
-    throw ScenarioError("path.type must be circle, figure8, line or hover (got '" + type + "')");
+    throw ScenarioError("path.type must be circle, figure8, line, hover or waypoints (got '" +
+                        type + "')");
+  if (s.path.type == PathType::kWaypoints)
+    s.path.waypoints = read_waypoints(p);
+  else if (p["waypoints"] || p["home"])
+    throw ScenarioError("path.waypoints and path.home need path.type waypoints");
   maybe(p, "radius_m", "path", &s.path.radius_m);
   maybe(p, "laps", "path", &s.path.laps);
   maybe(p, "length_m", "path", &s.path.length_m);
@@ -201,6 +315,7 @@ Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
       s.flight_volume = h;
     }
   }
+  if (root["geofence"]) s.geofence = read_geofence(root["geofence"]);
   if (root["planner"]) read_planner(root["planner"], &s);
   if (ov.speed_mps) s.speed_mps = *ov.speed_mps;
   if (ov.radius_m) s.path.radius_m = *ov.radius_m;
@@ -217,8 +332,11 @@ Scenario parse(const YAML::Node& root, const ScenarioOverrides& ov) {
   require_positive(s.path.hover_s, "path.hover_s");
   // The path is sampled every 0.1 m; bound it before sampling so a typo cannot ask for 10^12
   // points (or overflow the point count).
-  if (s.path.type != PathType::kHover && !(path_length_m(s.path) <= kMaxPathLength_m)) {
-    throw ScenarioError("path is " + std::to_string(path_length_m(s.path)) + " m long; at most " +
+  double length_m = path_length_m(s.path);
+  if (s.path.type == PathType::kWaypoints)
+    length_m += (s.path.waypoints.front().position_ned_m - s.start_ned_m).norm();
+  if (s.path.type != PathType::kHover && !(length_m <= kMaxPathLength_m)) {
+    throw ScenarioError("path is " + std::to_string(length_m) + " m long; at most " +
                         std::to_string(kMaxPathLength_m) + " m");
   }
   if (s.path.hover_s > trajectory::kMaxPieceDuration_s)
@@ -287,6 +405,13 @@ double path_length_m(const PathSpec& p) {
     case PathType::kLine: return p.length_m;
     case PathType::kCircle: return 2.0 * M_PI * p.radius_m * p.laps;
     case PathType::kFigure8: return 4.0 * M_PI * p.radius_m * figure8_laps(p);
+    case PathType::kWaypoints: {
+      // From the first point on; the leg from the start point is not part of PathSpec.
+      double length_m = 0.0;
+      for (size_t i = 1; i < p.waypoints.size(); ++i)
+        length_m += (p.waypoints[i].position_ned_m - p.waypoints[i - 1].position_ned_m).norm();
+      return length_m;
+    }
   }
   return 0.0;
 }
@@ -333,12 +458,27 @@ std::vector<Eigen::Vector3d> path_polyline(const Scenario& s) {
       }
       break;
     }
+    case PathType::kWaypoints: {
+      Eigen::Vector3d prev = p0;
+      pts.push_back(p0);
+      for (const WaypointSpec& w : s.path.waypoints) {
+        const Eigen::Vector3d leg = w.position_ned_m - prev;
+        const int n = std::max(1, static_cast<int>(std::ceil(leg.norm() / 0.1)));
+        for (int k = 1; k <= n; ++k) pts.push_back(prev + leg * (static_cast<double>(k) / n));
+        prev = w.position_ned_m;
+      }
+      break;
+    }
   }
   return pts;
 }
 
 ProblemBuildResult make_problem(const Scenario& s) {
   ProblemBuildResult r;
+  if (s.path.type == PathType::kWaypoints) {
+    r.error = "waypoint routes are built by make_route (planner/route.hpp)";
+    return r;
+  }
   const std::vector<Eigen::Vector3d> pts = path_polyline(s);
   PlanProblem& p = r.problem;
   p.start_ned_m = pts.front();
@@ -354,8 +494,7 @@ ProblemBuildResult make_problem(const Scenario& s) {
     length_m += (pts[i] - pts[i - 1]).norm();
     arc[i] = length_m;
   }
-  const TrapezoidProfile prof(length_m, 0.97 * s.planner.v_max_mps, 0.85 * s.planner.a_max_mps2,
-                              0.85 * s.planner.a_min_mps2);
+  const TrapezoidProfile prof = initial_guess_profile(length_m, s.planner);
   const int m = std::clamp(static_cast<int>(std::lround(prof.total_s() / s.piece_duration_s)), 2,
                            trajectory::kMaxPieces);
   const double dt = prof.total_s() / m;

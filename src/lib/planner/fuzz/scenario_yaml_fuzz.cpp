@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "planner/route.hpp"
 #include "planner/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
@@ -17,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
     if (r.error.empty()) std::abort();
     return 0;
   }
-  const ProblemBuildResult pb = make_problem(r.scenario);
-  if (!pb.ok && pb.error.empty()) std::abort();
+  const RouteBuildResult rb = make_route(r.scenario);
+  if (!rb.ok && rb.error.empty()) std::abort();
   return 0;
 }

@@ -163,3 +163,87 @@ TEST(Scenario, WindForecastKey) {
   expect_error(base + "planner: {wind_ned_mps: [0, 4, 0]}\n",
                "unknown key 'wind_ned_mps' in planner");
 }
+
+TEST(Scenario, WaypointMissionLoads) {
+  const auto r = load_scenario_file(scenario_path(scenario_dir(), "mission10"));
+  ASSERT_TRUE(r.ok) << r.error;
+  const Scenario& s = r.scenario;
+  EXPECT_EQ(s.path.type, PathType::kWaypoints);
+  ASSERT_EQ(s.path.waypoints.size(), 10u);
+  // The sharp turns carry their own speed and corridor; the others take the defaults.
+  EXPECT_DOUBLE_EQ(*s.path.waypoints[3].speed_mps, 8.0);
+  EXPECT_DOUBLE_EQ(*s.path.waypoints[6].corridor_half_width_m, 5.0);
+  EXPECT_FALSE(s.path.waypoints[0].speed_mps.has_value());
+  EXPECT_TRUE(s.path.waypoints[9].position_ned_m.isApprox(Eigen::Vector3d(100, 170, -40)));
+  // 30 m of climb from the start to the last point.
+  EXPECT_DOUBLE_EQ(s.start_ned_m.z() - s.path.waypoints.back().position_ned_m.z(), 30.0);
+  EXPECT_GT(s.path.waypoints[0].source_line, 0);
+  // make_problem is for shapes; a route says where to go instead.
+  const auto p = make_problem(s);
+  EXPECT_FALSE(p.ok);
+  EXPECT_NE(p.error.find("make_route"), std::string::npos);
+}
+
+TEST(Scenario, WaypointsInLatLonAltAboutHome) {
+  // 0.001 deg of latitude is 111.19 m on the 6371 km sphere; 0.001 deg of longitude at 47 deg
+  // is 75.83 m; 420 m altitude is 20 m above the 400 m home.
+  const auto r = parse_scenario_yaml(R"(
+name: ll
+start_ned_m: [0, 0, -10]
+path:
+  type: waypoints
+  home: {lat_deg: 47.0, lon_deg: 8.0, alt_m: 400}
+  waypoints:
+    - {lat_deg: 47.001, lon_deg: 8.0, alt_m: 420, hold_s: 4}
+    - {lat_deg: 47.0, lon_deg: 8.001, alt_m: 410}
+)");
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto& w = r.scenario.path.waypoints;
+  EXPECT_NEAR(w[0].position_ned_m.x(), 111.19, 0.01);
+  EXPECT_NEAR(w[0].position_ned_m.y(), 0.0, 1e-6);
+  EXPECT_DOUBLE_EQ(w[0].position_ned_m.z(), -20.0);
+  EXPECT_DOUBLE_EQ(w[0].hold_s, 4.0);
+  EXPECT_NEAR(w[1].position_ned_m.y(), 75.83, 0.01);
+  EXPECT_DOUBLE_EQ(w[1].position_ned_m.z(), -10.0);
+}
+
+TEST(Scenario, RejectsBadWaypointFilesWithTheLine) {
+  const std::string head =
+      "name: t\nstart_ned_m: [0, 0, -10]\npath:\n  type: waypoints\n  waypoints:\n";
+  // Line 6 is the first waypoint, line 7 the second.
+  expect_error(head + "    - ned_m: [10, 0, -10]\n    - ned_m: [20, 0, -10]\n      spede_mps: 3\n",
+               "unknown key 'spede_mps' in path.waypoints[1] (line 7)");
+  expect_error(head + "    - ned_m: [10, 0]\n",
+               "path.waypoints[0] (line 6).ned_m must be a list of 3");
+  expect_error(head + "    - {ned_m: [10, 0, -10], speed_mps: -2}\n",
+               "path.waypoints[0] (line 6).speed_mps must be in (0, 40]");
+  expect_error(head + "    - {ned_m: [10, 0, -10], hold_s: -1}\n", "hold_s must be in [0, 3600]");
+  expect_error(head + "    - {ned_m: [10, 0, -10], corridor_half_width_m: 0}\n",
+               "corridor_half_width_m must be in (0, 100]");
+  expect_error(head + "    - {lat_deg: 47, lon_deg: 8, alt_m: 400}\n", "path.home is missing");
+  expect_error(head + "    - {ned_m: [1, 2, -3], lat_deg: 47}\n", "has both ned_m and");
+  expect_error(head + "    - {speed_mps: 3}\n", "needs ned_m or lat_deg/lon_deg/alt_m");
+  expect_error(head + "    - {ned_m: [.nan, 0, -10]}\n", "must be finite");
+  expect_error(head, "path.waypoints must be a non-empty list");
+  expect_error("name: t\nstart_ned_m: [0, 0, -10]\npath:\n  type: line\n  waypoints: []\n",
+               "need path.type waypoints");
+  expect_error(head + "    - ned_m: [10, 0, -10]\ngeofence: {min_height_m: 50, max_height_m: 20}\n",
+               "geofence.min_height_m must be below");
+  expect_error(head + "    - ned_m: [10, 0, -10]\nplanner: {max_bank_deg: 95}\n",
+               "planner.max_bank_deg must be in (0, 90)");
+  expect_error(head + "    - ned_m: [10, 0, -10]\nplanner: {time_budget_ms: -1}\n",
+               "time_budget_ms must be >= 0");
+  std::string many = head;
+  for (int i = 1; i <= kMaxWaypoints + 1; ++i)
+    many += "    - ned_m: [" + std::to_string(10 * i) + ", 0, -10]\n";
+  expect_error(many, "at most 63");
+  // From a file, the error names the file, the waypoint and its line.
+  const std::string path = ::testing::TempDir() + "/bad_waypoints.yaml";
+  std::ofstream(path) << head << "    - ned_m: [10, 0, -10]\n    - ned_m: [20, 0, -10]\n"
+                      << "      hold_s: forever\n";
+  const auto r = load_scenario_file(path);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error.rfind(path + ": ", 0), 0u) << r.error;
+  EXPECT_NE(r.error.find("path.waypoints[1] (line 7).hold_s must be a number"), std::string::npos)
+      << r.error;
+}
