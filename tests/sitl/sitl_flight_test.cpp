@@ -230,6 +230,48 @@ TEST(SitlFlight, Circle8PhiTheory) {
   expect_circle_targets(fly("circle8_phi", "--speed 8 --airframe phi_theory"));
 }
 
+// A waypoint route in closed loop (sitl/scenarios/waypoints.yaml: a 90 deg turn at 8 m/s, a
+// climb, a 3 s hover at a point, 30 s of trajectory): the circle's accuracy targets, and the
+// flown trajectory is the route's (it ends hovering at the last point after a 3 s hover piece).
+TEST(SitlFlight, WaypointRouteWithTurnClimbAndHold) {
+  const FlightRun r = fly("waypoints_phi", "--scenario waypoints --airframe phi_theory");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(r.metrics["crashed"].get<bool>()) << r.output;
+  EXPECT_LE(r.metrics["rmse_m"].get<double>(), 0.35) << r.output;
+  EXPECT_LE(r.metrics["maxae_m"].get<double>(), 1.0) << r.output;
+  EXPECT_EQ(r.metrics["mpc_failures"].get<long>(), 0) << r.output;
+  std::ifstream f(r.out_dir + "/trajectory.json");
+  const nlohmann::json traj = nlohmann::json::parse(f, nullptr, false);
+  ASSERT_TRUE(traj.is_object());
+  const auto& pieces = traj["pieces"];
+  ASSERT_GT(pieces.size(), 2u);
+  int holds = 0;
+  for (const auto& p : pieces) holds += std::abs(p["duration_s"].get<double>() - 3.0) < 1e-9;
+  EXPECT_EQ(holds, 1);
+  // End of the last piece: sum of c_k T^k per axis.
+  const auto& last = pieces.back();
+  const double t_end = last["duration_s"].get<double>();
+  double end[3] = {0.0, 0.0, 0.0};
+  for (int k = 0; k < 8; ++k)
+    for (int a = 0; a < 3; ++a)
+      end[a] += last["coefficients"][k][a].get<double>() * std::pow(t_end, k);
+  EXPECT_NEAR(end[0], 20.0, 1e-6);
+  EXPECT_NEAR(end[1], 50.0, 1e-6);
+  EXPECT_NEAR(end[2], -14.0, 1e-6);
+}
+
+// A route the planner refuses is bad input: exit 2, the reason printed, nothing flown.
+TEST(SitlFlight, RefusedRouteExitsWith2AndSaysWhy) {
+  const std::string path = build_dir() + "/test_runs/steep_route.yaml";
+  fs::create_directories(build_dir() + "/test_runs");
+  std::ofstream(path) << "name: steep\nstart_ned_m: [0, 0, -10]\npath:\n  type: waypoints\n"
+                         "  waypoints:\n    - ned_m: [40, 0, -30]\n";
+  const FlightRun r = fly("steep_route", "--scenario " + path);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("climb_too_steep"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("climbs at 26.6 deg"), std::string::npos) << r.output;
+}
+
 // kappa follows the c_z slope the estimator learns, airframe by airframe: at 12 m/s lyu_global
 // flies on the post-stall plateau of its c_z(alpha) (slope ~ 0: kappa at its least-negative
 // bound, -0.03), phi_theory's flat plate has a slope of ~ -0.10 there (learnt: -0.103). The first
