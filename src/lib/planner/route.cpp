@@ -122,11 +122,10 @@ RouteBuildResult check_turns(const Scenario& s) {
   return {true, Refusal::kNone, "", {}, 0};
 }
 
-// Oriented box around the leg a -> b: +-half_width_m across (horizontal), +-half_height_m
-// vertically (across the leg in its vertical plane), from half_width_m before a to after b.
-HPolytope leg_polytope(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double half_width_m,
-                       double half_height_m) {
-  const Eigen::Vector3d d = (b - a).normalized();
+// Box oriented along the unit direction d: +-half_width_m across (horizontal), +-half_height_m
+// across d in its vertical plane, from half_width_m before a to half_width_m after b along d.
+HPolytope leg_polytope(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& d,
+                       double half_width_m, double half_height_m) {
   const Eigen::Vector3d across = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
   const Eigen::Vector3d up = d.cross(across);
   HPolytope p;
@@ -190,12 +189,13 @@ RouteSegment segment_problem(const Scenario& s, const std::vector<Eigen::Vector3
     const double pieces =
         std::min(prof.total_s() / s.piece_duration_s, trajectory::kMaxPieces + 1.0);
     const int n = std::max(1, static_cast<int>(std::lround(pieces)));
-    const HPolytope leg =
-        cut_by_flight_volume(s, leg_polytope(pts[i - 1], pts[i], width_m, half_height_m));
+    const Eigen::Vector3d dir = (pts[i] - pts[i - 1]).normalized();
     for (int k = 1; k < n; ++k) {
       const double f = prof.distance_at(prof.total_s() * k / n) / prof.length_m;
-      p.waypoints_ned_m.push_back(pts[i - 1] + f * (pts[i] - pts[i - 1]));
-      p.corridors.push_back(leg);
+      const Eigen::Vector3d q = pts[i - 1] + f * (pts[i] - pts[i - 1]);
+      p.waypoints_ned_m.push_back(q);
+      p.corridors.push_back(
+          cut_by_flight_volume(s, leg_polytope(q, q, dir, width_m, half_height_m)));
     }
     p.initial_durations_s.insert(p.initial_durations_s.end(), static_cast<size_t>(n),
                                  std::max(0.05, prof.total_s() / n));

@@ -6,8 +6,10 @@
 // RouteLimits::max_flight_path_angle_deg, every turn passable inside its corridor at its speed
 // (min_turn_radius_m), and at most trajectory::kMaxPieces pieces. It is then cut at its holds
 // into rest-to-rest segments, each one MINCO problem in the GCOPTER style: the legs are split
-// into pieces of about Scenario::piece_duration_s, the intermediate points of a leg are free in
-// an oriented box around the leg (corridor half-width across, box_half_size_m.z() vertically),
+// into pieces of about Scenario::piece_duration_s (times from a trapezoidal speed profile that
+// slows to each point's speed limit), each intermediate point of a leg is free in a box around
+// its initial place oriented along the leg (+- the corridor half-width across and along the
+// leg, +- box_half_size_m.z() vertically), as make_problem's corridors are for the shapes, and
 // each waypoint is free in a box of its corridor half-width around it. Set-up code (allocates).
 #include <string>
 #include <vector>
