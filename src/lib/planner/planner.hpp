@@ -67,7 +67,7 @@ struct PlannerConfig {
   lbfgs::Params lbfgs = default_planner_lbfgs();
   // Budget of CPU time (of the planning thread, thread_cpu_time_ms) for one plan() or
   // plan_scenario() call, ms (0: none). An operator waits for the answer to a mission upload;
-  // 2 s is about 10x what a 10-waypoint route takes here, so it trips only on a route the
+  // 2 s is 40x the ~50 ms a 10-waypoint route takes here, so it trips only on a route the
   // optimiser cannot settle (or a far slower CPU). CPU time, not wall time: the planner runs at
   // low priority and a busy CPU must not turn a good route into a refusal. Past it every cost
   // evaluation returns +inf, L-BFGS stops at once and the plan is refused (Refusal::kTimeBudget).
