@@ -255,18 +255,19 @@ RouteBuildResult build_waypoint_route(const Scenario& s) {
 // Folds the per-piece speed bounds of a route into m.speed (the 1 kHz check of
 // evaluate_trajectory knows only v_max_mps).
 void check_piece_speeds(const trajectory::PolyTrajectory& traj,
-                        const std::vector<double>& bound_mps, TrajectoryMetrics* m) {
+                        const std::vector<double>& bound_mps, double v_max_mps,
+                        TrajectoryMetrics* m) {
   constexpr double kRate_hz = 1000.0;
-  double t_start = 0.0;
   for (int i = 0; i < traj.num_pieces() && static_cast<size_t>(i) < bound_mps.size(); ++i) {
-    const double dur = traj.piece(i).duration_s, v_max = bound_mps[static_cast<size_t>(i)];
+    const auto& piece = traj.piece(i);
+    const double dur = piece.duration_s, v_max = bound_mps[static_cast<size_t>(i)];
+    if (v_max >= v_max_mps) continue;  // evaluate_trajectory checked it
     const int n = std::max(1, static_cast<int>(std::ceil(dur * kRate_hz)));
     for (int k = 0; k <= n; ++k) {
-      const double v = traj.sample(t_start + dur * k / n).velocity_mps.norm();
+      const double v = trajectory::evaluate_piece(piece.coeffs, dur * k / n, 1).norm();
       m->speed.abs = std::max(m->speed.abs, v - v_max);
       m->speed.frac = std::max(m->speed.frac, (v - v_max) / v_max);
     }
-    t_start += dur;
   }
   m->max_violation_frac = std::max(m->max_violation_frac, m->speed.frac);
 }
@@ -343,7 +344,7 @@ void join_segments(const Scenario& s, const RouteBuildResult& route,
     out->cost += r.cost;
   }
   out->metrics = evaluate_trajectory(out->trajectory, s.planner);
-  check_piece_speeds(out->trajectory, piece_bounds, &out->metrics);
+  check_piece_speeds(out->trajectory, piece_bounds, s.planner.v_max_mps, &out->metrics);
 }
 
 }  // namespace

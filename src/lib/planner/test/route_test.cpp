@@ -193,6 +193,26 @@ TEST(Route, ThreadsMission10ThroughItsCorridors) {
   EXPECT_LE(gamma_max_deg, s.route_limits.max_flight_path_angle_deg);
 }
 
+TEST(Route, SpeedLimitHoldsThroughThePointOnly) {
+  Scenario s = route(right_turn("6"));
+  s.planner.time_budget_ms = 0.0;
+  const PlanResult r = plan_scenario(s);
+  ASSERT_TRUE(r.ok) << r.error;
+  // The speed where the trajectory passes the corner, and the fastest on the legs.
+  const Eigen::Vector3d corner(80, 0, -10);
+  double closest_m = 1e9, speed_at_corner = 0.0;
+  for (double t = 0.0; t <= r.trajectory.total_duration_s(); t += 1e-3) {
+    const double d = (r.trajectory.position(t) - corner).norm();
+    if (d < closest_m) {
+      closest_m = d;
+      speed_at_corner = r.trajectory.sample(t).velocity_mps.norm();
+    }
+  }
+  EXPECT_LE(speed_at_corner, 6.0 * (1.0 + kMaxAcceptedViolationFrac));
+  EXPECT_LE(r.metrics.speed.frac, kMaxAcceptedViolationFrac);
+  EXPECT_GT(r.metrics.peak_speed_mps, 9.0);  // the 80 m and 60 m legs are flown faster
+}
+
 TEST(Route, HoldHoversAtThePoint) {
   Scenario s = route("    - ned_m: [60, 0, -10]\n      hold_s: 3\n    - ned_m: [60, 50, -12]\n");
   s.planner.time_budget_ms = 0.0;
