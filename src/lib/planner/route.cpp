@@ -15,6 +15,11 @@ namespace {
 
 constexpr double kGravity_mps2 = 9.80665;
 
+// Lateral acceleration of a coordinated turn at the bank limit, g tan(bank).
+double max_lateral_acc_mps2(const RouteLimits& limits) {
+  return kGravity_mps2 * std::tan(limits.max_bank_deg * M_PI / 180.0);
+}
+
 // x with `digits` decimals; digits < 0: shortest form (%g).
 std::string fmt(double x, int digits) {
   char buf[48];
@@ -96,7 +101,7 @@ RouteBuildResult check_points_and_legs(const Scenario& s) {
 // that must fit in the point's corridor.
 RouteBuildResult check_turns(const Scenario& s) {
   const auto& wps = s.path.waypoints;
-  const double a_lat_mps2 = kGravity_mps2 * std::tan(s.route_limits.max_bank_deg * M_PI / 180.0);
+  const double a_lat_mps2 = max_lateral_acc_mps2(s.route_limits);
   const double omega_radps = s.planner.omega_max_radps.minCoeff();
   for (size_t i = 0; i + 1 < wps.size(); ++i) {
     if (wps[i].hold_s > 0.0) continue;
@@ -122,10 +127,10 @@ RouteBuildResult check_turns(const Scenario& s) {
   return {true, Refusal::kNone, "", {}, 0};
 }
 
-// Box oriented along the unit direction d: +-half_width_m across (horizontal), +-half_height_m
-// across d in its vertical plane, from half_width_m before a to half_width_m after b along d.
-HPolytope leg_polytope(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& d,
-                       double half_width_m, double half_height_m) {
+// Box around c oriented along the unit direction d: +-half_width_m along d and across it
+// (horizontal), +-half_height_m across d in its vertical plane.
+HPolytope oriented_box(const Eigen::Vector3d& c, const Eigen::Vector3d& d, double half_width_m,
+                       double half_height_m) {
   const Eigen::Vector3d across = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
   const Eigen::Vector3d up = d.cross(across);
   HPolytope p;
@@ -133,8 +138,8 @@ HPolytope leg_polytope(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
   p.b.resize(6);
   p.a << across.transpose(), -across.transpose(), up.transpose(), -up.transpose(), d.transpose(),
       -d.transpose();
-  p.b << across.dot(a) + half_width_m, -across.dot(a) + half_width_m, up.dot(a) + half_height_m,
-      -up.dot(a) + half_height_m, d.dot(b) + half_width_m, -d.dot(a) + half_width_m;
+  p.b << across.dot(c) + half_width_m, -across.dot(c) + half_width_m, up.dot(c) + half_height_m,
+      -up.dot(c) + half_height_m, d.dot(c) + half_width_m, -d.dot(c) + half_width_m;
   return p;
 }
 
@@ -194,8 +199,7 @@ RouteSegment segment_problem(const Scenario& s, const std::vector<Eigen::Vector3
       const double f = prof.distance_at(prof.total_s() * k / n) / prof.length_m;
       const Eigen::Vector3d q = pts[i - 1] + f * (pts[i] - pts[i - 1]);
       p.waypoints_ned_m.push_back(q);
-      p.corridors.push_back(
-          cut_by_flight_volume(s, leg_polytope(q, q, dir, width_m, half_height_m)));
+      p.corridors.push_back(cut_by_flight_volume(s, oriented_box(q, dir, width_m, half_height_m)));
     }
     p.initial_durations_s.insert(p.initial_durations_s.end(), static_cast<size_t>(n),
                                  std::max(0.05, prof.total_s() / n));
@@ -350,7 +354,7 @@ void join_segments(const Scenario& s, const RouteBuildResult& route,
 }  // namespace
 
 double min_turn_radius_m(double speed_mps, const RouteLimits& limits, const PlannerConfig& cfg) {
-  const double a_lat_mps2 = kGravity_mps2 * std::tan(limits.max_bank_deg * M_PI / 180.0);
+  const double a_lat_mps2 = max_lateral_acc_mps2(limits);
   return std::max(speed_mps * speed_mps / a_lat_mps2, speed_mps / cfg.omega_max_radps.minCoeff());
 }
 
