@@ -154,7 +154,7 @@ std::string waypoint_where(const YAML::Node& n, size_t i) {
          ")";
 }
 
-// Largest corridor half-width and hold a waypoint may ask for (more is taken for a typo).
+// Largest corridor half-width a waypoint may ask for (more is taken for a typo).
 constexpr double kMaxCorridorHalfWidth_m = 100.0;
 
 WaypointSpec read_waypoint(const YAML::Node& n, size_t i, const geo::LocalProjection* home,
