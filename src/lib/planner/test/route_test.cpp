@@ -170,9 +170,7 @@ TEST(Route, ThreadsMission10ThroughItsCorridors) {
   EXPECT_LE(worst_m, 5.0 + 0.5) << "farthest from the route";
   // Continuity of position to jerk at every piece boundary (the planner's C^3 spline and the
   // hovers): compare the end of each piece with the start of the next.
-  double t_end = 0.0;
   for (int i = 0; i + 1 < traj.num_pieces(); ++i) {
-    t_end += traj.piece(i).duration_s;
     const auto& c0 = traj.piece(i).coeffs;
     const auto& c1 = traj.piece(i + 1).coeffs;
     for (int order = 0; order <= 3; ++order) {
