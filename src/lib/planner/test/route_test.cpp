@@ -125,8 +125,11 @@ TEST(Route, RefusesAPlanThatViolatesABoundByMoreThan3Percent) {
 }
 
 TEST(Route, RefusesAPlanOverItsTimeBudget) {
-  expect_refused(route(right_turn("8"), "planner: {time_budget_ms: 0.001}\n"), Refusal::kTimeBudget,
-                 "CPU-time budget of 0.001 ms");
+  // mission10 takes tens of ms of CPU: far past 1 ms on any clock resolution.
+  ScenarioLoadResult loaded = load_scenario_file(scenario_path(scenario_dir(), "mission10"));
+  ASSERT_TRUE(loaded.ok) << loaded.error;
+  loaded.scenario.planner.time_budget_ms = 1.0;
+  expect_refused(loaded.scenario, Refusal::kTimeBudget, "CPU-time budget of 1 ms");
 }
 
 TEST(Route, ThreadsMission10ThroughItsCorridors) {
