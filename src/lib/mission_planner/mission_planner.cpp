@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "planner/replan.hpp"
+#include "planner/route.hpp"
 #include "trajectory/window.hpp"
 
 namespace apflight::mission_planner {
@@ -18,8 +19,10 @@ std::string format_fixed(double x, int digits) {
 
 bool MissionPlanner::build(const Request& request, const planner::StartState& start, int max_pieces,
                            bool in_flight, planner::PlanProblem* problem,
-                           planner::Scenario* scenario, std::string* error) const {
+                           planner::Scenario* scenario, bool* whole_route,
+                           std::string* error) const {
   planner::ProblemBuildResult pb;
+  *whole_route = false;
   *scenario = last_scenario_;
   switch (request.kind) {
     case RequestKind::kMission: {
@@ -29,6 +32,24 @@ bool MissionPlanner::build(const Request& request, const planner::StartState& st
         return false;
       }
       *scenario = sc.scenario;
+      if (sc.scenario.path.type == planner::PathType::kWaypoints) {
+        // The route's own checks (bounds, repeated points, turn radius, climb, pieces) first.
+        const planner::RouteBuildResult route = planner::make_route(sc.scenario);
+        if (!route.ok) {
+          *error = route.error;
+          return false;
+        }
+        if (!in_flight) {
+          *whole_route = true;
+          return true;
+        }
+        // In flight the route is planned from the moving start as one piece of flight; a hover
+        // hold inside it would need the rest-to-rest segments of a ground plan.
+        if (route.segments.size() > 1) {
+          *error = "a route with holds (hold_s) can be uploaded only before take-off";
+          return false;
+        }
+      }
       pb = in_flight ? planner::make_problem_from_state(sc.scenario, start, max_pieces)
                      : planner::make_problem(sc.scenario);
       break;
@@ -82,8 +103,12 @@ Outcome MissionPlanner::plan(const Request& request, const ActiveReference& acti
   planner::PlanProblem problem;
   planner::Scenario scenario;
   const int max_pieces = trajectory::kMaxPieces - prefix.num_pieces();
-  if (!build(request, start, max_pieces, in_flight, &problem, &scenario, &out.reason)) return out;
-  const planner::PlanResult r = planner::plan(problem, scenario.planner, false);
+  bool whole_route = false;
+  if (!build(request, start, max_pieces, in_flight, &problem, &scenario, &whole_route,
+             &out.reason))
+    return out;
+  const planner::PlanResult r = whole_route ? planner::plan_scenario(scenario)
+                                            : planner::plan(problem, scenario.planner, false);
   out.plan_ms = r.plan_ms;
   if (!r.ok) {
     out.reason = "planning failed: " + r.error;

@@ -61,9 +61,11 @@ class MissionPlanner {
                const Eigen::Vector3d& hold_point_m);
 
  private:
+  // *whole_route: a waypoint route uploaded on the ground, planned by planner::plan_scenario
+  // (its holds and per-point speed limits included) instead of from *problem.
   bool build(const Request& request, const planner::StartState& start, int max_pieces,
              bool in_flight, planner::PlanProblem* problem, planner::Scenario* scenario,
-             std::string* error) const;
+             bool* whole_route, std::string* error) const;
 
   Limits limits_;
   std::optional<Eigen::Vector3d> home_ned_m_;

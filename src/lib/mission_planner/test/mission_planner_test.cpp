@@ -125,3 +125,27 @@ TEST(MissionPlanner, GotoAndReturnInFlight) {
   EXPECT_FALSE(out.ok);
   EXPECT_NE(out.reason.find("ends before"), std::string::npos);
 }
+
+// A waypoint route uploaded on the ground is planned whole (its hold included), with the route's
+// own checks; in flight a route with a hold is refused with the reason, and so is a bad route.
+TEST(MissionPlanner, WaypointRoutesOnTheGroundAndInFlight) {
+  MissionPlanner mp;
+  const auto ground = mp.plan(mission("waypoints"), ActiveReference{}, kHold);
+  ASSERT_TRUE(ground.ok) << ground.reason;
+  EXPECT_LT(ground.trajectory.velocity(0.0).norm(), 1e-9);
+  const double end_s = ground.trajectory.total_duration_s();
+  EXPECT_LT(ground.trajectory.velocity(end_s).norm(), 1e-6);
+
+  ActiveReference active{&ground.trajectory, 5.0, 5.5};
+  const auto in_flight = mp.plan(mission("waypoints"), active, kHold);
+  EXPECT_FALSE(in_flight.ok);
+  EXPECT_NE(in_flight.reason.find("hold"), std::string::npos) << in_flight.reason;
+
+  Request repeated = mission("waypoints");
+  repeated.scenario_yaml =
+      "name: twice\nstart_ned_m: [0.0, 0.0, -10.0]\npath:\n  type: waypoints\n  waypoints:\n    - {ned_m: [30.0, 0.0, -10.0]}\n"
+      "    - {ned_m: [30.0, 0.0, -10.0]}\n";
+  const auto bad = mp.plan(repeated, ActiveReference{}, kHold);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_FALSE(bad.reason.empty());
+}
