@@ -18,3 +18,4 @@ uint8 last_rejected_topic   # TOPIC_* of the latest rejection
 uint8 TOPIC_VEHICLE_COMMAND = 1
 uint8 TOPIC_TRAJECTORY = 2
 uint8 TOPIC_PARAMETER_REQUEST = 3
+uint8 TOPIC_MISSION_REQUEST = 4

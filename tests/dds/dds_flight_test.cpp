@@ -18,19 +18,25 @@
 #include "apflight_gcs/param_command.hpp"
 #include "offboard_validation/offboard_validation.hpp"
 #include "param/param.hpp"
+#include "tests/support/offboard_vehicle.hpp"
 #include "tests/support/run_command.hpp"
-#include "tests/support/vehicle_process.hpp"
 
 using apflight::gcs::GcsLink;
 using apflight::gcs::monotonic_us;
 using apflight::msg::CommanderStatus;
 using apflight::msg::DdsBridgeStatus;
 using apflight::msg::VehicleCommand;
+using apflight::test_support::poll_until;
+using apflight::test_support::VehicleProcess;
 namespace ov = apflight::offboard_validation;
 
-using apflight::test_support::dds_env;
-using apflight::test_support::source_dir;
-using apflight::test_support::VehicleProcess;
+namespace {
+
+std::string dds_env() {
+  return apflight::test_support::loopback_dds_env();
+}
+
+}  // namespace
 
 // apflight-gcs plans on the ground and flies arm, take-off, upload, mission, land over DDS;
 // vehicle_state arrives at the configured 50 Hz with no gap.
@@ -76,19 +82,6 @@ TEST(DdsFlight, GcsPlansAndFliesTheVehicleOverDds) {
 
 namespace {
 
-// Polls the link until pred() or timeout_s (wall); heartbeats meanwhile.
-template <class Pred>
-bool poll_until(GcsLink& link, double timeout_s, Pred pred) {
-  const uint64_t until = monotonic_us() + static_cast<uint64_t>(timeout_s * 1e6);
-  while (monotonic_us() < until) {
-    link.poll();
-    if (pred()) return true;
-    link.heartbeat();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return false;
-}
-
 // A two-piece trajectory that hovers at p for 2 x 5 s.
 apflight::msg::Trajectory hover_at(const double p[3], uint32_t id) {
   apflight::msg::Trajectory t{};
@@ -106,7 +99,7 @@ apflight::msg::Trajectory hover_at(const double p[3], uint32_t id) {
 ::testing::AssertionResult take_off_to_hold(GcsLink& link, int domain,
                                             const VehicleProcess& vehicle) {
   setenv("CYCLONEDDS_URI",
-         ("file://" + source_dir() + "/config/dds/cyclonedds_loopback.xml").c_str(), 1);
+         apflight::test_support::loopback_dds_uri().c_str(), 1);
   std::string text;
   if (!link.open(domain, "", 20.0, &text))
     return ::testing::AssertionFailure() << text << vehicle.log();

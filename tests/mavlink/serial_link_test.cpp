@@ -17,7 +17,7 @@
 #include "mavlink/mav_enums.hpp"
 #include "mavlink/parser.hpp"
 #include "tests/support/pty_pair.hpp"
-#include "tests/support/vehicle_process.hpp"
+#include "tests/support/offboard_vehicle.hpp"
 
 namespace mav = apflight::mavlink;
 using apflight::test_support::VehicleProcess;

@@ -84,4 +84,10 @@ enum class ParameterRequestKind : uint8_t { kGet = 1, kSet = 2, kList = 3 };
 Verdict check_parameter_request(uint8_t kind, const char* name, std::size_t name_size,
                                 double value);
 
+// A mission request (the planner parses and plans it; here only what the bridge can check
+// without planning): a known kind (0..max_kind), a text length within the capacity (leaving
+// room for the NUL), a finite goto target.
+Verdict check_mission_request(uint8_t kind, uint8_t max_kind, long text_length, long capacity,
+                              const double (&target_ned_m)[3]);
+
 }  // namespace apflight::offboard_validation

@@ -179,3 +179,18 @@ TEST(OffboardValidation, ParameterRequests) {
   EXPECT_EQ(ov::check_parameter_request(kList, unterminated, sizeof(unterminated), 0.0).reason,
             ov::Reason::kBadName);
 }
+
+TEST(OffboardValidation, MissionRequests) {
+  const double target[3] = {10.0, 0.0, -10.0};
+  EXPECT_TRUE(ov::check_mission_request(0, 2, 100, 3072, target).ok());
+  EXPECT_TRUE(ov::check_mission_request(2, 2, 0, 3072, target).ok());
+  EXPECT_EQ(ov::check_mission_request(3, 2, 0, 3072, target).reason, ov::Reason::kParamOutOfRange);
+  // The text must leave room for its NUL.
+  EXPECT_EQ(ov::check_mission_request(0, 2, 3072, 3072, target).reason,
+            ov::Reason::kParamOutOfRange);
+  EXPECT_TRUE(ov::check_mission_request(0, 2, 3071, 3072, target).ok());
+  const double nan_target[3] = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+  const ov::Verdict v = ov::check_mission_request(1, 2, 0, 3072, nan_target);
+  EXPECT_EQ(v.reason, ov::Reason::kNonFinite);
+  EXPECT_NE(std::strstr(v.text, "target_ned_m[1]"), nullptr) << v.text;
+}

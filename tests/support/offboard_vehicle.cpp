@@ -1,15 +1,13 @@
-#include "tests/support/vehicle_process.hpp"
+#include "tests/support/offboard_vehicle.hpp"
 
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 extern char** environ;
 
@@ -17,22 +15,22 @@ namespace apflight::test_support {
 
 namespace fs = std::filesystem;
 
-std::string source_dir() {
+std::string loopback_dds_uri() {
   const char* s = std::getenv("APFLIGHT_SOURCE_DIR");
-  return s ? s : "..";
+  return "file://" + std::string(s ? s : "..") + "/config/dds/cyclonedds_loopback.xml";
 }
 
-std::string dds_env() {
-  return "CYCLONEDDS_URI=file://" + source_dir() + "/config/dds/cyclonedds_loopback.xml ";
+std::string loopback_dds_env() {
+  return "CYCLONEDDS_URI=" + loopback_dds_uri() + " ";
 }
 
 VehicleProcess::VehicleProcess(const std::string& name, int domain, const std::string& extra) {
   out_ = "test_runs/" + name;
   fs::remove_all(out_);
   fs::create_directories(out_);
-  const std::string cmd = dds_env() + "exec bin/apflight-sitl --offboard --quiet --out " + out_ +
-                          " --param DDS_DOMAIN=" + std::to_string(domain) + " " + extra + " > " +
-                          out_ + "/sitl.log 2>&1";
+  const std::string cmd = loopback_dds_env() + "exec bin/apflight-sitl --offboard --quiet --out " +
+                          out_ + " --param DDS_DOMAIN=" + std::to_string(domain) + " " + extra +
+                          " > " + out_ + "/sitl.log 2>&1";
   const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
   if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
     pid_ = -1;
