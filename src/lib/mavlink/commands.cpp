@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "geo/local_projection.hpp"
 #include "mavlink/mav_enums.hpp"
 
 namespace apflight::mavlink {
@@ -62,6 +63,22 @@ Translation set_mode(const float (&p)[7]) {
   }
 }
 
+// DO_REPOSITION to a latitude/longitude/altitude: a goto to that point about home.
+Translation reposition(double lat_deg, double lon_deg, double altitude_m, bool relative,
+                       const Home& home) {
+  const geo::LocalProjection proj(home.latitude_deg, home.longitude_deg);
+  if (!proj.valid() || !std::isfinite(lat_deg) || !std::isfinite(lon_deg) ||
+      std::fabs(lat_deg) > 90.0 || std::fabs(lon_deg) > 180.0 || (lat_deg == 0 && lon_deg == 0))
+    return refuse(kResultDenied, "reposition needs a latitude and a longitude");
+  if (!std::isfinite(altitude_m)) return refuse(kResultDenied, "reposition needs an altitude");
+  Translation t = accept(Action::kGoto);
+  double north_m = 0.0, east_m = 0.0;
+  proj.to_local({lat_deg, lon_deg}, &north_m, &east_m);
+  const double height_m = relative ? altitude_m : altitude_m - home.altitude_m;
+  t.goto_ned_m = Eigen::Vector3d(north_m, east_m, -height_m);
+  return t;
+}
+
 }  // namespace
 
 Translation translate(uint16_t command, const float (&params)[7], bool altitude_frame_relative,
@@ -73,10 +90,9 @@ Translation translate(uint16_t command, const float (&params)[7], bool altitude_
     case kCmdNavLoiterUnlim: return accept(Action::kHold);
     case kCmdMissionStart: return accept(Action::kMissionStart);
     case kCmdDoSetMode: return set_mode(params);
-    case kCmdNavReturnToLaunch:
-      return refuse(kResultUnsupported, "return to launch is not implemented by the commander");
-    case kCmdDoReposition:
-      return refuse(kResultUnsupported, "reposition is not implemented by the commander");
+    case kCmdNavReturnToLaunch: return accept(Action::kReturn);
+    case kCmdDoReposition:  // COMMAND_LONG: param5/6 latitude/longitude in degrees
+      return reposition(params[4], params[5], params[6], altitude_frame_relative, home);
     default: return refuse(kResultUnsupported, "command not supported");
   }
 }
@@ -87,6 +103,9 @@ Translation translate(const CommandLong& c, const Home& home) {
 }
 
 Translation translate(const CommandInt& c, const Home& home) {
+  // x, y are degrees * 1e7: converted here, before a float would round them to ~0.4 m.
+  if (c.command == kCmdDoReposition)
+    return reposition(c.x * 1e-7, c.y * 1e-7, c.z, relative_frame(c.frame), home);
   const float p[7] = {
       c.param1, c.param2, c.param3, c.param4, static_cast<float>(c.x), static_cast<float>(c.y),
       c.z};

@@ -37,13 +37,38 @@ inline constexpr uint8_t kResultTemporarilyRejected = 1;
 inline constexpr uint8_t kResultDenied = 2;
 inline constexpr uint8_t kResultUnsupported = 3;
 inline constexpr uint8_t kResultFailed = 4;
+inline constexpr uint8_t kResultInProgress = 5;
+
+// MAV_FRAME
+inline constexpr uint8_t kFrameGlobal = 0;
+inline constexpr uint8_t kFrameMission = 2;
+inline constexpr uint8_t kFrameGlobalRelativeAlt = 3;
+inline constexpr uint8_t kFrameGlobalInt = 5;
+inline constexpr uint8_t kFrameGlobalRelativeAltInt = 6;
+
+// MAV_MISSION_TYPE, MAV_MISSION_RESULT
+inline constexpr uint8_t kMissionTypeMission = 0;
+inline constexpr uint8_t kMissionTypeAll = 255;
+inline constexpr uint8_t kMissionAccepted = 0;
+inline constexpr uint8_t kMissionError = 1;
+inline constexpr uint8_t kMissionUnsupportedFrame = 2;
+inline constexpr uint8_t kMissionUnsupported = 3;
+inline constexpr uint8_t kMissionNoSpace = 4;
+inline constexpr uint8_t kMissionInvalid = 5;
+inline constexpr uint8_t kMissionInvalidParam1 = 6;  // .. kMissionInvalidParam1 + 6: param7
+inline constexpr uint8_t kMissionInvalidSequence = 13;
+inline constexpr uint8_t kMissionDenied = 14;
+inline constexpr uint8_t kMissionOperationCancelled = 15;
 
 // MAV_CMD
+inline constexpr uint16_t kCmdNavWaypoint = 16;
 inline constexpr uint16_t kCmdNavLoiterUnlim = 17;
+inline constexpr uint16_t kCmdNavLoiterTime = 19;
 inline constexpr uint16_t kCmdNavReturnToLaunch = 20;
 inline constexpr uint16_t kCmdNavLand = 21;
 inline constexpr uint16_t kCmdNavTakeoff = 22;
 inline constexpr uint16_t kCmdDoSetMode = 176;
+inline constexpr uint16_t kCmdDoChangeSpeed = 178;
 inline constexpr uint16_t kCmdDoReposition = 192;
 inline constexpr uint16_t kCmdMissionStart = 300;
 inline constexpr uint16_t kCmdComponentArmDisarm = 400;

@@ -216,3 +216,80 @@ BATTERY_STATUS:
     - [current_consumed, int32_t]
     - [energy_consumed, int32_t]
     - [battery_remaining, int8_t]
+MISSION_CURRENT:
+  id: 42
+  crc_extra: 28
+  fields:
+    - [seq, uint16_t]
+  extensions:
+    - [total, uint16_t]
+    - [mission_state, uint8_t]
+    - [mission_mode, uint8_t]
+MISSION_REQUEST_LIST:
+  id: 43
+  crc_extra: 132
+  fields:
+    - [target_system, uint8_t]
+    - [target_component, uint8_t]
+  extensions:
+    - [mission_type, uint8_t]
+MISSION_COUNT:
+  id: 44
+  crc_extra: 221
+  fields:
+    - [target_system, uint8_t]
+    - [target_component, uint8_t]
+    - [count, uint16_t]
+  extensions:
+    - [mission_type, uint8_t]
+MISSION_CLEAR_ALL:
+  id: 45
+  crc_extra: 232
+  fields:
+    - [target_system, uint8_t]
+    - [target_component, uint8_t]
+  extensions:
+    - [mission_type, uint8_t]
+MISSION_ITEM_REACHED:
+  id: 46
+  crc_extra: 11
+  fields:
+    - [seq, uint16_t]
+MISSION_ACK:
+  id: 47
+  crc_extra: 153
+  fields:
+    - [target_system, uint8_t]
+    - [target_component, uint8_t]
+    - [type, uint8_t]
+  extensions:
+    - [mission_type, uint8_t]
+MISSION_REQUEST_INT:
+  id: 51
+  crc_extra: 196
+  fields:
+    - [target_system, uint8_t]
+    - [target_component, uint8_t]
+    - [seq, uint16_t]
+  extensions:
+    - [mission_type, uint8_t]
+MISSION_ITEM_INT:
+  id: 73
+  crc_extra: 38
+  fields:
+    - [target_system, uint8_t]
+    - [target_component, uint8_t]
+    - [seq, uint16_t]
+    - [frame, uint8_t]
+    - [command, uint16_t]
+    - [current, uint8_t]
+    - [autocontinue, uint8_t]
+    - [param1, float]
+    - [param2, float]
+    - [param3, float]
+    - [param4, float]
+    - [x, int32_t]
+    - [y, int32_t]
+    - [z, float]
+  extensions:
+    - [mission_type, uint8_t]

@@ -15,6 +15,8 @@ struct PendingCommand {
   uint64_t sent_us = 0;
   uint64_t deadline_us = 0;
   bool used = false;
+  bool planned = false;      // answered by the planner's mission_ack (return, goto)
+  bool in_progress = false;  // MAV_RESULT_IN_PROGRESS already sent
 };
 
 class PendingCommands {

@@ -1,2 +1,2 @@
 apflight_module(NAME mavlink SOURCES mavlink_module.cpp vehicle_view.cpp
-  DEPENDS apflight::mavlink apflight::vehicle_params)
+  DEPENDS apflight::mavlink apflight::vehicle_params apflight::trajectory_msg)

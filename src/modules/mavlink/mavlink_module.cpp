@@ -3,7 +3,9 @@
 // Telemetry streams at their MAV_RATE_* rates, commands onto vehicle_command (their COMMAND_ACK
 // from the commander's vehicle_command_ack), the PARAM protocol over the whole parameter table,
 // STATUSTEXT for every log message and refused command. A ground station's HEARTBEAT is an offboard
-// link heartbeat, the same one the DDS link gives the commander.
+// link heartbeat, the same one the DDS link gives the commander. The mission protocol
+// (MissionProtocol), return to launch and reposition go to the onboard planner as
+// mission_request on this link's own instance and are answered from its mission_ack.
 //
 // It runs in its own normal-priority thread and touches the control loops only through the
 // lock-free bus. Inbound work per cycle is bounded (kMaxDatagramsPerCycle) and commands enter
@@ -22,6 +24,7 @@
 #include "mavlink/frame.hpp"
 #include "mavlink/link_budget.hpp"
 #include "mavlink/mav_enums.hpp"
+#include "mavlink/mission_protocol.hpp"
 #include "mavlink/param_protocol.hpp"
 #include "mavlink/parser.hpp"
 #include "mavlink/pending_commands.hpp"
@@ -33,6 +36,7 @@
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
+#include "trajectory_msg/mission_text.hpp"
 
 namespace apflight::mavlink_module {
 
@@ -43,7 +47,11 @@ namespace {
 
 constexpr int kMaxDatagramsPerCycle = 64;
 constexpr uint64_t kMaxWaitUs = 1000;
-constexpr uint64_t kAckTimeoutUs = 1'000'000;         // no answer from the commander: failed
+constexpr uint64_t kAckTimeoutUs = 1'000'000;  // no answer from the commander: failed
+// A plan (return, goto) not answered by then gets MAV_RESULT_IN_PROGRESS, then the verdict
+// within kPlanTimeoutUs (or FAILED).
+constexpr uint64_t kInProgressAfterUs = 250'000;
+constexpr uint64_t kPlanTimeoutUs = mav::MissionProtocol::kPlanTimeoutUs;
 constexpr uint64_t kLinkHeartbeatPeriodUs = 200'000;  // GCS heartbeats forwarded at most 5 Hz
 constexpr int kParamsPerCycle = 8;                    // PARAM_VALUEs of a list per cycle
 constexpr uint32_t kSequenceBase = 0x80000000u;       // vehicle_command sequences of this link
@@ -64,13 +72,15 @@ uint16_t vehicle_command_of(mav::Action a) {
     case mav::Action::kLand: return VehicleCommand::CMD_LAND;
     case mav::Action::kHold: return VehicleCommand::CMD_HOLD;
     case mav::Action::kMissionStart: return VehicleCommand::CMD_MISSION_START;
+    case mav::Action::kReturn: return VehicleCommand::CMD_RETURN;  // sent as mission_request
+    case mav::Action::kGoto: return VehicleCommand::CMD_GOTO;
   }
   return VehicleCommand::CMD_HOLD;
 }
 
 }  // namespace
 
-class MavlinkModule final : public module::Module {
+class MavlinkModule final : public module::Module, private mav::MissionOutbox {
  public:
   const char* name() const override { return "mavlink"; }
 
@@ -118,6 +128,11 @@ class MavlinkModule final : public module::Module {
                  socket_.is_open() ? "on" : "off", serial_.is_open() ? "on" : "off", s.frames,
                  s.dropped(), s.bad_checksum, s.unknown_message, s.truncated, wrong_target_,
                  rate_limited_, frames_out_, send_failures_);
+    const mav::MissionProtocolStats& m = mission_.stats();
+    std::fprintf(out,
+                 "mavlink missions: %u accepted, %u refused, %u denied, %u timed out, %u "
+                 "malformed messages\n",
+                 m.uploads_accepted, m.uploads_refused, m.denied, m.timeouts, m.malformed);
   }
 
  private:
@@ -127,6 +142,8 @@ class MavlinkModule final : public module::Module {
       if (param::change_count() != param_changes_seen_) read_params(now);
       receive(now);
       relay_acks(now);
+      relay_mission_acks(now);
+      mission_.tick(now);
       forward_log_messages();
       send_telemetry(now);
       continue_param_list();
@@ -141,6 +158,7 @@ class MavlinkModule final : public module::Module {
     home_ = {param::get(param::Id::MAV_HOME_LAT), param::get(param::Id::MAV_HOME_LON),
              param::get(param::Id::MAV_HOME_ALT)};
     command_rate_hz_ = param::get(param::Id::MAV_CMD_RATE);
+    mission_.set_home(home_);
     const std::array<double, mav::StreamSchedule::kCount> rates = stream_rates_hz();
     for (int i = 0; i < mav::StreamSchedule::kCount; ++i)
       schedule_.set_rate(static_cast<mav::Stream>(i), rates[static_cast<std::size_t>(i)], now);
@@ -326,8 +344,79 @@ class MavlinkModule final : public module::Module {
       if (for_us(pr.target_system, pr.target_component)) param_read(pr, peer, now);
     } else if (f.decode_as(&ps)) {
       if (for_us(ps.target_system, ps.target_component)) param_set(ps, peer, now);
+    } else {
+      handle_mission(f, {f.system_id, f.component_id, peer}, now);
     }
   }
+
+  void handle_mission(const mav::Frame& f, const mav::MissionPartner& from, uint64_t now) {
+    mav::MissionCount count;
+    mav::MissionItemInt item;
+    mav::MissionRequestInt request;
+    mav::MissionRequestList list;
+    mav::MissionAck ack;
+    mav::MissionClearAll clear;
+    if (f.decode_as(&item)) {
+      if (for_us(item.target_system, item.target_component)) mission_.on_item(item, from, now);
+    } else if (f.decode_as(&request)) {
+      if (for_us(request.target_system, request.target_component))
+        mission_.on_request(request, from, now);
+    } else if (f.decode_as(&count)) {
+      if (for_us(count.target_system, count.target_component)) mission_.on_count(count, from, now);
+    } else if (f.decode_as(&list)) {
+      if (for_us(list.target_system, list.target_component))
+        mission_.on_request_list(list, from, now);
+    } else if (f.decode_as(&ack)) {
+      if (for_us(ack.target_system, ack.target_component)) mission_.on_ack(ack, from);
+    } else if (f.decode_as(&clear)) {
+      if (for_us(clear.target_system, clear.target_component)) mission_.on_clear_all(clear, from);
+    }
+  }
+
+  // ---- mission protocol output (MissionOutbox)
+  void send_request(const mav::MissionPartner& to, uint16_t seq) override {
+    mav::MissionRequestInt m;
+    m.target_system = to.system_id;
+    m.target_component = to.component_id;
+    m.seq = seq;
+    send_to(m, to.peer);
+  }
+  void send_ack(const mav::MissionPartner& to, uint8_t result, uint8_t mission_type) override {
+    mav::MissionAck m;
+    m.target_system = to.system_id;
+    m.target_component = to.component_id;
+    m.type = result;
+    m.mission_type = mission_type;
+    send_to(m, to.peer);
+  }
+  void send_count(const mav::MissionPartner& to, uint16_t count) override {
+    mav::MissionCount m;
+    m.target_system = to.system_id;
+    m.target_component = to.component_id;
+    m.count = count;
+    send_to(m, to.peer);
+  }
+  void send_item(const mav::MissionPartner& to, const mav::MissionItemInt& item) override {
+    send_to(item, to.peer);
+  }
+  bool submit_plan(const char* scenario_yaml, bool /*land_at_end*/) override {
+    if (!trajectory_msg::set_mission_text(scenario_yaml, &request_)) return false;
+    plan_sequence_ = next_command_sequence();
+    publish_mission_request(msg::MissionRequest::KIND_MISSION, plan_sequence_);
+    return true;
+  }
+  void statustext(const char* text) override { send_statustext(kSeverityWarning, text, wall_us()); }
+
+  void publish_mission_request(uint8_t kind, uint32_t sequence) {
+    request_.timestamp = time::now_us();
+    request_.kind = kind;
+    request_.sequence = sequence;
+    request_.source = VehicleCommand::SOURCE_OFFBOARD;
+    if (kind != msg::MissionRequest::KIND_MISSION) request_.text_length = 0;
+    mission_request_pub_.publish(request_);
+  }
+
+  uint32_t next_command_sequence() { return kSequenceBase | (next_sequence_++ & ~kSequenceBase); }
 
   bool take_token() {
     const uint64_t now = wall_us();
@@ -379,12 +468,27 @@ class MavlinkModule final : public module::Module {
       send_statustext(kSeverityWarning, text, now);
       return;
     }
-    const uint32_t sequence = kSequenceBase | (next_sequence_++ & ~kSequenceBase);
-    const mav::PendingCommand p{
-        sequence,       mav_command, static_cast<uint8_t>(peer), f.system_id,
-        f.component_id, now,         now + kAckTimeoutUs,        false};
+    const uint32_t sequence = next_command_sequence();
+    const bool planned = t.action == mav::Action::kReturn || t.action == mav::Action::kGoto;
+    const mav::PendingCommand p{sequence,
+                                mav_command,
+                                static_cast<uint8_t>(peer),
+                                f.system_id,
+                                f.component_id,
+                                now,
+                                now + (planned ? kInProgressAfterUs : kAckTimeoutUs),
+                                false,
+                                planned,
+                                false};
     if (!take_token() || !pending_.add(p)) {
       ack(mav_command, mav::kResultTemporarilyRejected, 0, f.system_id, f.component_id, peer);
+      return;
+    }
+    if (planned) {
+      for (int i = 0; i < 3; ++i) request_.target_ned_m[i] = t.goto_ned_m[i];
+      publish_mission_request(t.action == mav::Action::kGoto ? msg::MissionRequest::KIND_GOTO
+                                                             : msg::MissionRequest::KIND_RETURN,
+                              sequence);
       return;
     }
     const double p0 = t.action == mav::Action::kDisarm    ? (t.force ? 1.0 : 0.0)
@@ -410,7 +514,36 @@ class MavlinkModule final : public module::Module {
     }
     mav::PendingCommand p;
     while (pending_.take_expired(now, &p)) {
+      if (p.planned && !p.in_progress) {  // a plan takes longer: say so, wait for it
+        ack(p.mav_command, mav::kResultInProgress, 0, p.system_id, p.component_id, p.peer);
+        p.in_progress = true;
+        p.deadline_us = p.sent_us + kPlanTimeoutUs;
+        pending_.add(p);
+        continue;
+      }
       ack(p.mav_command, mav::kResultFailed, 0, p.system_id, p.component_id, p.peer);
+    }
+  }
+
+  // The planner's verdicts: on this link's mission upload, or on a return / reposition.
+  void relay_mission_acks(uint64_t now) {
+    msg::MissionAck a{};
+    for (int i = 0; i < 8 && mission_ack_sub_.update(&a); ++i) {
+      a.reason_text[sizeof(a.reason_text) - 1] = '\0';
+      const bool accepted = a.result == msg::MissionAck::RESULT_ACCEPTED;
+      if (a.sequence == plan_sequence_ && mission_.planning()) {
+        mission_.on_plan_verdict(accepted, a.reason_text);
+        continue;
+      }
+      mav::PendingCommand p;
+      if (!pending_.take(a.sequence, &p)) continue;  // another link's request
+      if (!accepted) {
+        char text[160];
+        std::snprintf(text, sizeof(text), "command %u refused: %s", p.mav_command, a.reason_text);
+        send_statustext(kSeverityWarning, text, now);
+      }
+      ack(p.mav_command, accepted ? mav::kResultAccepted : mav::kResultDenied, 0, p.system_id,
+          p.component_id, p.peer);
     }
   }
 
@@ -465,6 +598,9 @@ class MavlinkModule final : public module::Module {
   mav::StreamSchedule schedule_;
   mav::PendingCommands pending_;
   mav::VtolStateTracker vtol_;
+  mav::MissionProtocol mission_{this};
+  msg::MissionRequest request_{};
+  uint32_t plan_sequence_ = 0;
   mav::Home home_;
   VehicleViewReader view_;
   uint32_t param_changes_seen_ = 0;
@@ -487,6 +623,8 @@ class MavlinkModule final : public module::Module {
   bus::Subscription<msg::LogMessage> log_sub_{0};
   bus::Publication<VehicleCommand> command_pub_{-1};
   bus::Publication<msg::ParameterUpdate> param_update_pub_{-1};
+  bus::Subscription<msg::MissionAck> mission_ack_sub_{0};
+  bus::Publication<msg::MissionRequest> mission_request_pub_{-1};
 };
 
 }  // namespace apflight::mavlink_module

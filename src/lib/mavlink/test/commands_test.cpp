@@ -58,7 +58,42 @@ TEST(MavlinkCommands, ModesAndUnsupportedCommands) {
   c.command = kCmdNavLand;
   EXPECT_EQ(translate(c, home).action, Action::kLand);
   c.command = kCmdNavReturnToLaunch;
-  EXPECT_EQ(translate(c, home).result, kResultUnsupported);
+  EXPECT_EQ(translate(c, home).action, Action::kReturn);
   c.command = 31000;
   EXPECT_EQ(translate(c, home).result, kResultUnsupported);
+}
+
+TEST(MavlinkCommands, RepositionIsAGotoAboutHome) {
+  const Home home{47.39, 8.54, 400};
+  CommandInt i;
+  i.command = kCmdDoReposition;
+  i.frame = kFrameGlobalRelativeAltInt;
+  i.x = 473909000;  // 0.0009 deg = 100.08 m north
+  i.y = 85400000;
+  i.z = 15;
+  Translation t = translate(i, home);
+  ASSERT_TRUE(t.ok) << t.reason;
+  EXPECT_EQ(t.action, Action::kGoto);
+  EXPECT_NEAR(t.goto_ned_m.x(), 100.08, 0.01);
+  EXPECT_NEAR(t.goto_ned_m.y(), 0.0, 1e-6);
+  EXPECT_NEAR(t.goto_ned_m.z(), -15.0, 1e-9);
+  i.frame = kFrameGlobalInt;  // above sea level
+  i.z = 420;
+  EXPECT_NEAR(translate(i, home).goto_ned_m.z(), -20.0, 1e-4);
+  i.x = 0;  // QGroundControl's "here": no position
+  i.y = 0;
+  EXPECT_EQ(translate(i, home).result, kResultDenied);
+  i.x = 473909000;
+  i.y = 85400000;
+  i.z = NAN;
+  EXPECT_EQ(translate(i, home).result, kResultDenied);
+  CommandLong c;  // degrees in param5/6, altitude above sea level
+  c.command = kCmdDoReposition;
+  c.param5 = 47.3909F;
+  c.param6 = 8.54F;
+  c.param7 = 410;
+  t = translate(c, home);
+  ASSERT_TRUE(t.ok) << t.reason;
+  EXPECT_NEAR(t.goto_ned_m.x(), 100.08, 0.5);  // float degrees: ~0.4 m
+  EXPECT_NEAR(t.goto_ned_m.z(), -10.0, 1e-4);
 }

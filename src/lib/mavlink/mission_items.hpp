@@ -1,0 +1,35 @@
+#pragma once
+// MAVLink mission items (MISSION_ITEM_INT) converted into the waypoint-route scenario the
+// onboard planner plans (`path: type: waypoints`, docs/missions.md), or the MAV_MISSION_RESULT
+// and the reason with which the mission is refused before it reaches the planner.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "apflight/mavlink/messages.hpp"
+#include "mavlink/telemetry.hpp"
+
+namespace apflight::mavlink {
+
+// Cruise speed of a mission without a DO_CHANGE_SPEED before its first point (apflight-sitl's
+// default speed).
+inline constexpr double kDefaultMissionSpeed_mps = 12.0;
+
+struct MissionConversion {
+  bool ok = false;
+  uint8_t result = 0;         // MAV_MISSION_RESULT: kMissionAccepted when ok
+  int bad_item = -1;          // the item refused (0-based), -1 for the mission as a whole
+  bool land_at_end = false;   // the mission ends with NAV_LAND
+  std::string reason;         // why, when !ok
+  std::string scenario_yaml;  // the scenario, when ok
+};
+
+// The items in order: NAV_TAKEOFF (param7: height above home; before the first point),
+// NAV_WAYPOINT (lat/lon/alt; param1 hold time s, param2 acceptance radius m = the corridor
+// half-width, 0 the default), NAV_LOITER_TIME (param1 hold time s), DO_CHANGE_SPEED (param2
+// m/s, for the points after it), NAV_LAND (last; lat/lon 0: at the previous point). Points in
+// MAV_FRAME_GLOBAL_RELATIVE_ALT(_INT) (altitude above home) or GLOBAL(_INT) (above sea level).
+MissionConversion mission_to_scenario(const MissionItemInt* items, std::size_t count,
+                                      const Home& home);
+
+}  // namespace apflight::mavlink
