@@ -75,6 +75,10 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TAR
             $<TARGET_FILE:apflight_sitl> $<TARGET_FILE:apflight_gcs> $<TARGET_FILE:apflight_plan>
             ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_loopback.xml ${CMAKE_BINARY_DIR}/test_runs/mavlink_flight)
   set_tests_properties(mavlink_flight PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
+  add_test(NAME mavlink_mission
+    COMMAND ${APFLIGHT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/mavlink_mission_test.mjs
+            $<TARGET_FILE:apflight_sitl> ${CMAKE_BINARY_DIR}/test_runs/mavlink_mission)
+  set_tests_properties(mavlink_mission PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 endif()
 if(TARGET apflight_sitl AND TARGET apflight_module_mavlink AND NOT CMAKE_CROSSCOMPILING)
   apflight_test(NAME mavlink_serial SOURCES mavlink/serial_link_test.cpp

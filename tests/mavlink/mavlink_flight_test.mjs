@@ -29,7 +29,7 @@ function check(cond, what) {
 }
 const TELEMETRY = ['HEARTBEAT', 'SYS_STATUS', 'GPS_RAW_INT', 'ATTITUDE', 'ATTITUDE_QUATERNION',
   'LOCAL_POSITION_NED', 'GLOBAL_POSITION_INT', 'VFR_HUD', 'EXTENDED_SYS_STATE', 'BATTERY_STATUS'];
-const MAV = { ARM: 400, TAKEOFF: 22, LAND: 21, RTL: 20, MISSION_START: 300 };
+const MAV = { ARM: 400, TAKEOFF: 22, LAND: 21, MISSION_START: 300 };
 
 const nextOf = (gcs, name, pred = () => true, ms = 5000) => gcs.waitFor((n, d) => n === name && pred(d), ms, name).then((r) => r.data);
 const statusText = (gcs, re, ms = 3000) => gcs.waitFor((n, d) => n === 'STATUSTEXT' && re.test(d.text), ms, `STATUSTEXT ${re}`);
@@ -130,8 +130,6 @@ async function flight(gcs) {
   const ddsRefusal = statusText(gcs, /command refused/, 60000);
   const ddsInAir = ddsGcs('disarm');
   check(ddsInAir !== 0 && !!(await ddsRefusal.catch(() => null)), `apflight-gcs disarm in the air: refused (exit ${ddsInAir}), STATUSTEXT on MAVLink`);
-  r = await gcs.command(MAV.RTL);
-  check(r.ack.result === 3, `return to launch: UNSUPPORTED (${r.ack.result})`);
   await flood(gcs);
   r = await gcs.command(MAV.LAND);
   check(r.ack.result === 0, `land: COMMAND_ACK ${r.ack.result}`);

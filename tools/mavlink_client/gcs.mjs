@@ -147,3 +147,79 @@ export function percentile(values, q) {
   const s = [...values].sort((a, b) => a - b);
   return s[Math.min(s.length - 1, Math.ceil(q * s.length) - 1)];
 }
+
+// ---- the mission protocol, ground-station side (https://mavlink.io/en/services/mission.html)
+export const MAV_FRAME_MISSION = 2;
+export const MAV_FRAME_GLOBAL_RELATIVE_ALT_INT = 6;
+
+// A MISSION_ITEM_INT at north/east metres from home (lat/lon degrees), height above home.
+export function missionItem(command, home, { northM = 0, eastM = 0, heightM = 0, params = [] } = {}) {
+  const m = new common.MissionItemInt();
+  m.targetSystem = 1;
+  m.targetComponent = 1;
+  m.command = command;
+  m.autocontinue = 1;
+  const R = 6371000;
+  const position = northM !== 0 || eastM !== 0 || command === 22 || command === 16 || command === 19;
+  m.frame = position ? MAV_FRAME_GLOBAL_RELATIVE_ALT_INT : MAV_FRAME_MISSION;
+  if (northM !== 0 || eastM !== 0) {
+    m.x = Math.round((home.latDeg + (northM / R) * (180 / Math.PI)) * 1e7);
+    m.y = Math.round((home.lonDeg + (eastM / (R * Math.cos((home.latDeg * Math.PI) / 180))) * (180 / Math.PI)) * 1e7);
+  }
+  m.z = heightM;
+  [m.param1, m.param2, m.param3, m.param4] = [...params, 0, 0, 0, 0];
+  return m;
+}
+
+// Uploads the items (as QGroundControl does: MISSION_COUNT, then each MISSION_ITEM_INT the
+// vehicle asks for); resolves with { ack (the final MISSION_ACK), ms, requests }.
+export async function uploadMission(gcs, items, { timeoutMs = 15000 } = {}) {
+  const t0 = performance.now();
+  let requests = 0;
+  const onRequest = (n, d) => {
+    if (n !== 'MISSION_REQUEST_INT' || d.seq >= items.length) return;
+    requests += 1;
+    const item = items[d.seq];
+    item.seq = d.seq;
+    gcs.send(item);
+  };
+  gcs.listeners.add(onRequest);
+  const acked = gcs.waitFor((n) => n === 'MISSION_ACK', timeoutMs, 'MISSION_ACK');
+  const count = new common.MissionCount();
+  count.targetSystem = 1;
+  count.targetComponent = 1;
+  count.count = items.length;
+  await gcs.send(count);
+  try {
+    const { data, t } = await acked;
+    return { ack: data, ms: t - t0, requests };
+  } finally {
+    gcs.listeners.delete(onRequest);
+  }
+}
+
+// Downloads the vehicle's mission: resolves with its MISSION_ITEM_INTs in order.
+export async function downloadMission(gcs, { timeoutMs = 5000 } = {}) {
+  const list = new common.MissionRequestList();
+  list.targetSystem = 1;
+  list.targetComponent = 1;
+  const counted = gcs.waitFor((n) => n === 'MISSION_COUNT', timeoutMs, 'MISSION_COUNT');
+  await gcs.send(list);
+  const { count } = (await counted).data;
+  const items = [];
+  for (let seq = 0; seq < count; seq += 1) {
+    const r = new common.MissionRequestInt();
+    r.targetSystem = 1;
+    r.targetComponent = 1;
+    r.seq = seq;
+    const got = gcs.waitFor((n, d) => n === 'MISSION_ITEM_INT' && d.seq === seq, timeoutMs, `MISSION_ITEM_INT ${seq}`);
+    await gcs.send(r);
+    items.push((await got).data);
+  }
+  const ack = new common.MissionAck();
+  ack.targetSystem = 1;
+  ack.targetComponent = 1;
+  ack.type = 0;
+  await gcs.send(ack);
+  return items;
+}

@@ -248,6 +248,7 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
     v.comm_errors = static_cast<uint16_t>(std::min<uint32_t>(dropped, 65535));
     v.comm_drop_rate_centipercent =
         total > 0 ? static_cast<uint16_t>(10000ULL * dropped / total) : 0;
+    state_ = v.state;
     const uint8_t vtol = vtol_.update(v.body_to_ned);
     if (schedule_.due(mav::Stream::kHeartbeat, now)) broadcast(mav::heartbeat(v), now);
     if (schedule_.due(mav::Stream::kSysStatus, now)) {
@@ -544,6 +545,10 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
       }
       ack(p.mav_command, accepted ? mav::kResultAccepted : mav::kResultDenied, 0, p.system_id,
           p.component_id, p.peer);
+      // In hold the plan waits for a start (in a mission it takes over by itself); return and
+      // reposition mean "fly there now".
+      if (accepted && state_ == commander::State::kHold)
+        publish_command(VehicleCommand::CMD_MISSION_START, 0.0, 0);
     }
   }
 
@@ -601,6 +606,7 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
   mav::MissionProtocol mission_{this};
   msg::MissionRequest request_{};
   uint32_t plan_sequence_ = 0;
+  commander::State state_ = commander::State::kDisarmed;  // as the last telemetry saw it
   mav::Home home_;
   VehicleViewReader view_;
   uint32_t param_changes_seen_ = 0;
