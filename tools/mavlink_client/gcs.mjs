@@ -172,16 +172,18 @@ export function missionItem(command, home, { northM = 0, eastM = 0, heightM = 0,
 }
 
 // Uploads the items (as QGroundControl does: MISSION_COUNT, then each MISSION_ITEM_INT the
-// vehicle asks for); resolves with { ack (the final MISSION_ACK), ms, requests }.
+// vehicle asks for); resolves with { ack (the final MISSION_ACK), ms (MISSION_COUNT to the final
+// MISSION_ACK), transferMs (to the last item sent), requests }.
 export async function uploadMission(gcs, items, { timeoutMs = 15000 } = {}) {
   const t0 = performance.now();
   let requests = 0;
+  let lastItemMs = 0;
   const onRequest = (n, d) => {
     if (n !== 'MISSION_REQUEST_INT' || d.seq >= items.length) return;
     requests += 1;
     const item = items[d.seq];
     item.seq = d.seq;
-    gcs.send(item);
+    gcs.send(item).then(() => { if (d.seq === items.length - 1) lastItemMs = performance.now() - t0; });
   };
   gcs.listeners.add(onRequest);
   const acked = gcs.waitFor((n) => n === 'MISSION_ACK', timeoutMs, 'MISSION_ACK');
@@ -192,7 +194,7 @@ export async function uploadMission(gcs, items, { timeoutMs = 15000 } = {}) {
   await gcs.send(count);
   try {
     const { data, t } = await acked;
-    return { ack: data, ms: t - t0, requests };
+    return { ack: data, ms: t - t0, transferMs: lastItemMs, requests };
   } finally {
     gcs.listeners.delete(onRequest);
   }

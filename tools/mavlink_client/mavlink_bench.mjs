@@ -6,11 +6,14 @@
 //         transfer time;
 //   flood (apflight-sitl --realtime, a scripted circle flight with MAV_EN=1): 10 000 frames/s
 //         at the vehicle for 30 s, then the work queues' deadline misses from its metrics.json
-//         (SECONDS 0: the same flight without a flood, the baseline).
-//   node tools/mavlink_client/mavlink_bench.mjs link|flood APFLIGHT_SITL OUT_DIR [SECONDS]
+//         (SECONDS 0: the same flight without a flood, the baseline);
+//   mission (apflight-sitl --offboard): a 10-item mission (take-off and 9 waypoints, 640 m at
+//         12 m/s) uploaded 5 times: MISSION_COUNT to the last item sent (the transfer) and to
+//         the final MISSION_ACK (transfer and the onboard plan).
+//   node tools/mavlink_client/mavlink_bench.mjs link|flood|mission APFLIGHT_SITL OUT_DIR [SECONDS]
 import fs from 'node:fs';
 import path from 'node:path';
-import { common, Gcs, percentile } from './gcs.mjs';
+import { common, Gcs, missionItem, percentile, uploadMission } from './gcs.mjs';
 import { startVehicle } from '../../tests/mavlink/vehicle_process.mjs';
 
 const [mode, sitl, out, secondsArg] = process.argv.slice(2);
@@ -96,6 +99,39 @@ async function flood() {
     realtime_factor: metrics.realtime_factor };
 }
 
+async function mission() {
+  const v = await startVehicle(sitl, out, { args: ['--max-time', '120'] });
+  const gcs = new Gcs({ vehicle: { address: '127.0.0.1', port: v.port } });
+  await gcs.ready;
+  const beat = setInterval(() => gcs.heartbeat(), 1000);
+  await gcs.heartbeat();
+  const g = (await gcs.waitFor((n) => n === 'GLOBAL_POSITION_INT', 5000, 'GLOBAL_POSITION_INT')).data;
+  const home = { latDeg: g.lat * 1e-7, lonDeg: g.lon * 1e-7 };
+  // Gentle turns (about 28 deg) and 5 m climbs over 80 m legs: a route the planner accepts.
+  const items = [missionItem(22, home, { heightM: 10 })];
+  for (let i = 1; i <= 9; i += 1) {
+    items.push(missionItem(16, home, { northM: 80 * i, eastM: (i % 2) * 20, heightM: 10 + 5 * (i % 3), params: [0, 3] }));
+  }
+  const runs = [];
+  for (let i = 0; i < 5; i += 1) {
+    const r = await uploadMission(gcs, items);
+    runs.push({ result: r.ack.type, ms: r.ms, transfer_ms: r.transferMs, requests: r.requests });
+  }
+  clearInterval(beat);
+  v.proc.kill('SIGTERM');
+  gcs.close();
+  v.defaultGcs.close();
+  return { items: items.length, runs, invalid_frames: gcs.invalidFrames };
+}
+
+function printMission(r) {
+  console.log(`mission upload, ${r.items} items, 5 uploads (MISSION_ACK result, transfer ms, total ms):`);
+  for (const x of r.runs) console.log(`  result ${x.result}, transfer ${x.transfer_ms.toFixed(1)} ms, to MISSION_ACK ${x.ms.toFixed(1)} ms`);
+  const total = r.runs.map((x) => x.ms);
+  const transfer = r.runs.map((x) => x.transfer_ms);
+  console.log(`median: transfer ${percentile(transfer, 0.5).toFixed(1)} ms, to MISSION_ACK ${percentile(total, 0.5).toFixed(1)} ms`);
+}
+
 function printLink(r) {
   console.log(`| message | configured Hz | measured Hz | error % |\n|---|---|---|---|`);
   for (const x of r.rates) console.log(`| ${x.name} | ${x.configured_hz} | ${x.measured_hz.toFixed(3)} | ${x.error_pct.toFixed(2)} |`);
@@ -105,14 +141,15 @@ function printLink(r) {
 }
 
 async function main() {
-  if (!['link', 'flood'].includes(mode) || !sitl || !out) {
-    console.error('usage: mavlink_bench.mjs link|flood APFLIGHT_SITL OUT_DIR [SECONDS]');
+  if (!['link', 'flood', 'mission'].includes(mode) || !sitl || !out) {
+    console.error('usage: mavlink_bench.mjs link|flood|mission APFLIGHT_SITL OUT_DIR [SECONDS]');
     process.exit(2);
   }
   fs.mkdirSync(out, { recursive: true });
-  const r = mode === 'link' ? await link() : await flood();
+  const r = mode === 'link' ? await link() : mode === 'mission' ? await mission() : await flood();
   fs.writeFileSync(path.join(out, `mavlink_${mode}.json`), `${JSON.stringify(r, null, 2)}\n`);
   if (mode === 'link') printLink(r);
+  else if (mode === 'mission') printMission(r);
   else console.log(`flood: ${r.frames_sent} frames in ${r.flood_s.toFixed(1)} s (${r.frames_per_s.toFixed(0)}/s); exit ${r.exit_status}; deadline misses ${JSON.stringify(r.deadline_misses)}`);
   process.exit(0);
 }
