@@ -71,7 +71,7 @@ async function refusals(gcs, other, home) {
 
 async function missionFlight(gcs, home) {
   const items = route(home);
-  const up = await uploadMission(gcs, items);
+  let up = await uploadMission(gcs, items);
   check(up.ack.type === RESULT.ACCEPTED && up.requests === items.length,
     `upload of ${items.length} items: MISSION_ACK ${up.ack.type} after ${up.requests} requests, ${up.ms.toFixed(0)} ms (planned onboard)`);
   const down = await downloadMission(gcs);
@@ -105,9 +105,17 @@ async function missionFlight(gcs, home) {
   const there = await nextOf(gcs, 'LOCAL_POSITION_NED', (d) => Math.hypot(d.x - 15, d.y - 5) < 1.5, 40000).catch(() => null);
   check(repAck.result === 0 && there !== null, `reposition 15 m N, 5 m E: ACK ${repAck.result}, ${there ? 'reached' : 'not reached'}`);
   await nextOf(gcs, 'HEARTBEAT', (d) => d.customMode === CUSTOM_MODE.HOLD, 30000).catch(() => null);
-  r = await gcs.command(MAV.LAND);
+  // Uploaded in hold: the route starts at the hold point; it ends in NAV_LAND, so it lands.
+  up = await uploadMission(gcs, [missionItem(MAV.WAYPOINT, home, { northM: 45, eastM: 5, heightM: HEIGHT_M }),
+    missionItem(MAV.LAND, home, { northM: 60, eastM: 5 })]);
+  r = await gcs.command(MAV.MISSION_START);
+  check(up.ack.type === RESULT.ACCEPTED && r.ack.result === 0, `in hold: a mission ending in NAV_LAND uploaded (${up.ack.type}) and started (${r.ack.result})`);
+  const landing = await nextOf(gcs, 'HEARTBEAT', (d) => d.customMode === 5, 40000).catch(() => null);
+  const landed = await nextOf(gcs, 'LOCAL_POSITION_NED');
   const disarmed = await nextOf(gcs, 'HEARTBEAT', (d) => (d.baseMode & 128) === 0, 40000).catch(() => null);
-  check(r.ack.result === 0 && disarmed !== null, 'lands and disarms');
+  const end = await nextOf(gcs, 'LOCAL_POSITION_NED');
+  check(landing !== null && disarmed !== null && Math.hypot(landed.x - 60, landed.y - 5) < 2.0,
+    `lands at the NAV_LAND point by itself (${landed.x.toFixed(1)}, ${landed.y.toFixed(1)}) and disarms at z ${end.z.toFixed(2)} m`);
 }
 
 async function main() {

@@ -82,31 +82,34 @@ void append_point(const Point& p, std::string* yaml) {
   *yaml += "}\n";
 }
 
-std::string scenario_text(double start_height_m, double speed_mps, const Home& home,
+std::string scenario_text(const Eigen::Vector3d& start_ned_m, double speed_mps, const Home& home,
                           const std::string& points) {
   char head[400];
   std::snprintf(head, sizeof head,
                 "name: mavlink_mission\n"
-                "start_ned_m: [0.0, 0.0, %.3f]\n"
+                "start_ned_m: [%.3f, %.3f, %.3f]\n"
                 "speed_mps: %.3f\n"
                 "path:\n"
                 "  type: waypoints\n"
                 "  home: {lat_deg: %.7f, lon_deg: %.7f, alt_m: %.3f}\n"
                 "  waypoints:\n",
-                -start_height_m, speed_mps, home.latitude_deg, home.longitude_deg, home.altitude_m);
+                start_ned_m.x(), start_ned_m.y(), start_ned_m.z(), speed_mps, home.latitude_deg,
+                home.longitude_deg, home.altitude_m);
   return head + points;
 }
 
 }  // namespace
 
 MissionConversion mission_to_scenario(const MissionItemInt* items, std::size_t count,
-                                      const Home& home) {
+                                      const Home& home,
+                                      const std::optional<Eigen::Vector3d>& start_ned_m) {
   std::string points;
   int point_count = 0;
   double takeoff_height_m = 0.0, first_height_m = 0.0;
   double cruise_mps = kDefaultMissionSpeed_mps, speed_mps = 0.0;
   bool land_at_end = false;
   Point last;
+  int32_t last_x = 0, last_y = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const MissionItemInt& it = items[i];
     const int k = static_cast<int>(i);
@@ -145,7 +148,7 @@ MissionConversion mission_to_scenario(const MissionItemInt* items, std::size_t c
         break;
       case kCmdNavLand:
         land_at_end = true;
-        if (it.x == 0 && it.y == 0) {
+        if ((it.x == 0 && it.y == 0) || (point_count > 0 && it.x == last_x && it.y == last_y)) {
           if (point_count == 0) return refuse(kMissionInvalid, k, "NAV_LAND without a point");
           continue;  // at the previous point
         }
@@ -163,13 +166,16 @@ MissionConversion mission_to_scenario(const MissionItemInt* items, std::size_t c
     if (point_count++ == 0) first_height_m = p.alt_amsl_m - home.altitude_m;
     append_point(p, &points);
     last = p;
+    last_x = it.x;
+    last_y = it.y;
   }
   if (point_count == 0) return refuse(kMissionInvalid, -1, "no waypoint");
   MissionConversion c;
   c.ok = true;
   c.result = kMissionAccepted;
   c.land_at_end = land_at_end;
-  c.scenario_yaml = scenario_text(takeoff_height_m > 0.0 ? takeoff_height_m : first_height_m,
+  const double start_height_m = takeoff_height_m > 0.0 ? takeoff_height_m : first_height_m;
+  c.scenario_yaml = scenario_text(start_ned_m.value_or(Eigen::Vector3d(0.0, 0.0, -start_height_m)),
                                   cruise_mps, home, points);
   return c;
 }

@@ -2,8 +2,10 @@
 // MAVLink mission items (MISSION_ITEM_INT) converted into the waypoint-route scenario the
 // onboard planner plans (`path: type: waypoints`, docs/missions.md), or the MAV_MISSION_RESULT
 // and the reason with which the mission is refused before it reaches the planner.
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "apflight/mavlink/messages.hpp"
@@ -29,7 +31,10 @@ struct MissionConversion {
 // half-width, 0 the default), NAV_LOITER_TIME (param1 hold time s), DO_CHANGE_SPEED (param2
 // m/s, for the points after it), NAV_LAND (last; lat/lon 0: at the previous point). Points in
 // MAV_FRAME_GLOBAL_RELATIVE_ALT(_INT) (altitude above home) or GLOBAL(_INT) (above sea level).
+// start_ned_m: where the vehicle hovers when the mission is uploaded in the air (the route then
+// starts there and NAV_TAKEOFF is a no-op); empty on the ground.
 MissionConversion mission_to_scenario(const MissionItemInt* items, std::size_t count,
-                                      const Home& home);
+                                      const Home& home,
+                                      const std::optional<Eigen::Vector3d>& start_ned_m = {});
 
 }  // namespace apflight::mavlink

@@ -76,8 +76,8 @@ void MissionProtocol::on_item(const MissionItemInt& m, const MissionPartner& fro
 }
 
 void MissionProtocol::finish_upload(uint64_t now_us) {
-  const MissionConversion c =
-      mission_to_scenario(incoming_.data(), static_cast<std::size_t>(incoming_count_), home_);
+  const MissionConversion c = mission_to_scenario(
+      incoming_.data(), static_cast<std::size_t>(incoming_count_), home_, start_ned_m_);
   if (!c.ok) return end_upload(c.result, c.reason.c_str());
   if (!out_->submit_plan(c.scenario_yaml.c_str(), c.land_at_end))
     return end_upload(kMissionError, "mission: longer than the planner takes");

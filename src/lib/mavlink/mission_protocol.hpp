@@ -9,8 +9,10 @@
 //
 // No sockets, no clock: the caller passes the time and an Outbox that sends; timeouts and
 // retries follow from tick(). Fixed storage, no heap outside the conversion.
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "apflight/mavlink/messages.hpp"
 #include "mavlink/telemetry.hpp"
@@ -57,6 +59,8 @@ class MissionProtocol {
 
   explicit MissionProtocol(MissionOutbox* out) : out_(out) {}
   void set_home(const Home& home) { home_ = home; }
+  // The hover point of a vehicle in the air (an upload then starts there); empty on the ground.
+  void set_start(const std::optional<Eigen::Vector3d>& start_ned_m) { start_ned_m_ = start_ned_m; }
 
   void on_count(const MissionCount& m, const MissionPartner& from, uint64_t now_us);
   void on_item(const MissionItemInt& m, const MissionPartner& from, uint64_t now_us);
@@ -85,6 +89,7 @@ class MissionProtocol {
 
   MissionOutbox* out_;
   Home home_;
+  std::optional<Eigen::Vector3d> start_ned_m_;
   State state_ = State::kIdle;
   MissionPartner partner_;
   std::array<MissionItemInt, kMaxItems> incoming_{};

@@ -249,6 +249,7 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
     v.comm_drop_rate_centipercent =
         total > 0 ? static_cast<uint16_t>(10000ULL * dropped / total) : 0;
     state_ = v.state;
+    follow_mission(view_.status());
     const uint8_t vtol = vtol_.update(v.body_to_ned);
     if (schedule_.due(mav::Stream::kHeartbeat, now)) broadcast(mav::heartbeat(v), now);
     if (schedule_.due(mav::Stream::kSysStatus, now)) {
@@ -375,33 +376,35 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
   }
 
   // ---- mission protocol output (MissionOutbox)
-  void send_request(const mav::MissionPartner& to, uint16_t seq) override {
-    mav::MissionRequestInt m;
+  template <class Message>
+  static Message addressed_to(const mav::MissionPartner& to) {
+    Message m;
     m.target_system = to.system_id;
     m.target_component = to.component_id;
+    return m;
+  }
+  void send_request(const mav::MissionPartner& to, uint16_t seq) override {
+    auto m = addressed_to<mav::MissionRequestInt>(to);
     m.seq = seq;
     send_to(m, to.peer);
   }
   void send_ack(const mav::MissionPartner& to, uint8_t result, uint8_t mission_type) override {
-    mav::MissionAck m;
-    m.target_system = to.system_id;
-    m.target_component = to.component_id;
+    auto m = addressed_to<mav::MissionAck>(to);
     m.type = result;
     m.mission_type = mission_type;
     send_to(m, to.peer);
   }
   void send_count(const mav::MissionPartner& to, uint16_t count) override {
-    mav::MissionCount m;
-    m.target_system = to.system_id;
-    m.target_component = to.component_id;
+    auto m = addressed_to<mav::MissionCount>(to);
     m.count = count;
     send_to(m, to.peer);
   }
   void send_item(const mav::MissionPartner& to, const mav::MissionItemInt& item) override {
     send_to(item, to.peer);
   }
-  bool submit_plan(const char* scenario_yaml, bool /*land_at_end*/) override {
+  bool submit_plan(const char* scenario_yaml, bool land_at_end) override {
     if (!trajectory_msg::set_mission_text(scenario_yaml, &request_)) return false;
+    plan_lands_ = land_at_end;
     plan_sequence_ = next_command_sequence();
     publish_mission_request(msg::MissionRequest::KIND_MISSION, plan_sequence_);
     return true;
@@ -526,6 +529,23 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
     }
   }
 
+  // An upload in hold starts at the hold point; a mission that ends in NAV_LAND lands when its
+  // trajectory is complete (not when a failsafe or a replan ended it).
+  void follow_mission(const msg::CommanderStatus& cs) {
+    using CS = msg::CommanderStatus;
+    if (cs.nav_state == CS::NAV_HOLD) {
+      mission_.set_start(
+          Eigen::Vector3d(cs.hold_position_m[0], cs.hold_position_m[1], cs.hold_position_m[2]));
+    } else {
+      mission_.set_start(std::nullopt);
+    }
+    if (land_trajectory_id_ == 0 || cs.nav_state != CS::NAV_HOLD || !cs.mission_complete ||
+        cs.trajectory_id != land_trajectory_id_)
+      return;
+    land_trajectory_id_ = 0;
+    publish_command(VehicleCommand::CMD_LAND, 0.0, 0);
+  }
+
   // The planner's verdicts: on this link's mission upload, or on a return / reposition.
   void relay_mission_acks(uint64_t now) {
     msg::MissionAck a{};
@@ -533,6 +553,7 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
       a.reason_text[sizeof(a.reason_text) - 1] = '\0';
       const bool accepted = a.result == msg::MissionAck::RESULT_ACCEPTED;
       if (a.sequence == plan_sequence_ && mission_.planning()) {
+        if (accepted) land_trajectory_id_ = plan_lands_ ? a.trajectory_id : 0;
         mission_.on_plan_verdict(accepted, a.reason_text);
         continue;
       }
@@ -606,6 +627,8 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
   mav::MissionProtocol mission_{this};
   msg::MissionRequest request_{};
   uint32_t plan_sequence_ = 0;
+  bool plan_lands_ = false;          // the mission being planned ends in NAV_LAND
+  uint32_t land_trajectory_id_ = 0;  // the accepted one that does: land when it is complete
   commander::State state_ = commander::State::kDisarmed;  // as the last telemetry saw it
   mav::Home home_;
   VehicleViewReader view_;

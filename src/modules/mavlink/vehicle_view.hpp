@@ -12,6 +12,8 @@ class VehicleViewReader {
   void read(uint64_t now_us, mavlink::VehicleView* v);
   // Airborne by the commander's state (parameters not declared in_flight are refused then).
   bool airborne() const;
+  // The commander's status as the last read() saw it.
+  const msg::CommanderStatus& status() const { return status_; }
 
  private:
   msg::CommanderStatus status_{};

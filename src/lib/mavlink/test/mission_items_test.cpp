@@ -143,3 +143,17 @@ TEST(MissionItems, BadItemsAreRefusedWithTheResultAndTheItem) {
     EXPECT_TRUE(c.scenario_yaml.empty());
   }
 }
+
+TEST(MissionItems, UploadedInTheAirTheRouteStartsAtTheHoverPoint) {
+  const MissionItemInt wp = point(kCmdNavWaypoint, 45, 5, 10);
+  MissionItemInt land_here = point(kCmdNavLand, 45, 5, 0);  // at the last point: no new point
+  const MissionItemInt items[] = {command(kCmdNavTakeoff, 0, 0, 10), wp, land_here};
+  const MissionConversion c =
+      mission_to_scenario(items, 3, kHome, Eigen::Vector3d(15.0, 5.0, -10.0));
+  const apflight::planner::Scenario s = parse(c);
+  EXPECT_TRUE(c.land_at_end);
+  EXPECT_NEAR(s.start_ned_m.x(), 15.0, 1e-9);
+  EXPECT_NEAR(s.start_ned_m.y(), 5.0, 1e-9);
+  EXPECT_NEAR(s.start_ned_m.z(), -10.0, 1e-9);
+  EXPECT_EQ(s.path.waypoints.size(), 1U);
+}
