@@ -7,7 +7,7 @@
 //   flood (apflight-sitl --realtime, a scripted circle flight with MAV_EN=1): 10 000 frames/s
 //         at the vehicle for 30 s, then the work queues' deadline misses from its metrics.json
 //         (SECONDS 0: the same flight without a flood, the baseline);
-//   mission (apflight-sitl --offboard): a 10-item mission (take-off and 9 waypoints, 640 m at
+//   mission (apflight-sitl --offboard): a 10-item mission (take-off and 9 waypoints, about 740 m at
 //         12 m/s) uploaded 5 times: MISSION_COUNT to the last item sent (the transfer) and to
 //         the final MISSION_ACK (transfer and the onboard plan).
 //   node tools/mavlink_client/mavlink_bench.mjs link|flood|mission APFLIGHT_SITL OUT_DIR [SECONDS]
