@@ -31,6 +31,14 @@ class CheckingOutbox final : public MissionOutbox {
 
 constexpr std::size_t kRecord = 2 + MissionItemInt::kMaxLength;
 
+// The message decoded from the record's payload, handed to the protocol.
+template <class Message, class Handle>
+void with(const uint8_t* payload, Handle handle) {
+  Message m;
+  decode(payload, Message::kMaxLength, &m);
+  handle(m);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
@@ -43,45 +51,25 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
     const uint8_t op = data[at];
     now_us += 10'000ULL * data[at + 1];
     const uint8_t* payload = data + at + 2;
-    const uint8_t n = MissionItemInt::kMaxLength;
     const MissionPartner from{255, 190, (op & 0x80) != 0 ? 1 : 0};
     switch (op & 0x07) {
-      case 0: {
-        MissionCount m;
-        decode(payload, n, &m);
-        p.on_count(m, from, now_us);
+      case 0:
+        with<MissionCount>(payload, [&](const auto& m) { p.on_count(m, from, now_us); });
         break;
-      }
-      case 1: {
-        MissionItemInt m;
-        decode(payload, n, &m);
-        p.on_item(m, from, now_us);
+      case 1:
+        with<MissionItemInt>(payload, [&](const auto& m) { p.on_item(m, from, now_us); });
         break;
-      }
-      case 2: {
-        MissionRequestList m;
-        decode(payload, n, &m);
-        p.on_request_list(m, from, now_us);
+      case 2:
+        with<MissionRequestList>(payload,
+                                 [&](const auto& m) { p.on_request_list(m, from, now_us); });
         break;
-      }
-      case 3: {
-        MissionRequestInt m;
-        decode(payload, n, &m);
-        p.on_request(m, from, now_us);
+      case 3:
+        with<MissionRequestInt>(payload, [&](const auto& m) { p.on_request(m, from, now_us); });
         break;
-      }
-      case 4: {
-        MissionAck m;
-        decode(payload, n, &m);
-        p.on_ack(m, from);
+      case 4: with<MissionAck>(payload, [&](const auto& m) { p.on_ack(m, from); }); break;
+      case 5:
+        with<MissionClearAll>(payload, [&](const auto& m) { p.on_clear_all(m, from); });
         break;
-      }
-      case 5: {
-        MissionClearAll m;
-        decode(payload, n, &m);
-        p.on_clear_all(m, from);
-        break;
-      }
       case 6: p.on_plan_verdict((payload[0] & 1) != 0, "fuzz"); break;
       default: p.tick(now_us); break;
     }
