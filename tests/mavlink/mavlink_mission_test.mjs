@@ -77,6 +77,10 @@ async function missionFlight(gcs, home) {
   const down = await downloadMission(gcs);
   check(down.length === items.length && down.every((d, i) => d.x === items[i].x && d.y === items[i].y && d.command === items[i].command),
     `download: ${down.length} items, the same commands and positions`);
+  const reached = [];
+  gcs.listeners.add((n, d) => { if (n === 'MISSION_ITEM_REACHED') reached.push(d.seq); });
+  const current = await nextOf(gcs, 'MISSION_CURRENT');
+  check(current.total === items.length && current.missionState === 2, `MISSION_CURRENT: ${current.total} items, state ${current.missionState} (not started)`);
   let r = await gcs.command(MAV.ARM, [1]);
   check(r.ack.result === 0, 'armed');
   r = await gcs.command(MAV.TAKEOFF, [0, 0, 0, 0, 0, 0, home.altM + HEIGHT_M]);
@@ -87,6 +91,10 @@ async function missionFlight(gcs, home) {
   check(r.ack.result === 0 && mission !== null, `mission start: ACK ${r.ack.result}, in mission`);
   const far = await nextOf(gcs, 'LOCAL_POSITION_NED', (d) => d.x > 50 && d.y > 40, 60000).catch(() => null);
   check(far !== null, `flies the route through its turn: ${far ? `x ${far.x.toFixed(1)}, y ${far.y.toFixed(1)} m` : 'never past the turn'}`);
+  const atTurn = reached.join();
+  const flying = await nextOf(gcs, 'MISSION_CURRENT');  // 1 Hz: the vehicle may be a point further
+  check(atTurn === '0,2' && flying.seq === reached[reached.length - 1] + 1 && flying.missionState === 3,
+    `MISSION_ITEM_REACHED ${atTurn} past the turn, MISSION_CURRENT seq ${flying.seq} after ${reached.join()}, state ${flying.missionState} (active)`);
   r = await gcs.command(MAV.RTL, [], { timeoutMs: 3000 });
   const final = r.ack.result === 5 ? await nextOf(gcs, 'COMMAND_ACK', (d) => d.command === MAV.RTL && d.result !== 5, 12000) : r.ack;
   check(final.result === 0, `return to launch in flight: COMMAND_ACK ${r.ack.result}${r.ack.result === 5 ? ` then ${final.result}` : ''} in ${r.ms.toFixed(0)} ms`);
@@ -108,12 +116,14 @@ async function missionFlight(gcs, home) {
   // Uploaded in hold: the route starts at the hold point; it ends in NAV_LAND, so it lands.
   up = await uploadMission(gcs, [missionItem(MAV.WAYPOINT, home, { northM: 45, eastM: 5, heightM: HEIGHT_M }),
     missionItem(MAV.LAND, home, { northM: 60, eastM: 5 })]);
+  reached.length = 0;
   r = await gcs.command(MAV.MISSION_START);
   check(up.ack.type === RESULT.ACCEPTED && r.ack.result === 0, `in hold: a mission ending in NAV_LAND uploaded (${up.ack.type}) and started (${r.ack.result})`);
   const landing = await nextOf(gcs, 'HEARTBEAT', (d) => d.customMode === 5, 40000).catch(() => null);
   const landed = await nextOf(gcs, 'LOCAL_POSITION_NED');
   const disarmed = await nextOf(gcs, 'HEARTBEAT', (d) => (d.baseMode & 128) === 0, 40000).catch(() => null);
   const end = await nextOf(gcs, 'LOCAL_POSITION_NED');
+  check(reached.join() === '0,1', `MISSION_ITEM_REACHED ${reached.join()} (the point, the landing point)`);
   check(landing !== null && disarmed !== null && Math.hypot(landed.x - 60, landed.y - 5) < 2.0,
     `lands at the NAV_LAND point by itself (${landed.x.toFixed(1)}, ${landed.y.toFixed(1)}) and disarms at z ${end.z.toFixed(2)} m`);
 }

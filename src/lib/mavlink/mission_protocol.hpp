@@ -76,6 +76,7 @@ class MissionProtocol {
   bool planning() const { return state_ == State::kPlanning; }
   int stored_count() const { return stored_count_; }
   const MissionItemInt& stored_item(int i) const { return stored_[static_cast<std::size_t>(i)]; }
+  const MissionItemInt* stored_items() const { return stored_.data(); }
   const MissionProtocolStats& stats() const { return stats_; }
 
  private:

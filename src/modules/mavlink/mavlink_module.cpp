@@ -24,6 +24,7 @@
 #include "mavlink/frame.hpp"
 #include "mavlink/link_budget.hpp"
 #include "mavlink/mav_enums.hpp"
+#include "mavlink/mission_progress.hpp"
 #include "mavlink/mission_protocol.hpp"
 #include "mavlink/param_protocol.hpp"
 #include "mavlink/parser.hpp"
@@ -249,9 +250,12 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
     v.comm_drop_rate_centipercent =
         total > 0 ? static_cast<uint16_t>(10000ULL * dropped / total) : 0;
     state_ = v.state;
-    follow_mission(view_.status());
+    follow_mission(view_.status(), v.position_ned_m, now);
     const uint8_t vtol = vtol_.update(v.body_to_ned);
-    if (schedule_.due(mav::Stream::kHeartbeat, now)) broadcast(mav::heartbeat(v), now);
+    if (schedule_.due(mav::Stream::kHeartbeat, now)) {
+      broadcast(mav::heartbeat(v), now);
+      broadcast(mission_current(), now);
+    }
     if (schedule_.due(mav::Stream::kSysStatus, now)) {
       broadcast(mav::sys_status(v), now);
       broadcast(mav::extended_sys_state(v, vtol), now);
@@ -531,8 +535,20 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
 
   // An upload in hold starts at the hold point; a mission that ends in NAV_LAND lands when its
   // trajectory is complete (not when a failsafe or a replan ended it).
-  void follow_mission(const msg::CommanderStatus& cs) {
+  void follow_mission(const msg::CommanderStatus& cs, const Eigen::Vector3d& position_ned_m,
+                      uint64_t now) {
     using CS = msg::CommanderStatus;
+    const bool flying = mission_trajectory_id_ != 0 && cs.nav_state == CS::NAV_MISSION &&
+                        cs.trajectory_id == mission_trajectory_id_;
+    if (flying && !mission_flying_)  // (re)started: from its first item
+      progress_.start(mission_.stored_items(), mission_.stored_count(), home_);
+    mission_flying_ = flying;
+    uint16_t seq = 0;
+    if (flying && progress_.update(position_ned_m, &seq)) {
+      mav::MissionItemReached r;
+      r.seq = seq;
+      broadcast(r, now);
+    }
     if (cs.nav_state == CS::NAV_HOLD) {
       mission_.set_start(
           Eigen::Vector3d(cs.hold_position_m[0], cs.hold_position_m[1], cs.hold_position_m[2]));
@@ -546,6 +562,19 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
     publish_command(VehicleCommand::CMD_LAND, 0.0, 0);
   }
 
+  // MAV_MISSION_STATE: 1 no mission, 2 not started, 3 active, 4 paused, 5 complete.
+  mav::MissionCurrent mission_current() const {
+    mav::MissionCurrent m;
+    m.total = static_cast<uint16_t>(mission_.stored_count());
+    m.seq = progress_.active() ? progress_.current_seq() : 0;
+    m.mission_state = m.total == 0           ? 1
+                      : !progress_.active()  ? 2
+                      : progress_.complete() ? 5
+                      : mission_flying_      ? 3
+                                             : 4;
+    return m;
+  }
+
   // The planner's verdicts: on this link's mission upload, or on a return / reposition.
   void relay_mission_acks(uint64_t now) {
     msg::MissionAck a{};
@@ -553,7 +582,11 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
       a.reason_text[sizeof(a.reason_text) - 1] = '\0';
       const bool accepted = a.result == msg::MissionAck::RESULT_ACCEPTED;
       if (a.sequence == plan_sequence_ && mission_.planning()) {
-        if (accepted) land_trajectory_id_ = plan_lands_ ? a.trajectory_id : 0;
+        if (accepted) {
+          land_trajectory_id_ = plan_lands_ ? a.trajectory_id : 0;
+          mission_trajectory_id_ = a.trajectory_id;
+          progress_.stop();
+        }
         mission_.on_plan_verdict(accepted, a.reason_text);
         continue;
       }
@@ -627,8 +660,11 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
   mav::MissionProtocol mission_{this};
   msg::MissionRequest request_{};
   uint32_t plan_sequence_ = 0;
-  bool plan_lands_ = false;          // the mission being planned ends in NAV_LAND
-  uint32_t land_trajectory_id_ = 0;  // the accepted one that does: land when it is complete
+  bool plan_lands_ = false;             // the mission being planned ends in NAV_LAND
+  uint32_t land_trajectory_id_ = 0;     // the accepted one that does: land when it is complete
+  uint32_t mission_trajectory_id_ = 0;  // of the accepted upload
+  bool mission_flying_ = false;         // the commander flies it
+  mav::MissionProgress progress_;
   commander::State state_ = commander::State::kDisarmed;  // as the last telemetry saw it
   mav::Home home_;
   VehicleViewReader view_;
