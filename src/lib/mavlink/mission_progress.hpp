@@ -16,7 +16,7 @@ namespace apflight::mavlink {
 class MissionProgress {
  public:
   static constexpr int kMaxItems = 64;
-  static constexpr double kTrackingMargin_m = 1.0;  // issue 21's MaxAE bound
+  static constexpr double kTrackingMargin_m = 1.0;  // the MaxAE bound flights are held to
 
   // Starts at the first point item (NAV_WAYPOINT, NAV_LOITER_TIME, NAV_LAND with a position;
   // NAV_TAKEOFF is reached at the first update: the mission starts where the vehicle hovers).
