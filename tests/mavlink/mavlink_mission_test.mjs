@@ -67,6 +67,11 @@ async function refusals(gcs, other, home) {
   await nextOf(gcs, 'HEARTBEAT');
   gcs.listeners.delete(l);
   check(!answered, 'a stray MISSION_ITEM_INT and MISSION_REQUEST_INT are not followed');
+  // Return to launch on the ground: the planner's refusal is the COMMAND_ACK.
+  const rtlWhy = statusText(gcs, /command 20 refused: goto and return need the vehicle in hold/);
+  const rtl = await gcs.command(MAV.RTL);
+  const rtlText = await rtlWhy.catch(() => '');
+  check(rtl.ack.result === 2 && rtlText !== '', `RTL on the ground: COMMAND_ACK ${rtl.ack.result} (DENIED), "${rtlText}"`);
 }
 
 async function missionFlight(gcs, home) {

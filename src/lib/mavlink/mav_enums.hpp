@@ -45,6 +45,10 @@ inline constexpr uint8_t kFrameMission = 2;
 inline constexpr uint8_t kFrameGlobalRelativeAlt = 3;
 inline constexpr uint8_t kFrameGlobalInt = 5;
 inline constexpr uint8_t kFrameGlobalRelativeAltInt = 6;
+// A global frame whose altitude is above home (the others: above mean sea level).
+constexpr bool relative_altitude(uint8_t frame) {
+  return frame == kFrameGlobalRelativeAlt || frame == kFrameGlobalRelativeAltInt;
+}
 
 // MAV_MISSION_TYPE, MAV_MISSION_RESULT
 inline constexpr uint8_t kMissionTypeMission = 0;

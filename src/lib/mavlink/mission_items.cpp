@@ -31,9 +31,6 @@ uint8_t invalid_param(int n) {
   return static_cast<uint8_t>(kMissionInvalidParam1 + n - 1);
 }
 
-bool relative_altitude(uint8_t frame) {
-  return frame == kFrameGlobalRelativeAlt || frame == kFrameGlobalRelativeAltInt;
-}
 bool global_frame(uint8_t frame) {
   return relative_altitude(frame) || frame == kFrameGlobal || frame == kFrameGlobalInt;
 }

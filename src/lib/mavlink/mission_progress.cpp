@@ -9,14 +9,6 @@
 
 namespace apflight::mavlink {
 
-namespace {
-
-bool relative_altitude(uint8_t frame) {
-  return frame == kFrameGlobalRelativeAlt || frame == kFrameGlobalRelativeAltInt;
-}
-
-}  // namespace
-
 void MissionProgress::start(const MissionItemInt* items, int count, const Home& home) {
   const geo::LocalProjection proj(home.latitude_deg, home.longitude_deg);
   const Eigen::Vector3d default_box_m = planner::Scenario{}.corridor_half_size_m;
