@@ -24,6 +24,19 @@ bool PendingCommands::take(uint32_t sequence, PendingCommand* out) {
   return false;
 }
 
+bool PendingCommands::mark_in_progress(uint64_t now_us, uint64_t plan_timeout_us,
+                                       PendingCommand* out) {
+  for (PendingCommand& s : slots_) {
+    if (s.used && s.planned && !s.in_progress && now_us >= s.deadline_us) {
+      s.in_progress = true;
+      s.deadline_us = s.sent_us + plan_timeout_us;
+      *out = s;
+      return true;
+    }
+  }
+  return false;
+}
+
 bool PendingCommands::take_expired(uint64_t now_us, PendingCommand* out) {
   for (PendingCommand& s : slots_) {
     if (s.used && now_us >= s.deadline_us) {

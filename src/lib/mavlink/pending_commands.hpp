@@ -26,6 +26,10 @@ class PendingCommands {
   bool add(const PendingCommand& c);
   // The pending command with this sequence, removed from the table.
   bool take(uint32_t sequence, PendingCommand* out);
+  // A planned command (return, goto) at its first deadline: it stays, marked in_progress, its
+  // deadline moved to sent_us + plan_timeout_us (answer it MAV_RESULT_IN_PROGRESS). Call before
+  // take_expired.
+  bool mark_in_progress(uint64_t now_us, uint64_t plan_timeout_us, PendingCommand* out);
   // A command whose deadline passed, removed from the table.
   bool take_expired(uint64_t now_us, PendingCommand* out);
 

@@ -521,14 +521,9 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
           p.system_id, p.component_id, p.peer);
     }
     mav::PendingCommand p;
+    while (pending_.mark_in_progress(now, kPlanTimeoutUs, &p))  // a plan takes longer: say so
+      ack(p.mav_command, mav::kResultInProgress, 0, p.system_id, p.component_id, p.peer);
     while (pending_.take_expired(now, &p)) {
-      if (p.planned && !p.in_progress) {  // a plan takes longer: say so, wait for it
-        ack(p.mav_command, mav::kResultInProgress, 0, p.system_id, p.component_id, p.peer);
-        p.in_progress = true;
-        p.deadline_us = p.sent_us + kPlanTimeoutUs;
-        pending_.add(p);
-        continue;
-      }
       ack(p.mav_command, mav::kResultFailed, 0, p.system_id, p.component_id, p.peer);
     }
   }

@@ -38,3 +38,25 @@ TEST(MavlinkPendingCommands, MatchedBySequenceExpireAndBounded) {
   EXPECT_EQ(c.sequence, 1u);
   EXPECT_FALSE(p.take_expired(1001, &c));
 }
+
+TEST(MavlinkPendingCommands, APlanTakingLongerIsInProgressOnceThenFails) {
+  PendingCommands p;
+  PendingCommand c;
+  ASSERT_TRUE(p.add({7, 20, 0, 255, 190, 1000, 1250, false, true, false}));  // planned (RTL)
+  ASSERT_TRUE(p.add({8, 400, 0, 255, 190, 1000, 1250, false, false, false}));
+  EXPECT_FALSE(p.mark_in_progress(1249, 10'000, &c));
+  ASSERT_TRUE(p.mark_in_progress(1250, 10'000, &c));
+  EXPECT_EQ(c.sequence, 7u);
+  EXPECT_TRUE(c.in_progress);
+  EXPECT_EQ(c.deadline_us, 11'000u);
+  EXPECT_FALSE(p.mark_in_progress(1250, 10'000, &c));  // once
+  ASSERT_TRUE(p.take_expired(1250, &c));               // the commander's command fails
+  EXPECT_EQ(c.sequence, 8u);
+  EXPECT_FALSE(p.take_expired(10'999, &c));  // the plan is still awaited
+  ASSERT_TRUE(p.take_expired(11'000, &c));
+  EXPECT_EQ(c.sequence, 7u);
+  ASSERT_TRUE(p.add({9, 192, 0, 255, 190, 1000, 1250, false, true, false}));
+  ASSERT_TRUE(p.mark_in_progress(2000, 10'000, &c));
+  ASSERT_TRUE(p.take(9, &c));  // the verdict after IN_PROGRESS
+  EXPECT_FALSE(p.take_expired(20'000, &c));
+}
