@@ -33,6 +33,10 @@ const char* plant_params_error(const PlantParams& p) {
     return "motor_curve.quadratic_k must be in [0, 1]";
   }
   if (!positive(p.motor_time_constant_s)) return "motor_time_constant_s must be > 0";
+  if (p.gravity_mps2 > 0.0 &&
+      !(aero::thrust_to_weight(p.mass_kg, p.motor_curve.max_thrust_n, p.gravity_mps2) > 1.0)) {
+    return "cannot hover: 4 x motor_curve.max_thrust_n does not lift mass_kg x gravity_mps2";
+  }
   if (p.rotor_gyro.enabled && (!positive(p.rotor_gyro.rotor_inertia_kgm2) ||
                                !positive(p.rotor_gyro.thrust_coefficient_n_per_radps2))) {
     return "rotor_gyro inertia and thrust coefficient must be > 0";
@@ -70,6 +74,21 @@ const char* plant_params_error(const PlantParams& p) {
     return "aero_rate_damping: C_lp and C_nr must be finite and <= 0 (damping)";
   }
   return nullptr;
+}
+
+void apply_vehicle_description(const aero::VehicleDescription& v, PlantParams* p) {
+  p->mass_kg = v.mass_kg;
+  p->inertia_kgm2 =
+      Eigen::Vector3d(v.inertia_kgm2[0], v.inertia_kgm2[1], v.inertia_kgm2[2]).asDiagonal();
+  p->geometry.arm_y_m = v.motor_arm_y_m;
+  p->geometry.arm_z_m = v.motor_arm_z_m;
+  p->geometry.torque_coefficient_m = v.motor_torque_coefficient_m;
+  p->motor_curve = motor::MotorCurve{v.motor_max_thrust_n, v.motor_quadratic_k};
+  p->motor_time_constant_s = v.motor_time_constant_s;
+  p->aero_rate_damping.reference_area_m2 = v.wing_area_m2;
+  p->aero_rate_damping.reference_span_m = v.wing_span_m;
+  p->aero_rate_damping.roll_damping_per_rad = v.roll_damping_per_rad;
+  p->aero_rate_damping.yaw_damping_per_rad = v.yaw_damping_per_rad;
 }
 
 }  // namespace apflight::sitl

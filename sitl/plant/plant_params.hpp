@@ -6,6 +6,7 @@
 #include <array>
 #include <numbers>
 
+#include "aero/vehicle_description.hpp"
 #include "motor/motor_curve.hpp"
 
 namespace apflight::sitl {
@@ -95,7 +96,12 @@ struct PlantParams {
   AeroRateDamping aero_rate_damping;
 };
 
-// nullptr if the parameters are usable, otherwise a static description of the first problem.
+// nullptr if the parameters are usable, otherwise a static description of the first problem
+// (among them: motors that cannot lift the vehicle, aero::thrust_to_weight <= 1).
 const char* plant_params_error(const PlantParams& params);
+
+// The vehicle of an airframe file as the plant's truth: mass, inertia, motor geometry and curve,
+// time constant and the reference wing of the rate damping. Everything else stays.
+void apply_vehicle_description(const aero::VehicleDescription& vehicle, PlantParams* params);
 
 }  // namespace apflight::sitl

@@ -1,17 +1,15 @@
 #include "aero/airframe_loader.hpp"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
+#include <algorithm>
 #include <cstdlib>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <optional>
-#include <system_error>
+
+#include "aero/airframe_fields.hpp"
 
 namespace apflight::aero {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 struct AirframeEntry {
   const char* name;
@@ -21,89 +19,187 @@ constexpr AirframeEntry kAirframes[] = {{"phi_theory", "phi_theory.yaml"},
                                         {"ma_bspline", "ma_bspline.yaml"},
                                         {"lyu_global", "lyu_global.json"}};
 
-void set_error(std::string* error, const std::filesystem::path& file, const std::string& what) {
-  if (error) *error = file.string() + ": " + what;
+void set_error(std::string* error, const fs::path& file, const FileProblem& problem) {
+  if (error) *error = describe(file, problem);
 }
 
-bool check_readable(const std::filesystem::path& file, std::string* error) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    set_error(error, file, "file not found (or not a regular file)");
-    return false;
+// A model's own check names the field first ("cx: ...", "kCn has ..."): the problem goes on
+// that field's line (a spline's knots when the name is a spline's).
+FileProblem model_problem(const AirframeFields& fields, const std::string& why) {
+  const std::string name = why.substr(0, why.find_first_of(": ["));
+  for (const std::string& key : {name, name + "_knots"}) {
+    if (fields.has(key)) return {fields.line(key), why};
+  }
+  return {1, why};
+}
+
+std::unique_ptr<PhiTheoryModel> phi_from(const AirframeFields& fields, FileProblem* problem) {
+  const auto rows = fields.rows("phi", problem);
+  if (!rows) return nullptr;
+  if (rows->size() != 3) {
+    *problem = {fields.line("phi"), "field 'phi' must be a 3x3 list of rows"};
+    return nullptr;
+  }
+  PhiTheoryParams params;
+  for (std::size_t r = 0; r < 3; ++r) {
+    const std::vector<double>& row = (*rows)[r];
+    if (row.size() != 3) {
+      *problem = {fields.line("phi"), "row phi[" + std::to_string(r) + "] has " +
+                                          std::to_string(row.size()) + " entries, expected 3"};
+      return nullptr;
+    }
+    for (std::size_t c = 0; c < 3; ++c) {
+      params.phi_n_s2_per_m2(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c];
+    }
+  }
+  std::string why;
+  auto model = PhiTheoryModel::create(params, &why);
+  if (!model) *problem = model_problem(fields, why);
+  return model;
+}
+
+std::unique_ptr<MaBsplineModel> ma_from(const AirframeFields& fields, FileProblem* problem) {
+  MaBsplineParams params;
+  const auto scale = fields.number("scale_factor", problem);
+  if (!scale) return nullptr;
+  params.scale_factor = *scale;
+  struct Field {
+    const char* key;
+    std::vector<double>* target;
+    bool required;
+  };
+  const Field tables[] = {
+      {"cx_knots", &params.cx_knots_rad, true},  {"cx_coefs", &params.cx_coefs, true},
+      {"cz_knots", &params.cz_knots_rad, true},  {"cz_coefs", &params.cz_coefs, true},
+      {"cm_knots", &params.cm_knots_rad, false}, {"cm_coefs", &params.cm_coefs, false}};
+  for (const Field& f : tables) {
+    if (!f.required && !fields.has(f.key)) continue;
+    auto values = fields.numbers(f.key, problem);
+    if (!values) return nullptr;
+    *f.target = std::move(*values);
+  }
+  if (params.cm_knots_rad.empty() != params.cm_coefs.empty()) {
+    *problem = {fields.line(params.cm_knots_rad.empty() ? "cm_coefs" : "cm_knots"),
+                "cm_knots and cm_coefs come together (the pitching-moment spline)"};
+    return nullptr;
+  }
+  std::string why;
+  auto model = MaBsplineModel::create(params, &why);
+  if (!model) *problem = model_problem(fields, why);
+  return model;
+}
+
+std::unique_ptr<LyuGlobalModel> lyu_from(const AirframeFields& fields, FileProblem* problem,
+                                         const LyuGlobalOptions& options) {
+  LyuGlobalParams params;
+  const auto rho = fields.number("rho", problem);
+  if (!rho) return nullptr;
+  params.rho_kg_per_m3 = *rho;
+  const std::pair<const char*, std::vector<double>*> tables[] = {
+      {"kCL", &params.k_lift}, {"kCD", &params.k_drag},  {"kCY", &params.k_side},
+      {"kCl", &params.k_roll}, {"kCm", &params.k_pitch}, {"kCn", &params.k_yaw}};
+  for (const auto& [key, target] : tables) {
+    auto values = fields.numbers(key, problem);
+    if (!values) return nullptr;
+    *target = std::move(*values);
+  }
+  std::string why;
+  auto model = LyuGlobalModel::create(params, &why, options);
+  if (!model) *problem = model_problem(fields, why);
+  return model;
+}
+
+template <class Model, class Parse>
+std::unique_ptr<Model> load_with(const fs::path& file, std::string* error, Parse parse) {
+  FileProblem problem;
+  const auto fields = read_airframe_fields(file, &problem);
+  std::unique_ptr<Model> model = fields ? parse(*fields, &problem) : nullptr;
+  if (!model) set_error(error, file, problem);
+  return model;
+}
+
+// The `vehicle` section: every field but the damping derivatives required.
+std::optional<VehicleDescription> vehicle_from(const AirframeFields& fields, FileProblem* problem) {
+  VehicleDescription v;
+  const std::pair<const char*, double*> scalars[] = {
+      {"mass_kg", &v.mass_kg},
+      {"motor_arm_y_m", &v.motor_arm_y_m},
+      {"motor_arm_z_m", &v.motor_arm_z_m},
+      {"motor_torque_coefficient_m", &v.motor_torque_coefficient_m},
+      {"motor_max_thrust_n", &v.motor_max_thrust_n},
+      {"motor_quadratic_k", &v.motor_quadratic_k},
+      {"motor_time_constant_s", &v.motor_time_constant_s},
+      {"wing_area_m2", &v.wing_area_m2},
+      {"wing_span_m", &v.wing_span_m}};
+  for (const auto& [key, target] : scalars) {
+    const auto value = fields.number(key, problem);
+    if (!value) return std::nullopt;
+    *target = *value;
+  }
+  for (const auto& [key, target] : {std::pair{"roll_damping_per_rad", &v.roll_damping_per_rad},
+                                    std::pair{"yaw_damping_per_rad", &v.yaw_damping_per_rad}}) {
+    if (!fields.has(key)) continue;
+    const auto value = fields.number(key, problem);
+    if (!value) return std::nullopt;
+    *target = *value;
+  }
+  const auto inertia = fields.numbers("inertia_kgm2", problem);
+  if (!inertia) return std::nullopt;
+  if (inertia->size() != 3) {
+    *problem = {fields.line("inertia_kgm2"),
+                "field 'inertia_kgm2' must be the 3 diagonal entries [Ixx, Iyy, Izz]"};
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; i < 3; ++i) v.inertia_kgm2[i] = (*inertia)[i];
+  if (const char* why = vehicle_description_error(v)) {
+    const std::string text(why);
+    const std::string key =
+        text.starts_with("cannot hover") ? "motor_max_thrust_n" : text.substr(0, text.find(' '));
+    *problem = {fields.line(fields.has(key) ? key : "mass_kg"), "vehicle: " + text};
+    return std::nullopt;
+  }
+  return v;
+}
+
+// The `sideslip` section: any SideslipParams coefficient, the rest keep their defaults.
+bool sideslip_from(const AirframeFields& fields, SideslipParams* params, FileProblem* problem) {
+  const std::pair<const char*, double*> coefficients[] = {
+      {"side_force_slope_per_rad", &params->side_force_slope_per_rad},
+      {"side_force_broadside", &params->side_force_broadside},
+      {"yaw_moment_slope_per_rad", &params->yaw_moment_slope_per_rad},
+      {"yaw_moment_broadside", &params->yaw_moment_broadside},
+      {"roll_centre_shift", &params->roll_centre_shift}};
+  for (const std::string& key : fields.keys()) {
+    const auto* known = std::find_if(std::begin(coefficients), std::end(coefficients),
+                                     [&](const auto& c) { return key == c.first; });
+    if (known == std::end(coefficients)) {
+      *problem = {fields.line(key), "sideslip: unknown field '" + key + "'"};
+      return false;
+    }
+    const auto value = fields.number(key, problem);
+    if (!value) return false;
+    *known->second = *value;
   }
   return true;
 }
 
-// A YAML sequence of numbers; the message says which entry is wrong.
-std::optional<std::vector<double>> yaml_numbers(const YAML::Node& node, const std::string& field,
-                                                std::string* why) {
-  if (!node) {
-    *why = "missing field '" + field + "'";
-    return std::nullopt;
-  }
-  if (!node.IsSequence()) {
-    *why = "field '" + field + "' is not a list";
-    return std::nullopt;
-  }
-  std::vector<double> values;
-  values.reserve(node.size());
-  for (std::size_t i = 0; i < node.size(); ++i) {
-    double value = 0.0;
-    if (!node[i].IsScalar() || !YAML::convert<double>::decode(node[i], value)) {
-      *why = "field '" + field + "' entry " + std::to_string(i) + " is not a number";
-      return std::nullopt;
-    }
-    if (!std::isfinite(value)) {
-      *why = "field '" + field + "' entry " + std::to_string(i) + " is not finite";
-      return std::nullopt;
-    }
-    values.push_back(value);
-  }
-  return values;
+// The format from the extension and the top-level fields.
+std::string detect_format(const fs::path& file, const AirframeFields& fields,
+                          FileProblem* problem) {
+  if (file.extension() == ".json") return "lyu_global";
+  if (fields.has("phi")) return "phi_theory";
+  if (fields.has("scale_factor") || fields.has("cx_knots")) return "ma_bspline";
+  *problem = {1,
+              "not an airframe: neither 'phi' (phi_theory) nor 'scale_factor' (ma_bspline) found; "
+              "a lyu_global airframe is a .json file"};
+  return {};
 }
 
-std::optional<YAML::Node> load_yaml(const std::filesystem::path& file, std::string* error) {
-  if (!check_readable(file, error)) return std::nullopt;
-  try {
-    YAML::Node root = YAML::LoadFile(file.string());
-    if (!root.IsMap()) {
-      set_error(error, file, "top level is not a mapping");
-      return std::nullopt;
-    }
-    return root;
-  } catch (const YAML::Exception& e) {
-    set_error(error, file, std::string("YAML parse error: ") + e.what());
-    return std::nullopt;
-  }
-}
-
-std::optional<std::vector<double>> json_numbers(const nlohmann::json& root, const char* field,
-                                                std::string* why) {
-  const auto it = root.find(field);
-  if (it == root.end()) {
-    *why = std::string("missing field '") + field + "'";
-    return std::nullopt;
-  }
-  if (!it->is_array()) {
-    *why = std::string("field '") + field + "' is not an array";
-    return std::nullopt;
-  }
-  std::vector<double> values;
-  values.reserve(it->size());
-  for (std::size_t i = 0; i < it->size(); ++i) {
-    const nlohmann::json& entry = (*it)[i];
-    if (!entry.is_number()) {
-      *why = std::string("field '") + field + "' entry " + std::to_string(i) + " is not a number";
-      return std::nullopt;
-    }
-    const double value = entry.get<double>();
-    if (!std::isfinite(value)) {
-      *why = std::string("field '") + field + "' entry " + std::to_string(i) + " is not finite";
-      return std::nullopt;
-    }
-    values.push_back(value);
-  }
-  return values;
+std::unique_ptr<AeroModel> model_of_format(const std::string& format, const AirframeFields& fields,
+                                           FileProblem* problem, const AirframeOptions& options) {
+  if (format == "lyu_global") return lyu_from(fields, problem, options.lyu);
+  if (format == "phi_theory") return phi_from(fields, problem);
+  return ma_from(fields, problem);
 }
 
 }  // namespace
@@ -131,105 +227,65 @@ std::filesystem::path default_airframe_dir() {
 
 std::unique_ptr<PhiTheoryModel> load_phi_theory(const std::filesystem::path& file,
                                                 std::string* error) {
-  const auto root = load_yaml(file, error);
-  if (!root) return nullptr;
-  const YAML::Node phi = (*root)["phi"];
-  if (!phi || !phi.IsSequence() || phi.size() != 3) {
-    set_error(error, file, "field 'phi' must be a 3x3 list of rows");
-    return nullptr;
-  }
-  PhiTheoryParams params;
-  for (std::size_t r = 0; r < 3; ++r) {
-    std::string why;
-    const auto row = yaml_numbers(phi[r], "phi[" + std::to_string(r) + "]", &why);
-    if (!row) {
-      set_error(error, file, why);
-      return nullptr;
-    }
-    if (row->size() != 3) {
-      set_error(error, file,
-                "row phi[" + std::to_string(r) + "] has " + std::to_string(row->size()) +
-                    " entries, expected 3");
-      return nullptr;
-    }
-    for (std::size_t c = 0; c < 3; ++c) {
-      params.phi_n_s2_per_m2(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
-          (*row)[c];
-    }
-  }
-  std::string why;
-  auto model = PhiTheoryModel::create(params, &why);
-  if (!model) set_error(error, file, why);
-  return model;
+  return load_with<PhiTheoryModel>(file, error, phi_from);
 }
 
 std::unique_ptr<MaBsplineModel> load_ma_bspline(const std::filesystem::path& file,
                                                 std::string* error) {
-  const auto root = load_yaml(file, error);
-  if (!root) return nullptr;
-  MaBsplineParams params;
-  std::string why;
-  const YAML::Node scale_node = (*root)["scale_factor"];
-  if (!scale_node || !scale_node.IsScalar() ||
-      !YAML::convert<double>::decode(scale_node, params.scale_factor)) {
-    set_error(error, file, "field 'scale_factor' missing or not a number");
-    return nullptr;
-  }
-  const std::pair<const char*, std::vector<double>*> fields[] = {{"cx_knots", &params.cx_knots_rad},
-                                                                 {"cx_coefs", &params.cx_coefs},
-                                                                 {"cz_knots", &params.cz_knots_rad},
-                                                                 {"cz_coefs", &params.cz_coefs}};
-  for (const auto& [field, target] : fields) {
-    auto values = yaml_numbers((*root)[field], field, &why);
-    if (!values) {
-      set_error(error, file, why);
-      return nullptr;
-    }
-    *target = std::move(*values);
-  }
-  auto model = MaBsplineModel::create(params, &why);
-  if (!model) set_error(error, file, why);
-  return model;
+  return load_with<MaBsplineModel>(file, error, ma_from);
 }
 
 std::unique_ptr<LyuGlobalModel> load_lyu_global(const std::filesystem::path& file,
                                                 std::string* error,
                                                 const LyuGlobalOptions& options) {
-  if (!check_readable(file, error)) return nullptr;
-  nlohmann::json root;
-  try {
-    std::ifstream stream(file);
-    root = nlohmann::json::parse(stream);
-  } catch (const nlohmann::json::exception& e) {
-    set_error(error, file, std::string("JSON parse error: ") + e.what());
-    return nullptr;
+  return load_with<LyuGlobalModel>(file, error, [&](const AirframeFields& f, FileProblem* p) {
+    return lyu_from(f, p, options);
+  });
+}
+
+std::optional<AirframeFile> load_airframe_file(const std::filesystem::path& file,
+                                               std::string* error, const AirframeOptions& options) {
+  FileProblem problem;
+  const auto fields = read_airframe_fields(file, &problem);
+  AirframeFile out;
+  if (fields) out.format = detect_format(file, *fields, &problem);
+  if (!fields || out.format.empty()) {
+    set_error(error, file, problem);
+    return std::nullopt;
   }
-  if (!root.is_object()) {
-    set_error(error, file, "top level is not an object");
-    return nullptr;
-  }
-  LyuGlobalParams params;
-  const auto rho = root.find("rho");
-  if (rho == root.end() || !rho->is_number()) {
-    set_error(error, file, "field 'rho' missing or not a number");
-    return nullptr;
-  }
-  params.rho_kg_per_m3 = rho->get<double>();
-  const std::pair<const char*, std::vector<double>*> fields[] = {
-      {"kCL", &params.k_lift}, {"kCD", &params.k_drag},  {"kCY", &params.k_side},
-      {"kCl", &params.k_roll}, {"kCm", &params.k_pitch}, {"kCn", &params.k_yaw}};
-  std::string why;
-  for (const auto& [field, target] : fields) {
-    auto values = json_numbers(root, field, &why);
-    if (!values) {
-      set_error(error, file, why);
-      return nullptr;
+  if (fields->has("vehicle")) {
+    const auto section = fields->section("vehicle", &problem);
+    if (section) out.vehicle = vehicle_from(*section, &problem);
+    if (!out.vehicle) {
+      set_error(error, file, problem);
+      return std::nullopt;
     }
-    *target = std::move(*values);
   }
-  auto model = LyuGlobalModel::create(params, &why, options);
-  if (!model) set_error(error, file, why);
-  return model;
+  out.model = model_of_format(out.format, *fields, &problem, options);
+  if (!out.model) {
+    set_error(error, file, problem);
+    return std::nullopt;
+  }
+  if (out.format == "lyu_global" || !options.sideslip) return out;
+  SideslipParams sideslip = options.sideslip_params;
+  if (out.vehicle) {
+    sideslip.reference_area_m2 = out.vehicle->wing_area_m2;
+    sideslip.reference_span_m = out.vehicle->wing_span_m;
+  }
+  if (fields->has("sideslip")) {
+    const auto section = fields->section("sideslip", &problem);
+    if (!section || !sideslip_from(*section, &sideslip, &problem)) {
+      set_error(error, file, problem);
+      return std::nullopt;
+    }
+  }
+  std::string why;
+  out.model = SideslipAirframe::create(std::move(out.model), sideslip, &why);
+  if (!out.model) {
+    set_error(error, file, {fields->line("sideslip"), why});
+    return std::nullopt;
+  }
+  return out;
 }
 
 std::unique_ptr<AeroModel> load_airframe(std::string_view name,
@@ -244,16 +300,9 @@ std::unique_ptr<AeroModel> load_airframe(std::string_view name,
     }
     return nullptr;
   }
-  const std::filesystem::path file = airframe_dir / file_name;
-  if (name == "lyu_global") return load_lyu_global(file, error, options.lyu);
-  std::unique_ptr<AeroModel> base;
-  if (name == "phi_theory") base = load_phi_theory(file, error);
-  if (name == "ma_bspline") base = load_ma_bspline(file, error);
-  if (!base || !options.sideslip) return base;
-  std::string why;
-  auto model = SideslipAirframe::create(std::move(base), options.sideslip_params, &why);
-  if (!model) set_error(error, file, why);
-  return model;
+  auto file = load_airframe_file(airframe_dir / file_name, error, options);
+  if (!file) return nullptr;
+  return std::move(file->model);
 }
 
 }  // namespace apflight::aero

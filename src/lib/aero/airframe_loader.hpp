@@ -1,8 +1,10 @@
 #pragma once
-// Loading the virtual airframes from sitl/airframes/ (set-up code: allocates, never throws).
-// Every failure returns nullptr and, if error != nullptr, a message "<file>: <problem>".
+// Loading the virtual airframes from sitl/airframes/ or any file in one of their three formats
+// (set-up code: allocates, never throws). Every failure returns nullptr (nullopt) and, if
+// error != nullptr, a message "<file>:<line>: <problem>".
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "aero/ma_bspline_model.hpp"
 #include "aero/phi_theory_model.hpp"
 #include "aero/sideslip_model.hpp"
+#include "aero/vehicle_description.hpp"
 
 namespace apflight::aero {
 
@@ -52,5 +55,20 @@ std::unique_ptr<MaBsplineModel> load_ma_bspline(const std::filesystem::path& fil
 std::unique_ptr<LyuGlobalModel> load_lyu_global(const std::filesystem::path& file,
                                                 std::string* error,
                                                 const LyuGlobalOptions& options = {});
+
+// An airframe file of any of the three formats (sitl/airframes/README.md, "Your own
+// airframe"): the format is the file's (a .json file is lyu_global; a YAML file with 'phi' is
+// phi_theory, with 'scale_factor' ma_bspline). Besides the tables it may hold a `vehicle`
+// section (every field required when present) and, for phi_theory and ma_bspline, a `sideslip`
+// section of SideslipParams coefficients (each optional; S and b are the vehicle's wing when it
+// has a vehicle section).
+struct AirframeFile {
+  std::string format;  // "phi_theory" | "ma_bspline" | "lyu_global"
+  std::unique_ptr<AeroModel> model;
+  std::optional<VehicleDescription> vehicle;
+};
+std::optional<AirframeFile> load_airframe_file(const std::filesystem::path& file,
+                                               std::string* error,
+                                               const AirframeOptions& options = {});
 
 }  // namespace apflight::aero

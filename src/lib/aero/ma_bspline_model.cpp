@@ -43,8 +43,13 @@ std::unique_ptr<MaBsplineModel> MaBsplineModel::create(const MaBsplineParams& pa
   if (!cx) return nullptr;
   auto cz = make_spline("cz", params.cz_knots_rad, params.cz_coefs, error);
   if (!cz) return nullptr;
+  std::optional<ClampedCubicBSpline> cm;
+  if (!params.cm_knots_rad.empty() || !params.cm_coefs.empty()) {
+    cm = make_spline("cm", params.cm_knots_rad, params.cm_coefs, error);
+    if (!cm) return nullptr;
+  }
   return std::unique_ptr<MaBsplineModel>(
-      new MaBsplineModel(params.scale_factor, std::move(*cx), std::move(*cz)));
+      new MaBsplineModel(params.scale_factor, std::move(*cx), std::move(*cz), std::move(cm)));
 }
 
 AeroWrench MaBsplineModel::wrench(const Eigen::Vector3d& v_air_b_mps) const {
@@ -56,6 +61,7 @@ AeroWrench MaBsplineModel::wrench(const Eigen::Vector3d& v_air_b_mps) const {
   const double gain = scale_factor_ * speed * speed * flow.cos_beta;
   out.force_b_n.x() = gain * cx_.evaluate(flow.angles.alpha_rad);
   out.force_b_n.z() = gain * cz_.evaluate(flow.angles.alpha_rad);
+  if (cm_) out.moment_b_nm.y() = gain * cm_->evaluate(flow.angles.alpha_rad);
   return out;
 }
 

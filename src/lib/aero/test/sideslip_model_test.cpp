@@ -329,7 +329,8 @@ TEST(SideslipModel, RejectsUnusableParametersAndNoBase) {
   options.sideslip_params.air_density_kg_per_m3 = -1.0;
   EXPECT_EQ(aero::load_airframe("phi_theory", aero::default_airframe_dir(), &error, options),
             nullptr);
-  EXPECT_NE(error.find("phi_theory.yaml: sideslip:"), std::string::npos) << error;
+  EXPECT_NE(error.find("phi_theory.yaml:"), std::string::npos) << error;
+  EXPECT_NE(error.find(": sideslip: air density"), std::string::npos) << error;
 }
 
 TEST(SideslipModel, LyuGlobalKeepsItsOwnTermsWithTheSideslipPartOfRollAndYaw) {
