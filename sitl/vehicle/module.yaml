@@ -7,6 +7,34 @@ parameters:
     max: 20000.0
     unit: Hz
     description: Physics step rate of the plant; a multiple of the 400 Hz IMU rate (800 Hz - every 2nd step - is within 1e-4 m of a fine RK4 reference over a 3 s manoeuvre; 2 kHz within 3e-5 m at twice the cost).
+  SIM_MASS:
+    type: float
+    default: 2.0
+    min: 0.1
+    max: 50.0
+    unit: kg
+    description: Plant truth. Vehicle mass (an airframe file's vehicle section replaces it; the firmware believes VEH_MASS).
+  SIM_IXX:
+    type: float
+    default: 0.01715066
+    min: 0.0001
+    max: 10.0
+    unit: kg m^2
+    description: Plant truth. Inertia about the thrust axis x_b.
+  SIM_IYY:
+    type: float
+    default: 0.01818037
+    min: 0.0001
+    max: 10.0
+    unit: kg m^2
+    description: Plant truth. Inertia about the wing axis y_b.
+  SIM_IZZ:
+    type: float
+    default: 0.01987597
+    min: 0.0001
+    max: 10.0
+    unit: kg m^2
+    description: Plant truth. Inertia about z_b.
   SIM_MOT_TAU:
     type: float
     default: 0.076

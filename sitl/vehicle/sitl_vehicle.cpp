@@ -13,6 +13,11 @@ namespace apflight::sitl {
 SitlVehicleConfig SitlVehicleConfig::from_params() {
   SitlVehicleConfig c;
   c.physics_rate_hz = param::get(param::Id::SIM_PHYS_RATE);
+  c.plant.mass_kg = param::get(param::Id::SIM_MASS);
+  c.plant.inertia_kgm2 =
+      Eigen::Vector3d(param::get(param::Id::SIM_IXX), param::get(param::Id::SIM_IYY),
+                      param::get(param::Id::SIM_IZZ))
+          .asDiagonal();
   c.plant.motor_time_constant_s = param::get(param::Id::SIM_MOT_TAU);
   c.plant.motor_curve.max_thrust_n = param::get(param::Id::SIM_MOT_MAX_N);
   c.plant.motor_curve.quadratic_k = param::get(param::Id::SIM_MOT_QUAD_K);
@@ -24,9 +29,25 @@ SitlVehicleConfig SitlVehicleConfig::from_params() {
   return c;
 }
 
+bool SitlVehicle::load_airframe(std::string* error) {
+  if (cfg_.airframe_file.empty()) {
+    const std::filesystem::path dir = cfg_.airframe_dir.empty()
+                                          ? aero::default_airframe_dir()
+                                          : std::filesystem::path(cfg_.airframe_dir);
+    aero_ = aero::load_airframe(cfg_.airframe, dir, error);
+    return aero_ != nullptr;
+  }
+  auto file = aero::load_airframe_file(cfg_.airframe_file, error);
+  if (!file) return false;
+  if (file->vehicle) apply_vehicle_description(*file->vehicle, &cfg_.plant);
+  aero_ = std::move(file->model);
+  return true;
+}
+
 bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
   cfg_ = cfg;
-  if (const char* e = plant_params_error(cfg.plant)) {
+  if (!load_airframe(error)) return false;
+  if (const char* e = plant_params_error(cfg_.plant)) {
     *error = std::string("plant parameters: ") + e;
     return false;
   }
@@ -37,18 +58,13 @@ bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
   }
   step_us_ = static_cast<uint64_t>(std::llround(steps));
   dt_s_ = static_cast<double>(step_us_) * 1e-6;
-  const std::filesystem::path dir = cfg.airframe_dir.empty()
-                                        ? aero::default_airframe_dir()
-                                        : std::filesystem::path(cfg.airframe_dir);
-  aero_ = aero::load_airframe(cfg.airframe, dir, error);
-  if (!aero_) return false;
   std::string werr;
   if (!wind::WindModel::validate(cfg.wind, &werr)) {
     *error = "wind: " + werr;
     return false;
   }
   wind_ = std::make_unique<wind::WindModel>(cfg.wind);
-  plant_ = std::make_unique<Plant>(cfg.plant, aero_.get());
+  plant_ = std::make_unique<Plant>(cfg_.plant, aero_.get());
   if (!plant_->ok()) {
     *error = std::string("plant: ") + plant_->error();
     return false;
@@ -88,7 +104,7 @@ bool SitlVehicle::init(const SitlVehicleConfig& cfg, std::string* error) {
     ap.seed = cfg.seed * 1000 + 6;
     pitot_ = std::make_unique<sensors::AirspeedSensor>(ap);
   }
-  throttle_.fill(cfg.plant.motor_curve.throttle_from_thrust(cfg.start_motor_thrust_n));
+  throttle_.fill(cfg_.plant.motor_curve.throttle_from_thrust(cfg.start_motor_thrust_n));
   last_valid_frame_us_.fill(0);
   return true;
 }

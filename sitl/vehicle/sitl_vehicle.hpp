@@ -23,7 +23,10 @@ namespace apflight::sitl {
 struct SitlVehicleConfig {
   std::string airframe = "lyu_global";
   std::string airframe_dir;  // empty: aero::default_airframe_dir()
-  PlantParams plant;         // SIM_* parameters are applied by from_params()
+  // Not empty: fly this airframe file instead of the named one (any bundled format); its
+  // vehicle section, if it has one, replaces the plant's mass, inertia and motors.
+  std::string airframe_file;
+  PlantParams plant;  // SIM_* parameters are applied by from_params()
   sensors::SensorNoise noise;
   uint64_t seed = 1;
   double physics_rate_hz = 2000.0;
@@ -37,7 +40,7 @@ struct SitlVehicleConfig {
   bool pitot = false;  // a pitot-static airspeed sensor along x_b (SIM_PITOT_EN)
   sensors::AirspeedParams pitot_params;
 
-  // Plant geometry, motors and physics rate from the SIM_* parameters.
+  // Plant mass, inertia, geometry, motors and physics rate from the SIM_* parameters.
   static SitlVehicleConfig from_params();
 };
 
@@ -92,6 +95,8 @@ class SitlVehicle {
 
  private:
   sensors::VehicleTruth truth(uint64_t t_us);
+  // The airframe model (named or from cfg_.airframe_file, whose vehicle goes into cfg_.plant).
+  bool load_airframe(std::string* error);
   // The IMU's specific force with the injected bias step, vibration and clipping.
   Eigen::Vector3d faulty_accel_mps2(const Eigen::Vector3d& accel_b_mps2, uint64_t t_us,
                                     bool* clipped) const;

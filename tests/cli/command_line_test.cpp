@@ -26,7 +26,10 @@ TEST(CommandLine, BadInputExitsWith2OnEveryProgram) {
         "bin/apflight-ulog frobnicate", "bin/apflight-ulog info", "bin/apflight-plan",
         "bin/apflight-plan --scenario circle --out x.json "
         "--no-such-option",
-        "bin/apflight-sitl --speed 100", "bin/apflight-sitl --no-such-option"}) {
+        "bin/apflight-sitl --speed 100", "bin/apflight-sitl --no-such-option",
+        "bin/apflight-sitl --airframe-file /nonexistent/airframe.yaml --no-plots --quiet",
+        "bin/apflight-airframe", "bin/apflight-airframe check /nonexistent/airframe.yaml",
+        "bin/apflight-airframe generate --count 0"}) {
     std::string out;
     EXPECT_EQ(status(cmd, &out), 2) << cmd << ": " << out;
   }

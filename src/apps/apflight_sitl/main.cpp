@@ -66,6 +66,7 @@ struct Options {
   double speed_mps = 12.0;
   double radius_m = 0.0;
   std::string airframe = "lyu_global";
+  std::string airframe_file;
   std::string wind = "0,0,0";
   std::string turbulence = "none";
   std::string estimator = "ekf";
@@ -173,6 +174,10 @@ int main(int argc, char** argv) {
   app.add_option("--speed", o.speed_mps, "cruise speed [m/s]")->check(CLI::Range(0.5, 40.0));
   app.add_option("--radius", o.radius_m, "circle / figure-eight radius [m] (0: scenario's)");
   app.add_option("--airframe", o.airframe, "phi_theory | ma_bspline | lyu_global");
+  app.add_option("--airframe-file", o.airframe_file,
+                 "fly this airframe file (any of the three formats, sitl/airframes/README.md) "
+                 "instead of --airframe; its vehicle section is the plant's mass, inertia and "
+                 "motors (the firmware keeps its VEH_* belief)");
   app.add_option("--wind", o.wind, "constant wind N,E,D [m/s], e.g. 0,4,0");
   app.add_option("--turbulence", o.turbulence,
                  "Dryden turbulence (MIL-F-8785C low altitude, seeded by --seed): none | light "
@@ -255,6 +260,11 @@ int main(int argc, char** argv) {
     return fail_input("bad --turbulence '" + o.turbulence + "': expected none | light | moderate");
   }
 
+  // A bad airframe file is refused before the planning (SitlVehicle::init loads it to fly).
+  if (!o.airframe_file.empty() && !aero::load_airframe_file(o.airframe_file, &err)) {
+    return fail_input(err);
+  }
+
   // ---- scenario and trajectory
   planner::ScenarioOverrides ov;
   ov.speed_mps = o.speed_mps;
@@ -295,6 +305,8 @@ int main(int argc, char** argv) {
   // ---- vehicle
   sitl::SitlVehicleConfig vc = sitl::SitlVehicleConfig::from_params();
   vc.airframe = o.airframe;
+  vc.airframe_file = o.airframe_file;
+  if (!o.airframe_file.empty()) o.airframe = fs::path(o.airframe_file).stem().string();
   vc.seed = o.seed;
   vc.wind.constant_ned_mps = wind_ned;
   vc.wind.turbulence.enabled = turbulence_w20_mps > 0.0;
@@ -313,7 +325,9 @@ int main(int argc, char** argv) {
   ctx.lockstep = !o.realtime;
   // The prior-based baselines may know the true airframe: the plant's own model file.
   const std::string airframe_model_file =
-      (aero::default_airframe_dir() / aero::airframe_file_name(o.airframe)).string();
+      !o.airframe_file.empty()
+          ? o.airframe_file
+          : (aero::default_airframe_dir() / aero::airframe_file_name(o.airframe)).string();
   ctx.airframe_model_file = airframe_model_file.c_str();
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();
@@ -459,6 +473,7 @@ int main(int argc, char** argv) {
   j["scenario"] = sc.scenario.name;
   j["speed_mps"] = o.speed_mps;
   j["airframe"] = o.airframe;
+  if (!o.airframe_file.empty()) j["airframe_file"] = o.airframe_file;
   j["estimator"]["source"] = o.estimator;
   j["controller"] = o.controller;
   j["seed"] = o.seed;
