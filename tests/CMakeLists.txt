@@ -42,7 +42,8 @@ if(TARGET apflight_sitl)
     add_dependencies(test_px4_log apflight_sitl)
     if(TARGET apflight_gcs AND TARGET apflight_plan)
       apflight_test(NAME command_line SOURCES cli/command_line_test.cpp DEPENDS apflight_test_support)
-      add_dependencies(test_command_line apflight_sitl apflight_ulog_tool apflight_gcs apflight_plan)
+      add_dependencies(test_command_line apflight_sitl apflight_ulog_tool apflight_gcs apflight_plan
+        apflight_airframe)
     endif()
     apflight_test(NAME baseline_flight SOURCES sitl/baseline_flight_test.cpp DEPENDS apflight_test_support TIMEOUT 300 LABELS integration)
     add_dependencies(test_baseline_flight apflight_sitl)
@@ -50,6 +51,16 @@ if(TARGET apflight_sitl)
     add_test(NAME fault_campaign COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/fault_table.py
       --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/test_runs/faults --jobs 1)
     set_tests_properties(fault_campaign PROPERTIES TIMEOUT 900 LABELS integration)
+    # A small airframes campaign through GNU parallel, as the emitted job lists run on a cluster
+    # (tools/setup.d/campaigns.sh installs parallel).
+    find_program(APFLIGHT_GNU_PARALLEL parallel)
+    if(APFLIGHT_GNU_PARALLEL AND TARGET apflight_airframe)
+      add_test(NAME airframe_campaign_parallel COMMAND bash ${CMAKE_SOURCE_DIR}/tools/airframe_campaign_ci.sh
+        ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test_runs/airframes)
+      set_tests_properties(airframe_campaign_parallel PROPERTIES TIMEOUT 600 LABELS integration)
+    elseif(APFLIGHT_BUILD_TESTS)
+      message(WARNING "GNU parallel missing (run tools/setup.sh): no airframe campaign test")
+    endif()
   endif()
 endif()
 if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)

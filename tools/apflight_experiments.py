@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """apflight-experiments: the paper's simulation experiments, reproduced with apflight-sitl.
 
-usage: apflight-experiments {benchmark,wind,wind-circuits,transition} [--build DIR] [--jobs N] [--runs DIR]
+usage: apflight-experiments {benchmark,wind,wind-circuits,transition,airframes} [--build DIR] [--jobs N] [--runs DIR]
                             [--results DIR] [--emit-jobs FILE | --merge DIR] [experiment options]
 
   benchmark   circles at --speeds x --airframes x --controllers: RMSE / MaxAE per flight phase and
@@ -14,6 +14,9 @@ usage: apflight-experiments {benchmark,wind,wind-circuits,transition} [--build D
               and the onboard wind estimate's error per flight.
   transition  fast forward / backward transitions (scenario transition_fast) at three
               tangential-acceleration bounds: transition time, height MaxAE, pitch/speed traces.
+  airframes   --count tail-sitters drawn with --seed (apflight-airframe generate), each through the
+              circles at 8-14 m/s and the 12 m/s figure-eight: pass rate against the targets, pass/fail
+              against lift slope and stall angle (tools/airframe_campaign.py).
 
 benchmark, wind and transition fly every run with --turbulence none|light|moderate (default none;
 apflight-sitl's Dryden turbulence, MIL-F-8785C, seeded by --seed); wind-circuits sweeps a list.
@@ -32,8 +35,10 @@ import re
 import shlex
 import subprocess
 import sys
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import airframe_campaign  # noqa: E402
 import sitl_jobs  # noqa: E402
 
 import matplotlib  # noqa: E402
@@ -616,12 +621,23 @@ def main():
     t.add_argument("--speed", type=float, default=12.0)
     t.add_argument("--airframe", default="lyu_global")
     t.add_argument("--controllers", nargs="+", default=["ap-mpc", "linear-transition"])
+    for p in (b, w, c, t):
+        p.add_argument("--airframe-file", metavar="PATH",
+                       help="fly this airframe file (apflight-sitl --airframe-file) instead of the named "
+                            "airframes; its vehicle section, if any, is also the firmware's VEH_* belief")
+    airframe_campaign.add_parser(sub, common)
     a = ap.parse_args()
+    if getattr(a, "airframe_file", None):
+        stem = os.path.splitext(os.path.basename(a.airframe_file))[0]
+        a.airframes, a.airframe = [stem], stem
     if a.experiment == "transition":
         a.levels = [tuple(float(x) for x in lv.split(":")) for lv in a.levels]
     a.runs = a.merge or a.runs or os.path.join("out", "experiments", a.experiment)
     jobs = {"benchmark": benchmark_jobs, "wind": wind_jobs, "wind-circuits": circuit_jobs,
-            "transition": transition_jobs}[a.experiment](a)
+            "transition": transition_jobs, "airframes": airframe_campaign.jobs}[a.experiment](a)
+    if getattr(a, "airframe_file", None):
+        for j in jobs:  # after the named airframe's arguments: apflight-sitl flies the file
+            j.args += airframe_campaign.file_args(os.path.abspath(a.airframe_file))
     if a.emit_jobs:
         # Absolute paths: the lines may run from another directory or machine (shared file system).
         sitl_jobs.emit_jobs(a.emit_jobs, os.path.abspath(a.build), os.path.abspath(a.runs), jobs)
@@ -632,7 +648,12 @@ def main():
         results = sitl_jobs.collect(a.runs, jobs)
     else:
         sys.stderr.write(f"{a.experiment}: {len(jobs)} flights on {a.jobs} processes -> {a.runs}\n")
+        t0 = time.monotonic()
         results = sitl_jobs.run_jobs(a.build, a.runs, jobs, a.jobs)
+        a.wall_s = time.monotonic() - t0
+    if a.experiment == "airframes":
+        airframe_campaign.report(a, results, provenance, command_line, write, plt)
+        return 0
     {"benchmark": benchmark_report, "wind": wind_report, "wind-circuits": circuit_report,
      "transition": transition_report}[a.experiment](a, results)
     return 0
