@@ -18,7 +18,7 @@ exp=("$build/bin/apflight-experiments" airframes --build "$build" --count "$coun
 "${exp[@]}" --emit-jobs "$runs/jobs.txt"
 test "$(wc -l < "$runs/jobs.txt")" -eq "$count"
 # A crashed flight exits 1; the merge below reports it.
-parallel --will-cite -j 2 --joblog "$runs/parallel.log" < "$runs/jobs.txt" || true
+parallel --will-cite -j 2 --joblog "$runs/parallel.log" < "$runs/jobs.txt" > "$runs/parallel.out" || true
 "${exp[@]}" --merge "$runs" > "$runs/report.md"
 /usr/bin/python3 - "$runs/results/airframes.json" "$count" <<'PY'
 import json, sys
