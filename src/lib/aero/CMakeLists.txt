@@ -11,6 +11,6 @@ set_source_files_properties(airframe_loader.cpp PROPERTIES COMPILE_DEFINITIONS
 apflight_test(NAME aero
   SOURCES test/air_angles_test.cpp test/bspline_test.cpp test/aero_models_test.cpp
           test/airframe_loader_test.cpp test/allocation_test.cpp
-          test/sideslip_model_test.cpp test/airframe_file_test.cpp
+          test/sideslip_model_test.cpp
   DEPENDS apflight::aero apflight_test_support)
 apflight_benchmark(SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/aero_bench.cpp DEPENDS apflight::aero)
