@@ -91,19 +91,25 @@ def jobs(a):
 
 
 def flight_row(job, rc, m):
+    """One flight against the issue's bounds. Taken from metrics.json alone (a flight run here and one
+    merged from elsewhere tabulate the same): crashed, an unfinished mission ("failure"), and apart from
+    the bounds the stack's invariants (e.g. a motor demand DShot had to clamp), which make apflight-sitl
+    exit 1 but are not among the issue's bounds."""
     arg = lambda k: job.args[job.args.index(k) + 1]  # noqa: E731
     speed = float(arg("--speed"))
-    ok = rc == 0 and not m.get("crashed", True)
+    ok = not m.get("crashed", True) and "failure" not in m
     level = m.get("phases", {}).get("level", {})
+    inv = m.get("invariants", {})
     row = {"airframe": job.name.split("/")[0], "scenario": arg("--scenario"), "speed_mps": speed, "flown": ok,
-           "rmse_m": m.get("rmse_m", math.nan), "maxae_m": m.get("maxae_m", math.nan),
+           "exit_status": rc, "rmse_m": m.get("rmse_m", math.nan), "maxae_m": m.get("maxae_m", math.nan),
            "sideslip_deg": m.get("max_sideslip_deg", math.nan),
            "alpha_std_deg": level.get("alpha_deg", {}).get("std", math.nan),
-           "crash_reason": m.get("crash_reason", m.get("failure")) if not ok else None}
+           "crash_reason": m.get("crash_reason", m.get("failure")) if not ok else None,
+           "invariants_ok": bool(inv.get("ok", False)), "dshot_clamped": inv.get("dshot_clamped", 0)}
     rmse_bound = 0.5 if speed >= 14 else 0.35
     misses = []
     if not ok:
-        misses.append("crash")
+        misses.append("crash" if m.get("crashed", True) else "failed")
     else:
         if not row["rmse_m"] <= rmse_bound:
             misses.append("rmse")
@@ -118,6 +124,41 @@ def flight_row(job, rc, m):
     return row
 
 
+# Drawn parameters compared between passing and failing airframes (the file's generated, vehicle and
+# sideslip sections).
+FAILURE_PARAMETERS = [("generated", "lift_slope_per_rad"), ("generated", "stall_angle_deg"),
+                      ("generated", "stall_sharpness_per_rad"), ("generated", "aspect_ratio"),
+                      ("generated", "pitch_moment_fraction"), ("generated", "wing_loading_n_per_m2"),
+                      ("generated", "thrust_to_weight"), ("vehicle", "mass_kg"), ("vehicle", "wing_span_m"),
+                      ("vehicle", "motor_arm_y_m"), ("vehicle", "motor_torque_coefficient_m"),
+                      ("sideslip", "side_force_slope_per_rad"), ("sideslip", "yaw_moment_slope_per_rad"),
+                      ("sideslip", "roll_centre_shift")]
+
+
+def failure_modes(a, airframes, rows):
+    """Misses by kind and the drawn parameters of passing against failing airframes."""
+    lines = ["## Failure modes", "", "| bound missed | flights |", "|---|---|"]
+    for kind in ["crash", "failed", "rmse", "maxae", "sideslip", "alpha"]:
+        lines.append(f"| {kind} | {sum(kind in r['misses'] for r in rows)} of {len(rows)} |")
+    lines.append(f"| (not a bound) an invariant violated, e.g. a motor demand clamped | "
+                 f"{sum(not r['invariants_ok'] for r in rows)} of {len(rows)} |")
+    docs = {}
+    for x in airframes:
+        with open(os.path.join(family_dir(a), x["file"])) as f:
+            docs[x["name"]] = yaml.safe_load(f)
+    ok = [x for x in airframes if x["passed"]]
+    bad = [x for x in airframes if not x["passed"]]
+    lines += ["", f"Drawn parameters, median (min .. max), of the {len(ok)} passing and {len(bad)} failing airframes:",
+              "", "| parameter | passing | failing |", "|---|---|---|"]
+
+    def stat(sel, section, key):
+        v = sorted(docs[x["name"]][section][key] for x in sel)
+        return f"{v[len(v) // 2]:.3g} ({v[0]:.3g} .. {v[-1]:.3g})" if v else "—"
+    for section, key in FAILURE_PARAMETERS:
+        lines.append(f"| {key} | {stat(ok, section, key)} | {stat(bad, section, key)} |")
+    return lines + [""]
+
+
 def report(a, results, provenance, command_line, write, plt):
     rows = [flight_row(j, rc, m) for j, rc, m in results]
     by_af = {}
@@ -128,10 +169,12 @@ def report(a, results, provenance, command_line, write, plt):
         name = os.path.splitext(af["file"])[0]
         fl = by_af.get(name, [])
         airframes.append(dict(af, name=name, flights=fl, passed=bool(fl) and all(r["pass"] for r in fl),
-                              crashed=any(not r["flown"] for r in fl)))
+                              crashed=any(not r["flown"] for r in fl),
+                              invariants_ok=all(r["invariants_ok"] for r in fl)))
     n = len(airframes)
     passed = sum(x["passed"] for x in airframes)
     crashed = sum(x["crashed"] for x in airframes)
+    strict = sum(x["passed"] and x["invariants_ok"] for x in airframes)
     wall = getattr(a, "wall_s", None)
     lines = [f"# Airframes: {n} drawn tail-sitters (seed {a.seed}) x {len(a.flights)} flights", "",
              provenance(), "",
@@ -139,9 +182,10 @@ def report(a, results, provenance, command_line, write, plt):
              f"vehicle's mass{'' if a.mass_belief == 1.0 else f' x {a.mass_belief:g}'}, inertia and motors). "
              "Pass: flown, RMSE ≤ 0.35 m (≤ 0.5 m at 14 m/s), MaxAE ≤ 1.0 m, level-flight sideslip ≤ 5°, "
              "level-flight alpha std ≤ 5°, in every flight. Cells: RMSE / MaxAE m / max sideslip ° / alpha std °; "
-             "**bold** misses a bound, ✗ crashed.", "",
+             "**bold** misses a bound, ✗ crashed; (clamp N): the flight violated an invariant of the stack, N motor "
+             "demands clamped by DShot (apflight-sitl exits 1; not one of the issue's bounds).", "",
              f"**{passed} of {n} airframes pass ({100.0 * passed / max(n, 1):.0f} %); {crashed} crashed in at least one "
-             f"flight.**" + (f" Wall time {wall:.0f} s for {len(rows)} flights on {a.jobs} processes." if wall else ""),
+             f"flight; {strict} pass with no invariant of the stack violated either.**" + (f" Wall time {wall:.0f} s for {len(rows)} flights on {a.jobs} processes." if wall else ""),
              "", "| airframe | a_L /rad | stall ° | sharp. /rad | Cm frac. | mass kg | T/W | " +
              " | ".join(a.flights) + " | result |", "|---|---|---|---|---|---|---|" + "---|" * len(a.flights) + "---|"]
     for x in airframes:
@@ -153,6 +197,9 @@ def report(a, results, provenance, command_line, write, plt):
                 cells.append("—")
             elif not r["flown"]:
                 cells.append("✗")
+            elif not r["invariants_ok"]:
+                txt = f"{r['rmse_m']:.2f} / {r['maxae_m']:.2f} / {r['sideslip_deg']:.1f} / {r['alpha_std_deg']:.1f}"
+                cells.append((txt if r["pass"] else f"**{txt}**") + f" (clamp {r['dshot_clamped']})")
             else:
                 txt = f"{r['rmse_m']:.2f} / {r['maxae_m']:.2f} / {r['sideslip_deg']:.1f} / {r['alpha_std_deg']:.1f}"
                 cells.append(txt if r["pass"] else f"**{txt}**")
@@ -166,11 +213,11 @@ def report(a, results, provenance, command_line, write, plt):
         scenario, speed = parse_flight(spec)
         sel = [r for r in rows if r["scenario"] == scenario and r["speed_mps"] == speed]
         per_flight.append(f"{spec} {sum(r['pass'] for r in sel)}/{len(sel)}")
-    lines += ["", "Flights passed: " + ", ".join(per_flight) + ".", ""]
+    lines += ["", "Flights passed: " + ", ".join(per_flight) + ".", ""] + failure_modes(a, airframes, rows)
     tag = "" if a.mass_belief == 1.0 else f"_mass{a.mass_belief:g}"
     write(os.path.join(a.results, f"airframes{tag}.md"), "\n".join(lines) + "\n")
     write(os.path.join(a.results, f"airframes{tag}.json"),
-          json.dumps({"command": command_line(), "wall_s": wall, "passed": passed, "count": n,
+          json.dumps({"command": command_line(), "wall_s": wall, "passed": passed, "passed_invariants_ok": strict, "count": n,
                       "airframes": airframes}, indent=1) + "\n")
     figure(airframes, os.path.join(a.results, f"airframes{tag}.png"), plt)
     print("\n".join(lines))
