@@ -228,10 +228,9 @@ def figure(airframes, path, plt):
     for x in airframes:
         style = ("o", "tab:green") if x["passed"] else (("x", "black") if x["crashed"] else ("s", "tab:red"))
         ax[0].scatter(x["lift_slope_per_rad"], x["stall_angle_deg"], marker=style[0], c=style[1])
-        ax[1].scatter(x["pitch_moment_fraction"], x["mass_kg"] * 9.80665 / x["wing_area_m2"], marker=style[0],
-                      c=style[1])
+        ax[1].scatter(x["wing_span_m"], x["thrust_to_weight"], marker=style[0], c=style[1])
     for a, (xl, yl) in zip(ax, [("lift slope a_L [1/rad]", "stall angle [deg]"),
-                                ("pitching moment [fraction of lyu_global's]", "wing loading [N/m²]")]):
+                                ("wing span [m]", "thrust / weight")]):
         a.set_xlabel(xl)
         a.set_ylabel(yl)
         a.grid(True, alpha=0.3)
