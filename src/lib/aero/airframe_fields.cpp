@@ -111,7 +111,8 @@ class YamlFields final : public AirframeFields {
   }
   std::vector<std::string> keys() const override {
     std::vector<std::string> out;
-    for (const auto& kv : map_) out.push_back(kv.first.as<std::string>());
+    // Scalar() is empty for a non-scalar key (as<> would throw): reported as an unknown field.
+    for (const auto& kv : map_) out.push_back(kv.first.Scalar());
     return out;
   }
 

@@ -302,6 +302,13 @@ TEST_F(AirframeLoader, UnknownFormatAndSideslipFields) {
       variant("ma_bspline.yaml", "", "sideslip:\n  side_force_slop_per_rad: -0.3\n", "typo.yaml");
   error = refused(typo, line_of(read(typo), "side_force_slop"));
   EXPECT_NE(error.find("unknown field 'side_force_slop_per_rad'"), std::string::npos) << error;
+  const auto scalar = variant("ma_bspline.yaml", "", "vehicle: 3\n", "scalar.yaml");
+  error = refused(scalar, line_of(read(scalar), "vehicle: 3"));
+  EXPECT_NE(error.find("'vehicle' missing or not a mapping"), std::string::npos) << error;
+  const auto complex_key =
+      variant("ma_bspline.yaml", "", "sideslip:\n  ? [1, 2]\n  : 3\n", "key.yaml");
+  error = refused(complex_key, line_of(read(complex_key), "? [1, 2]"));
+  EXPECT_NE(error.find("sideslip: unknown field"), std::string::npos) << error;
   const auto good =
       variant("ma_bspline.yaml", "", "sideslip:\n  side_force_slope_per_rad: -0.76\n", "good.yaml");
   const auto loaded = aero::load_airframe_file(good, &error);
