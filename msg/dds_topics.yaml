@@ -17,10 +17,15 @@ publications:
   - {topic: wind_estimate, rate_hz: 10, qos: telemetry}
   - {topic: mpc_status, rate_hz: 10, qos: telemetry}
   - {topic: mpc_timing, rate_hz: 10, qos: telemetry}
+  - {topic: battery_status, rate_hz: 1, qos: telemetry}
   - {topic: dds_bridge_status, rate_hz: 0, qos: event}
   - {topic: vehicle_command_ack, rate_hz: 0, qos: event}
   - {topic: log_message, rate_hz: 0, qos: event}
   - {topic: trajectory, rate_hz: 0, qos: state}
+  - {topic: parameter_value, rate_hz: 0, qos: event}
+  - {topic: mission_ack, rate_hz: 0, qos: event}
 subscriptions:
   - {topic: vehicle_command, qos: command}
   - {topic: trajectory, qos: state}
+  - {topic: parameter_request, qos: command}
+  - {topic: mission_request, qos: command}

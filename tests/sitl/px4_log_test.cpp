@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -94,7 +95,8 @@ class Px4Log {
         std::string("node ") + src + "/tools/ulog_reader/dump_ulog.js --samples " +
             "vehicle_local_position,vehicle_attitude,vehicle_angular_velocity," +
             "vehicle_rates_setpoint,vehicle_attitude_setpoint,vehicle_gps_position," +
-            "vehicle_status,actuator_motors " + ulog + " > " + dump,
+            "vehicle_status,actuator_motors,vehicle_local_position_setpoint,battery_status " +
+            ulog + " > " + dump,
         &out);
     EXPECT_EQ(rc, 0) << out;
     if (rc != 0) return false;
@@ -102,16 +104,19 @@ class Px4Log {
     foxglove_ = json::parse(f);
     for (const auto& [id, sub] : foxglove_["subscriptions"].items())
       by_name_[sub["name"].get<std::string>()] = &sub;
-    project_ = project_records(ulog, {"vehicle_state", "rate_setpoint", "mpc_command",
-                                      "sensor_gnss", "motor_thrust", "commander_status"});
+    project_ =
+        project_records(ulog, {"vehicle_state", "rate_setpoint", "mpc_command", "sensor_gnss",
+                               "motor_thrust", "commander_status", "trajectory_reference"});
     return true;
   }
 
   static void check_topics_and_field_names();
   static void check_estimate_topics();
   static void check_setpoints_and_motors();
+  static void check_position_setpoint();
   static void check_gps();
   static void check_status();
+  static void check_battery();
 
  private:
   // The foxglove subscription of a PX4 topic (fails the test if absent).
@@ -150,6 +155,8 @@ void Px4Log::check_topics_and_field_names() {
       {"vehicle_angular_velocity", {"timestamp", "timestamp_sample", "xyz"}},
       {"vehicle_rates_setpoint", {"timestamp", "roll", "pitch", "yaw", "thrust_body"}},
       {"vehicle_attitude_setpoint", {"timestamp", "q_d", "thrust_body"}},
+      {"vehicle_local_position_setpoint",
+       {"timestamp", "x", "y", "z", "vx", "vy", "vz", "acceleration", "thrust", "yaw", "yawspeed"}},
       {"vehicle_gps_position",
        {"timestamp", "latitude_deg", "longitude_deg", "altitude_msl_m", "fix_type", "eph", "epv",
         "vel_n_m_s", "vel_e_m_s", "vel_d_m_s", "satellites_used"}},
@@ -157,6 +164,8 @@ void Px4Log::check_topics_and_field_names() {
        {"timestamp", "arming_state", "nav_state", "vehicle_type", "is_vtol", "is_vtol_tailsitter",
         "in_transition_mode", "in_transition_to_fw"}},
       {"actuator_motors", {"timestamp", "control"}},
+      {"battery_status",
+       {"timestamp", "voltage_v", "current_a", "discharged_mah", "remaining", "connected"}},
   };
   for (const auto& [topic, fields] : expected) {
     const json& sub = px4(topic);
@@ -243,6 +252,7 @@ void Px4Log::check_setpoints_and_motors() {
     EXPECT_NEAR(body_attitude(s["q_d"]).norm(), 1.0, 1e-4);
   }
   EXPECT_EQ(matched, static_cast<int>(px4("vehicle_attitude_setpoint")["samples"].size()));
+  check_position_setpoint();
   matched = 0;
   int armed = 0;
   for (const auto& s : px4("actuator_motors")["samples"]) {
@@ -264,6 +274,35 @@ void Px4Log::check_setpoints_and_motors() {
   EXPECT_GT(armed, 0);
 }
 
+// The reference the MPC tracks, at 10 Hz (PX4's profile); moving in the mission.
+void Px4Log::check_position_setpoint() {
+  const json& sp = px4("vehicle_local_position_setpoint")["samples"];
+  int matched = 0, moving = 0;
+  for (const auto& s : sp) {
+    const Record* r = project("trajectory_reference", s);
+    if (r == nullptr) continue;
+    ++matched;
+    const char* pos[] = {"x", "y", "z"};
+    const char* vel[] = {"vx", "vy", "vz"};
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(num(s[pos[i]]), r->at("position_m")[i],
+                  1e-5 + 1e-6 * std::abs(r->at("position_m")[i]));
+      EXPECT_NEAR(num(s[vel[i]]), r->at("velocity_mps")[i], 1e-5);
+      EXPECT_NEAR(num(s["acceleration"][i]), r->at("acceleration_mps2")[i], 1e-5);
+      EXPECT_TRUE(s["thrust"][i].is_null());  // NaN: the stack commands rates, not thrust
+    }
+    EXPECT_TRUE(s["yawspeed"].is_null());
+    EXPECT_LE(std::abs(num(s["yaw"])), M_PI + 1e-6);
+    moving += std::hypot(num(s["vx"]), num(s["vy"])) > 5.0 ? 1 : 0;
+  }
+  EXPECT_EQ(matched, static_cast<int>(sp.size()));
+  EXPECT_GT(moving, 0);
+  ASSERT_GT(sp.size(), 2u);
+  const double span_s =
+      (sp.back()["timestamp"].get<double>() - sp.front()["timestamp"].get<double>()) * 1e-6;
+  EXPECT_NEAR(static_cast<double>(sp.size() - 1) / span_s, 10.0, 0.5);
+}
+
 void Px4Log::check_gps() {
   const json& lp = px4("vehicle_local_position")["samples"].front();
   const apflight::geo::LocalProjection home(num(lp["ref_lat"]), num(lp["ref_lon"]));
@@ -282,6 +321,30 @@ void Px4Log::check_gps() {
   }
   EXPECT_GT(matched, 0);
   EXPECT_EQ(matched, static_cast<int>(px4("vehicle_gps_position")["samples"].size()));
+}
+
+// The simulated 4S pack over the flight: it sags under load and recovers at rest, its charge
+// falls, and the mAh drawn are the current integrated over time.
+void Px4Log::check_battery() {
+  const json& b = px4("battery_status")["samples"];
+  ASSERT_GT(b.size(), 10u);
+  double integrated_mah = 0.0, max_current_a = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const json& s = b[i];
+    EXPECT_TRUE(s["connected"].get<bool>());
+    EXPECT_GT(num(s["voltage_v"]), 4 * 3.3);
+    EXPECT_LE(num(s["voltage_v"]), 16.8);
+    max_current_a = std::max(max_current_a, num(s["current_a"]));
+    if (i == 0) continue;
+    const json& p = b[i - 1];
+    EXPECT_LE(num(s["remaining"]), num(p["remaining"]));
+    const double dt_s = (num(s["timestamp"]) - num(p["timestamp"])) * 1e-6;
+    integrated_mah += 0.5 * (num(s["current_a"]) + num(p["current_a"])) * dt_s / 3.6;
+  }
+  const double drawn_mah = num(b.back()["discharged_mah"]) - num(b.front()["discharged_mah"]);
+  EXPECT_NEAR(drawn_mah, integrated_mah, 0.05 * drawn_mah);
+  EXPECT_GT(max_current_a, 10.0);  // the motors in flight, not only the avionics
+  EXPECT_LT(num(b.back()["remaining"]), num(b.front()["remaining"]));
 }
 
 void Px4Log::check_status() {
@@ -341,6 +404,37 @@ TEST(Px4Log, DefaultFlightLogsPx4TopicsThatMatchTheProjectTopics) {
     SCOPED_TRACE("vehicle_status");
     Px4Log::check_status();
   }
+  {
+    SCOPED_TRACE("battery_status");
+    Px4Log::check_battery();
+  }
+}
+
+// A pack too small for the flight: the commander warns once at BAT_LOW_THR and once at
+// BAT_CRIT_THR; the warnings are in the log (and so on STATUSTEXT and DDS log_message).
+TEST(Px4Log, LowBatteryIsWarnedOnceAtEachLevel) {
+  const apflight::test_support::FlightRun f =
+      apflight::test_support::fly("battery_low", "--scenario hover --param SIM_BAT_CAP=60");
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  const char* src = std::getenv("APFLIGHT_SOURCE_DIR");
+  ASSERT_NE(src, nullptr);
+  std::string out;
+  ASSERT_EQ(apflight::test_support::run_command(std::string("node ") + src +
+                                                    "/tools/ulog_reader/dump_ulog.js " + f.out_dir +
+                                                    "/flight_000.ulg",
+                                                &out),
+            0)
+      << out;
+  const json dump = json::parse(out.substr(0, out.find('\n')), nullptr, false);
+  ASSERT_TRUE(dump.is_object()) << out;
+  int low = 0, critical = 0;
+  for (const auto& l : dump["logs"]) {
+    const std::string m = l["message"].get<std::string>();
+    low += m.rfind("battery low: ", 0) == 0 ? 1 : 0;
+    critical += m.rfind("battery critical: ", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(low, 1) << dump["logs"].dump();
+  EXPECT_EQ(critical, 1) << dump["logs"].dump();
 }
 
 }  // namespace

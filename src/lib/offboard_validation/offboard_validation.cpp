@@ -42,6 +42,7 @@ const char* to_string(Reason r) {
     case Reason::kDiscontinuous: return "pieces do not join";
     case Reason::kStartFarFromVehicle: return "start too far from the vehicle";
     case Reason::kNoVehicleState: return "no valid vehicle state";
+    case Reason::kBadName: return "bad name";
     case Reason::kCount: break;
   }
   return "unknown reason";
@@ -60,6 +61,20 @@ Verdict check_command(uint16_t command, const double (&param)[4], const CommandR
   if (param[0] < rule->param0_min || param[0] > rule->param0_max) {
     return refuse(Reason::kParamOutOfRange, "param[0] %.3g outside [%g, %g]", param[0],
                   rule->param0_min, rule->param0_max);
+  }
+  return Verdict{};
+}
+
+Verdict check_mission_request(uint8_t kind, uint8_t max_kind, long text_length, long capacity,
+                              const double (&target_ned_m)[3]) {
+  if (kind > max_kind) return refuse(Reason::kParamOutOfRange, "mission kind %u unknown", kind);
+  if (text_length < 0 || text_length >= capacity) {
+    return refuse(Reason::kParamOutOfRange, "mission text length %ld not in 0..%ld", text_length,
+                  capacity - 1);
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(target_ned_m[i]))
+      return refuse(Reason::kNonFinite, "target_ned_m[%d] is not finite", i);
   }
   return Verdict{};
 }
@@ -123,6 +138,22 @@ Verdict check_trajectory(const TrajectoryView& t, const VehiclePosition& vehicle
                   limits.max_start_distance_m);
   }
   return Verdict{};
+}
+
+Verdict check_parameter_request(uint8_t kind, const char* name, std::size_t name_size,
+                                double value) {
+  using K = ParameterRequestKind;
+  if (kind != static_cast<uint8_t>(K::kGet) && kind != static_cast<uint8_t>(K::kSet) &&
+      kind != static_cast<uint8_t>(K::kList))
+    return refuse(Reason::kUnknownCommand, "unknown parameter request kind %u", kind);
+  std::size_t length = 0;
+  while (length < name_size && name[length] != '\0') ++length;
+  if (length == name_size) return refuse(Reason::kBadName, "parameter name not NUL-terminated");
+  if (kind == static_cast<uint8_t>(K::kSet)) {
+    if (length == 0) return refuse(Reason::kBadName, "parameter set without a name");
+    if (!std::isfinite(value)) return refuse(Reason::kNonFinite, "parameter value is not finite");
+  }
+  return {};
 }
 
 }  // namespace apflight::offboard_validation

@@ -8,6 +8,7 @@
 
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
+#include "commander/battery_warning.hpp"
 #include "commander/commander.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -100,6 +101,25 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
       changed_ = true;
     }
     if (changed_ || now - last_status_us_ >= kStatusPeriodUs) publish_status(now);
+    check_battery();
+  }
+
+  // A warning each time the flight battery's charge falls through BAT_LOW_THR / BAT_CRIT_THR.
+  void check_battery() {
+    msg::BatteryStatus b{};
+    if (!battery_sub_.update(&b) || !b.connected) return;
+    const double remaining = static_cast<double>(b.remaining);
+    if (!battery_warning_.update(remaining, param::get(param::Id::BAT_LOW_THR),
+                                 param::get(param::Id::BAT_CRIT_THR)))
+      return;
+    const bool critical = battery_warning_.level() == commander::BatteryWarning::kCritical;
+    msg::LogMessage lm{};
+    lm.timestamp = b.timestamp;
+    lm.severity = critical ? 2 : 4;  // critical, warning
+    std::snprintf(lm.text, sizeof(lm.text), "battery %s: %.0f %% remaining, %.2f V",
+                  commander::to_string(battery_warning_.level()), 100.0 * remaining,
+                  static_cast<double>(b.voltage_v));
+    log_pub_.publish(lm);
   }
 
   bool reconfigure() {
@@ -130,7 +150,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
                                ms.status == msg::MpcStatus::STATUS_QP_MAX_ITER);
     s.mpc_command_fresh =
         have_cmd && mc.valid && time::age_us(mc.timestamp, now) <= mpc_timeout_us_;
-    if (trajectory_sub_.update(&trajectory_) || trajectory_.piece_count > 0) {
+    if (trajectory_sub_.update(&trajectory_)) adopt_handover(now);
+    if (trajectory_.piece_count > 0) {
       s.trajectory_loaded = trajectory_.piece_count > 0;
       s.trajectory_start_ned_m =
           Eigen::Vector3d(trajectory_.start_position_m[0], trajectory_.start_position_m[1],
@@ -152,12 +173,32 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     return s;
   }
 
+  // A trajectory that continues the active one (a replan in flight) becomes the mission's,
+  // on its own clock; it equals the old reference up to its hand-over, so nothing steps.
+  void adopt_handover(uint64_t now) {
+    if (commander_.state() != State::kMission || trajectory_.start_time_us == 0 ||
+        trajectory_.continues_trajectory_id != mission_trajectory_id_)
+      return;
+    mission_start_us_ = trajectory_.start_time_us;
+    mission_trajectory_id_ = trajectory_.trajectory_id;
+    changed_ = true;
+    msg::LogMessage lm{};
+    lm.timestamp = now;
+    lm.severity = 6;
+    std::snprintf(lm.text, sizeof(lm.text), "commander: hand-over to trajectory %u (from %u)",
+                  trajectory_.trajectory_id, trajectory_.continues_trajectory_id);
+    log_pub_.publish(lm);
+  }
+
   void handle(const msg::VehicleCommand& c, const commander::CommanderStatus& s) {
     if (c.source == msg::VehicleCommand::SOURCE_OFFBOARD) {
       link_seen_ = true;
       last_heartbeat_us_ = time::now_us();
     }
     if (c.command == msg::VehicleCommand::CMD_LINK_HEARTBEAT) return;
+    // Planned and answered (mission_ack) by the planner module.
+    if (c.command == msg::VehicleCommand::CMD_GOTO || c.command == msg::VehicleCommand::CMD_RETURN)
+      return;
     if (c.command == msg::VehicleCommand::CMD_INJECT_FAILURE) {
       // Acted on by the module that owns the unit (e.g. mpc); only acknowledged here.
       const bool enabled = param::get_bool(param::Id::SYS_FAILURE_EN);
@@ -295,6 +336,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::MpcStatus> mpc_status_sub_{0};
   bus::Subscription<msg::MpcCommand> mpc_command_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};
+  bus::Subscription<msg::BatteryStatus> battery_sub_{0};
+  commander::BatteryWarningLatch battery_warning_;
   bus::Publication<msg::CommanderStatus> status_pub_{0};
   bus::Publication<msg::VehicleCommandAck> ack_pub_{0};
   bus::Publication<msg::LogMessage> log_pub_{0};

@@ -155,3 +155,42 @@ TEST(OffboardValidation, Commands) {
   p[0] = kNaN;  // NaN must not slip through the range comparison
   EXPECT_EQ(ov::check_command(3, p, rules, 2).reason, ov::Reason::kNonFinite);
 }
+
+TEST(OffboardValidation, ParameterRequests) {
+  constexpr uint8_t kGet = 1, kSet = 2, kList = 3;
+  const char name[17] = "MAV_RATE_ATT";
+  const char empty[17] = {};
+  char unterminated[17];
+  std::memset(unterminated, 'A', sizeof(unterminated));
+  EXPECT_TRUE(ov::check_parameter_request(kGet, name, sizeof(name), 0.0).ok());
+  EXPECT_TRUE(ov::check_parameter_request(kGet, empty, sizeof(empty), kNaN).ok());  // by index
+  EXPECT_TRUE(ov::check_parameter_request(kList, empty, sizeof(empty), 0.0).ok());
+  EXPECT_TRUE(ov::check_parameter_request(kSet, name, sizeof(name), 12.5).ok());
+  EXPECT_EQ(ov::check_parameter_request(0, name, sizeof(name), 0.0).reason,
+            ov::Reason::kUnknownCommand);
+  EXPECT_EQ(ov::check_parameter_request(4, name, sizeof(name), 0.0).reason,
+            ov::Reason::kUnknownCommand);
+  EXPECT_EQ(ov::check_parameter_request(kSet, name, sizeof(name), kNaN).reason,
+            ov::Reason::kNonFinite);
+  EXPECT_EQ(ov::check_parameter_request(kSet, empty, sizeof(empty), 1.0).reason,
+            ov::Reason::kBadName);
+  EXPECT_EQ(ov::check_parameter_request(kGet, unterminated, sizeof(unterminated), 0.0).reason,
+            ov::Reason::kBadName);
+  EXPECT_EQ(ov::check_parameter_request(kList, unterminated, sizeof(unterminated), 0.0).reason,
+            ov::Reason::kBadName);
+}
+
+TEST(OffboardValidation, MissionRequests) {
+  const double target[3] = {10.0, 0.0, -10.0};
+  EXPECT_TRUE(ov::check_mission_request(0, 2, 100, 3072, target).ok());
+  EXPECT_TRUE(ov::check_mission_request(2, 2, 0, 3072, target).ok());
+  EXPECT_EQ(ov::check_mission_request(3, 2, 0, 3072, target).reason, ov::Reason::kParamOutOfRange);
+  // The text must leave room for its NUL.
+  EXPECT_EQ(ov::check_mission_request(0, 2, 3072, 3072, target).reason,
+            ov::Reason::kParamOutOfRange);
+  EXPECT_TRUE(ov::check_mission_request(0, 2, 3071, 3072, target).ok());
+  const double nan_target[3] = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+  const ov::Verdict v = ov::check_mission_request(1, 2, 0, 3072, nan_target);
+  EXPECT_EQ(v.reason, ov::Reason::kNonFinite);
+  EXPECT_NE(std::strstr(v.text, "target_ned_m[1]"), nullptr) << v.text;
+}
