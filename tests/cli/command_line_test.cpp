@@ -39,9 +39,15 @@ TEST(CommandLine, HelpExitsWith0AndShowsTheDefaults) {
   std::string out;
   EXPECT_EQ(status("bin/apflight-sitl --help", &out), 0) << out;
   EXPECT_NE(out.find("--airframe TEXT=lyu_global"), std::string::npos) << out;
-  EXPECT_EQ(status("bin/apflight-plan --help", &out), 0) << out;
-  EXPECT_EQ(status("bin/apflight-ulog --help", &out), 0) << out;
-  EXPECT_EQ(status("bin/apflight-gcs --help", &out), 0) << out;
+  EXPECT_NE(out.find("Exit status: 0 flown, 1 crashed or failed, 2 bad input"), std::string::npos)
+      << out;
+  // Every app's --help ends with its exit codes.
+  for (const char* app : {"bin/apflight-plan", "bin/apflight-ulog", "bin/apflight-gcs",
+                          "bin/apflight-airframe", "bin/apflight-dds-bench", "bin/apflight"}) {
+    EXPECT_EQ(status(std::string(app) + " --help", &out), 0) << app << ": " << out;
+    EXPECT_NE(out.find("Exit status: 0 "), std::string::npos) << app << ": " << out;
+    EXPECT_NE(out.find(", 2 bad input"), std::string::npos) << app << ": " << out;
+  }
 }
 
 // Output folders are made; a topic the log does not hold is an error, not an empty export.

@@ -41,6 +41,8 @@ void print_status() {
 int main(int argc, char** argv) {
   using namespace apflight;
   CLI::App app{"apflight flight stack (companion computer)"};
+  app.footer(
+      "Exit status: 0 stopped cleanly, 1 a module failed, 2 bad input (parameters, options).");
   apflight::cli::show_defaults(app);
   std::string params_file = APFLIGHT_DEFAULT_PARAMS;
   std::string log_dir = "/var/log/apflight";

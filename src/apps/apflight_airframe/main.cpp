@@ -132,6 +132,7 @@ int check(const std::string& path) {
 
 int main(int argc, char** argv) {
   CLI::App app{"apflight airframes: generate the seeded tail-sitter family, check a file"};
+  app.footer("Exit status: 0 done, 1 a generated file failed its own check, 2 bad input.");
   apflight::cli::show_defaults(app);
   app.require_subcommand(1);
   uint64_t seed = 1;

@@ -334,6 +334,7 @@ int flood(double rate_hz, double seconds) {
 
 int main(int argc, char** argv) {
   CLI::App app{"apflight DDS link figures (loopback)"};
+  app.footer("Exit status: 0 measured, 1 the measurement failed, 2 bad input, 3 no DDS link.");
   apflight::cli::show_defaults(app);
   app.require_subcommand(1);
   int samples = 3000;

@@ -113,6 +113,7 @@ int send_mission(gcs::GcsLink& link, uint8_t kind, const std::string& yaml,
 
 int main(int argc, char** argv) {
   CLI::App app{"apflight ground station: telemetry and commands over DDS"};
+  app.footer("Exit status: 0 accepted / done, 1 refused or failed, 2 bad input, 3 no vehicle.");
   apflight::cli::show_defaults(app);
   app.require_subcommand(1);
   int domain = 0;

@@ -55,6 +55,9 @@ json planner_params_json(const apflight::planner::Scenario& s) {
 
 int run(int argc, char** argv) {
   CLI::App app{"apflight-plan: aerodynamic-prior-free tail-sitter trajectory planner"};
+  app.footer(
+      "Exit status: 0 planned, 2 bad input or a route that fails its checks, 3 a route the "
+      "optimiser cannot fly, 4 the output cannot be written, 1 any other error.");
   apflight::cli::show_defaults(app);
   std::string scenario_name, out_path;
   std::string scenario_dir = std::string(APFLIGHT_SOURCE_DIR) + "/sitl/scenarios";

@@ -176,6 +176,7 @@ uint64_t deadline_misses(wq::QueueId q) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"apflight SITL: fly the whole stack against the simulated tail-sitter"};
+  app.footer("Exit status: 0 flown, 1 crashed or failed, 2 bad input.");
   apflight::cli::show_defaults(app);
   app.add_option("--scenario", o.scenario, "scenario name (sitl/scenarios) or YAML path");
   app.add_option("--scenario-dir", o.scenario_dir, "directory of scenario files");

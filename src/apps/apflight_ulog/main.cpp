@@ -31,6 +31,9 @@ bool read_all(const std::string& path, std::vector<uint8_t>* out) {
 int main(int argc, char** argv) {
   using apflight::ulog::Reader;
   CLI::App app{"apflight ULog tool"};
+  app.footer(
+      "Exit status: 0 done, 2 bad input (an unreadable log, an unknown topic, an output folder "
+      "that cannot be made).");
   apflight::cli::show_defaults(app);
   app.require_subcommand(1);
   std::string file, outdir, topics_csv;
