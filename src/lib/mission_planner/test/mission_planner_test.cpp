@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "planner/replan.hpp"
@@ -58,9 +59,11 @@ TEST(MissionPlanner, RefusesWhatItCannotParseOrPlanWithTheReason) {
   EXPECT_NE(out.reason.find("home"), std::string::npos);
   Request go;
   go.kind = RequestKind::kGoto;
-  go.target_ned_m = Eigen::Vector3d(NAN, 0.0, -10.0);
+  go.target_ned_m = Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0.0, -10.0);
   EXPECT_FALSE(mp.plan(go, ActiveReference{}, kHold).ok);
-  EXPECT_FALSE(mp.plan(mission("circle"), ActiveReference{}, Eigen::Vector3d(NAN, 0, 0)).ok);
+  EXPECT_FALSE(mp.plan(mission("circle"), ActiveReference{},
+                       Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0))
+                   .ok);
 }
 
 TEST(MissionPlanner, RefusesAPlanOverItsTimeBudget) {
@@ -143,7 +146,8 @@ TEST(MissionPlanner, WaypointRoutesOnTheGroundAndInFlight) {
 
   Request repeated = mission("waypoints");
   repeated.scenario_yaml =
-      "name: twice\nstart_ned_m: [0.0, 0.0, -10.0]\npath:\n  type: waypoints\n  waypoints:\n    - {ned_m: [30.0, 0.0, -10.0]}\n"
+      "name: twice\nstart_ned_m: [0.0, 0.0, -10.0]\npath:\n  type: waypoints\n  waypoints:\n    - "
+      "{ned_m: [30.0, 0.0, -10.0]}\n"
       "    - {ned_m: [30.0, 0.0, -10.0]}\n";
   const auto bad = mp.plan(repeated, ActiveReference{}, kHold);
   EXPECT_FALSE(bad.ok);

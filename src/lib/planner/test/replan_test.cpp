@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <limits>
 
 #include "planner/planner.hpp"
 #include "planner/scenario.hpp"
@@ -92,7 +93,8 @@ TEST(Replan, TransferLeavesAlongTheVelocityAndArrivesAlongTheGivenDirection) {
 TEST(Replan, RejectsBadTargetsAndRoutesOutsideTheFlightVolume) {
   StartState s;
   RouteOptions o;
-  EXPECT_FALSE(make_goto_problem(Eigen::Vector3d(NAN, 0, 0), s, o).ok);
+  EXPECT_FALSE(
+      make_goto_problem(Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0), s, o).ok);
   o.flight_volume = box_polytope(Eigen::Vector3d(-10, -10, -20), Eigen::Vector3d(10, 10, 0));
   const auto r = make_goto_problem(Eigen::Vector3d(50, 0, -10), s, o);
   EXPECT_FALSE(r.ok);
@@ -100,6 +102,6 @@ TEST(Replan, RejectsBadTargetsAndRoutesOutsideTheFlightVolume) {
   // A non-finite start state is refused by the planner, not flown.
   PlanProblem p;
   p.end_ned_m = Eigen::Vector3d(5, 0, 0);
-  p.start_velocity_mps = Eigen::Vector3d(INFINITY, 0, 0);
+  p.start_velocity_mps = Eigen::Vector3d(std::numeric_limits<double>::infinity(), 0, 0);
   EXPECT_FALSE(plan(p, PlannerConfig{}).ok);
 }

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 using namespace apflight::planner;
@@ -96,7 +97,7 @@ TEST(Scenario, RejectsBadFiles) {
   neg.speed_mps = -1.0;
   expect_error(base, "speed_mps must be positive", neg);
   ScenarioOverrides nan_speed;
-  nan_speed.speed_mps = NAN;
+  nan_speed.speed_mps = std::numeric_limits<double>::quiet_NaN();
   expect_error(base, "finite", nan_speed);
   ScenarioOverrides bad_radius;
   bad_radius.radius_m = 0.0;
