@@ -53,7 +53,8 @@ class AeroModels : public ::testing::Test {
   std::vector<const aero::AeroModel*> all() const { return {&phi(), &ma(), &lyu()}; }
 };
 
-// ---- Reference table (/work/shared/aero/README.md), beta = 0, c = F_B / V^2 -----------------
+// ---- Reference table (the aerodynamic data set's README), beta = 0, c = F_B / V^2
+// -----------------
 struct TableRow {
   double alpha_deg, phi_cx, phi_cz, ma_cx, ma_cz, lyu_cx, lyu_cz, lyu_cl, lyu_cd;
 };
