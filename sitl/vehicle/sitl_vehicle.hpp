@@ -25,7 +25,10 @@ namespace apflight::sitl {
 struct SitlVehicleConfig {
   std::string airframe = "lyu_global";
   std::string airframe_dir;  // empty: aero::default_airframe_dir()
-  PlantParams plant;         // SIM_* parameters are applied by from_params()
+  // Not empty: fly this airframe file instead of the named one (any bundled format); its
+  // vehicle section, if it has one, replaces the plant's mass, inertia and motors.
+  std::string airframe_file;
+  PlantParams plant;  // SIM_* parameters are applied by from_params()
   sensors::SensorNoise noise;
   uint64_t seed = 1;
   double physics_rate_hz = 2000.0;
@@ -41,7 +44,7 @@ struct SitlVehicleConfig {
   battery::PackParams battery;
   battery::RotorPowerParams rotor_power;
 
-  // Plant geometry, motors and physics rate from the SIM_* parameters.
+  // Plant mass, inertia, geometry, motors and physics rate from the SIM_* parameters.
   static SitlVehicleConfig from_params();
 };
 
@@ -96,6 +99,8 @@ class SitlVehicle {
 
  private:
   sensors::VehicleTruth truth(uint64_t t_us);
+  // The airframe model (named or from cfg_.airframe_file, whose vehicle goes into cfg_.plant).
+  bool load_airframe(std::string* error);
   // Draws the motors' and avionics' power from the pack up to t_us; publishes at 10 Hz.
   void update_battery(uint64_t t_us);
   // The IMU's specific force with the injected bias step, vibration and clipping.
