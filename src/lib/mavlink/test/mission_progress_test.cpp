@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "mavlink/mav_enums.hpp"
 #include "mavlink/mission_progress.hpp"
@@ -54,7 +55,7 @@ TEST(MissionProgress, PointsAreReachedInOrderWithinTheirAcceptanceRadius) {
   // NAV_LAND at the previous point has no point of its own: the mission is complete.
   EXPECT_TRUE(p.complete());
   EXPECT_EQ(p.current_seq(), 5);
-  EXPECT_FALSE(p.update(Eigen::Vector3d(NAN, 0, 0), &seq));
+  EXPECT_FALSE(p.update(Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0), &seq));
   p.stop();
   EXPECT_FALSE(p.active());
 }
