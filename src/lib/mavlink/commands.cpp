@@ -92,7 +92,8 @@ Translation translate(uint16_t command, const float (&params)[7], bool altitude_
     case kCmdDoSetMode: return set_mode(params);
     case kCmdNavReturnToLaunch: return accept(Action::kReturn);
     case kCmdDoReposition:  // COMMAND_LONG: param5/6 latitude/longitude in degrees
-      return reposition(params[4], params[5], params[6], altitude_frame_relative, home);
+      return reposition(static_cast<double>(params[4]), static_cast<double>(params[5]),
+                        static_cast<double>(params[6]), altitude_frame_relative, home);
     default: return refuse(kResultUnsupported, "command not supported");
   }
 }
@@ -105,7 +106,8 @@ Translation translate(const CommandLong& c, const Home& home) {
 Translation translate(const CommandInt& c, const Home& home) {
   // x, y are degrees * 1e7: converted here, before a float would round them to ~0.4 m.
   if (c.command == kCmdDoReposition)
-    return reposition(c.x * 1e-7, c.y * 1e-7, c.z, relative_frame(c.frame), home);
+    return reposition(c.x * 1e-7, c.y * 1e-7, static_cast<double>(c.z), relative_frame(c.frame),
+                      home);
   const float p[7] = {
       c.param1, c.param2, c.param3, c.param4, static_cast<float>(c.x), static_cast<float>(c.y),
       c.z};
