@@ -31,10 +31,21 @@ Request mission(const std::string& name) {
   return r;
 }
 const Eigen::Vector3d kHold(0.0, 0.0, -10.0);
+
+// A planner without the wall-clock budget: how long a plan takes on the machine running the tests
+// (sanitizers, qemu) is not what these tests check; RefusesAPlanOverItsTimeBudget checks the
+// budget.
+MissionPlanner untimed_planner() {
+  MissionPlanner mp;
+  mission_planner::Limits lim;
+  lim.max_plan_ms = 1e9;
+  mp.set_limits(lim);
+  return mp;
+}
 }  // namespace
 
 TEST(MissionPlanner, PlansAMissionOnTheGroundFromRest) {
-  MissionPlanner mp;
+  MissionPlanner mp = untimed_planner();
   const auto out = mp.plan(mission("circle"), ActiveReference{}, kHold);
   ASSERT_TRUE(out.ok) << out.reason;
   EXPECT_EQ(out.handover_s, 0.0);
@@ -44,7 +55,7 @@ TEST(MissionPlanner, PlansAMissionOnTheGroundFromRest) {
 }
 
 TEST(MissionPlanner, RefusesWhatItCannotParseOrPlanWithTheReason) {
-  MissionPlanner mp;
+  MissionPlanner mp = untimed_planner();
   Request bad;
   bad.scenario_yaml = "name: x\npath: {type: spiral}\n";
   auto out = mp.plan(bad, ActiveReference{}, kHold);
@@ -77,7 +88,7 @@ TEST(MissionPlanner, RefusesAPlanOverItsTimeBudget) {
 }
 
 TEST(MissionPlanner, ReplanInFlightKeepsTheReferenceUpToTheHandOver) {
-  MissionPlanner mp;
+  MissionPlanner mp = untimed_planner();
   const auto first = mp.plan(mission("circle"), ActiveReference{}, kHold);
   ASSERT_TRUE(first.ok) << first.reason;
   ActiveReference active{&first.trajectory, 7.5, 8.0};
@@ -101,7 +112,7 @@ TEST(MissionPlanner, ReplanInFlightKeepsTheReferenceUpToTheHandOver) {
 }
 
 TEST(MissionPlanner, GotoAndReturnInFlight) {
-  MissionPlanner mp;
+  MissionPlanner mp = untimed_planner();
   const auto first = mp.plan(mission("circle"), ActiveReference{}, kHold);
   ASSERT_TRUE(first.ok) << first.reason;
   mp.set_home(first.trajectory.position(0.0));
@@ -132,7 +143,7 @@ TEST(MissionPlanner, GotoAndReturnInFlight) {
 // A waypoint route uploaded on the ground is planned whole (its hold included), with the route's
 // own checks; in flight a route with a hold is refused with the reason, and so is a bad route.
 TEST(MissionPlanner, WaypointRoutesOnTheGroundAndInFlight) {
-  MissionPlanner mp;
+  MissionPlanner mp = untimed_planner();
   const auto ground = mp.plan(mission("waypoints"), ActiveReference{}, kHold);
   ASSERT_TRUE(ground.ok) << ground.reason;
   EXPECT_LT(ground.trajectory.velocity(0.0).norm(), 1e-9);

@@ -9,6 +9,7 @@
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
 #include "module/module.hpp"
+#include "param/param.hpp"
 #include "time/clock.hpp"
 #include "trajectory_msg/mission_text.hpp"
 #include "trajectory_msg/trajectory_msg.hpp"
@@ -41,6 +42,8 @@ class PlannerModule : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     time::enable_lockstep(kMissionStartUs);
+    // The largest plan-time budget: the tests' machine (sanitizers, qemu) is not what they check.
+    ASSERT_EQ(param::set(param::Id::PLN_MAX_MS, 5000.0), param::SetResult::kOk);
     module::StartContext ctx;
     ctx.lockstep = true;
     ASSERT_TRUE(apflight_module_factory_planner()->start(ctx));
