@@ -121,4 +121,14 @@ Eigen::VectorXd CorridorMap::inverse(const Eigen::Vector3d& q) const {
   return w.cwiseSqrt();  // unit norm since sum w = 1
 }
 
+Eigen::Vector3d polyline_point_at(const std::vector<Eigen::Vector3d>& pts,
+                                  const std::vector<double>& arc, double s) {
+  if (pts.size() < 2) return pts.front();
+  const size_t idx = static_cast<size_t>(std::lower_bound(arc.begin(), arc.end(), s) - arc.begin());
+  const size_t i1 = std::clamp<size_t>(idx, 1, pts.size() - 1);
+  const double seg = arc[i1] - arc[i1 - 1];
+  const double f = seg > 0.0 ? std::clamp((s - arc[i1 - 1]) / seg, 0.0, 1.0) : 0.0;
+  return pts[i1 - 1] + f * (pts[i1] - pts[i1 - 1]);
+}
+
 }  // namespace apflight::planner

@@ -5,6 +5,7 @@
 // which reaches every point of conv(V) and is smooth wherever xi != 0. Set-up code (allocates).
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace apflight::planner {
 
@@ -42,5 +43,10 @@ class CorridorMap {
  private:
   Eigen::Matrix3Xd vertices_;
 };
+
+// The point at arc length s of the polyline pts, whose cumulative arc lengths are arc (arc[0] = 0,
+// one per point); clamped to the polyline's ends.
+Eigen::Vector3d polyline_point_at(const std::vector<Eigen::Vector3d>& pts,
+                                  const std::vector<double>& arc, double s);
 
 }  // namespace apflight::planner

@@ -271,4 +271,16 @@ PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense
   return r;
 }
 
+bool append_box_waypoint(const Eigen::Vector3d& q, const Eigen::Vector3d& half_size_m,
+                         const std::optional<HPolytope>& flight_volume, PlanProblem* p) {
+  HPolytope corridor = box_polytope(q - half_size_m, q + half_size_m);
+  if (flight_volume) {
+    if (!contains(*flight_volume, q, 1e-9)) return false;
+    corridor = intersect(corridor, *flight_volume);
+  }
+  p->waypoints_ned_m.push_back(q);
+  p->corridors.push_back(corridor);
+  return true;
+}
+
 }  // namespace apflight::planner

@@ -13,6 +13,7 @@
 // are air-frame quantities; |v| <= V_max stays a bound on the ground speed.
 // Set-up / ground-station code: allocates, runs for milliseconds, not for the flight loops.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,11 @@ struct PlanProblem {
   // on every piece. Waypoint speed limits bound the pieces that end and start at the point.
   std::vector<double> piece_speed_max_mps;
 };
+
+// Appends the intermediate waypoint q and its corridor, the box q +- half_size_m cut by
+// flight_volume if there is one, to p. False (p unchanged) if flight_volume excludes q.
+bool append_box_waypoint(const Eigen::Vector3d& q, const Eigen::Vector3d& half_size_m,
+                         const std::optional<HPolytope>& flight_volume, PlanProblem* p);
 
 struct ConstraintViolation {
   double abs = 0.0;   // largest amount beyond the bound (units of the constraint), 0 if satisfied

@@ -30,16 +30,6 @@ std::vector<double> distance_profile(double length_m, double v0_mps, const Route
   return d;
 }
 
-// The point at arc length s of a polyline with cumulative arc lengths arc.
-Eigen::Vector3d point_at(const std::vector<Eigen::Vector3d>& pts, const std::vector<double>& arc,
-                         double s) {
-  const size_t idx = static_cast<size_t>(std::lower_bound(arc.begin(), arc.end(), s) - arc.begin());
-  const size_t i1 = std::clamp<size_t>(idx, 1, pts.size() - 1);
-  const double seg = arc[i1] - arc[i1 - 1];
-  const double f = seg > 0.0 ? std::clamp((s - arc[i1 - 1]) / seg, 0.0, 1.0) : 0.0;
-  return pts[i1 - 1] + f * (pts[i1] - pts[i1 - 1]);
-}
-
 // Unit direction in which a path polyline leaves its first point (over its first 2 m).
 Eigen::Vector3d departure_dir(const std::vector<Eigen::Vector3d>& pts) {
   for (const Eigen::Vector3d& q : pts) {
@@ -128,19 +118,13 @@ ProblemBuildResult make_problem_along(const std::vector<Eigen::Vector3d>& route,
   for (int k = 1; k < m; ++k) {
     const size_t idx =
         std::min(d.size() - 1, static_cast<size_t>(std::lround(k * dt / kProfileStep_s)));
-    const Eigen::Vector3d q = route.size() > 1 ? point_at(route, arc, d[idx]) : route.front();
+    const Eigen::Vector3d q = polyline_point_at(route, arc, d[idx]);
     const Eigen::Vector3d half =
         d[idx] < o.transfer_length_m ? o.transfer_corridor_half_size_m : o.corridor_half_size_m;
-    HPolytope corridor = box_polytope(q - half, q + half);
-    if (o.flight_volume) {
-      if (!contains(*o.flight_volume, q, 1e-9)) {
-        r.error = "the flight volume excludes waypoint " + std::to_string(k) + " of the route";
-        return r;
-      }
-      corridor = intersect(corridor, *o.flight_volume);
+    if (!append_box_waypoint(q, half, o.flight_volume, &p)) {
+      r.error = "the flight volume excludes waypoint " + std::to_string(k) + " of the route";
+      return r;
     }
-    p.waypoints_ned_m.push_back(q);
-    p.corridors.push_back(corridor);
   }
   p.initial_durations_s.assign(static_cast<size_t>(m), dt);
   if (o.flight_volume && !contains(*o.flight_volume, p.end_ned_m, 1e-9)) {

@@ -499,23 +499,11 @@ ProblemBuildResult make_problem(const Scenario& s) {
                            trajectory::kMaxPieces);
   const double dt = prof.total_s() / m;
   for (int k = 1; k < m; ++k) {
-    const double d = prof.distance_at(k * dt);
-    const size_t idx =
-        static_cast<size_t>(std::lower_bound(arc.begin(), arc.end(), d) - arc.begin());
-    const size_t i1 = std::clamp<size_t>(idx, 1, pts.size() - 1);
-    const double seg = arc[i1] - arc[i1 - 1];
-    const double f = seg > 0.0 ? std::clamp((d - arc[i1 - 1]) / seg, 0.0, 1.0) : 0.0;
-    const Eigen::Vector3d q = pts[i1 - 1] + f * (pts[i1] - pts[i1 - 1]);
-    HPolytope corridor = box_polytope(q - s.corridor_half_size_m, q + s.corridor_half_size_m);
-    if (s.flight_volume) {
-      if (!contains(*s.flight_volume, q, 1e-9)) {
-        r.error = "corridor.flight_volume excludes waypoint " + std::to_string(k) + " of the path";
-        return r;
-      }
-      corridor = intersect(corridor, *s.flight_volume);
+    const Eigen::Vector3d q = polyline_point_at(pts, arc, prof.distance_at(k * dt));
+    if (!append_box_waypoint(q, s.corridor_half_size_m, s.flight_volume, &p)) {
+      r.error = "corridor.flight_volume excludes waypoint " + std::to_string(k) + " of the path";
+      return r;
     }
-    p.waypoints_ned_m.push_back(q);
-    p.corridors.push_back(corridor);
   }
   p.initial_durations_s.assign(static_cast<size_t>(m), dt);
   if (s.flight_volume && !contains(*s.flight_volume, p.end_ned_m, 1e-9)) {
