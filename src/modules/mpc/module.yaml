@@ -7,6 +7,16 @@ parameters:
     max: 200.0
     unit: Hz
     description: Rate of the MPC work item.
+  MPC_SBY_DIV:
+    type: int32
+    default: 2
+    min: 1
+    max: 10
+    description: >-
+      While another controller flies (take-off, landing) the MPC solves every MPC_SBY_DIV-th
+      cycle only, so that a fresh command is ready when the commander hands over (the hand-over
+      restarts from the allocator's thrusts). MPC_SBY_DIV / MPC_RATE_HZ must stay below
+      COM_MPC_TOUT. 1 solves every cycle.
   MPC_HORIZON:
     type: float
     default: 1.0

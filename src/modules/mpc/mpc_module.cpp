@@ -115,6 +115,14 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       return false;
     }
     period_us_ = static_cast<uint64_t>(1e6 / param::get(param::Id::MPC_RATE_HZ));
+    standby_div_ = static_cast<uint32_t>(param::get_int(param::Id::MPC_SBY_DIV));
+    if (static_cast<double>(standby_div_ * period_us_) >=
+        param::get(param::Id::COM_MPC_TOUT) * 1e6) {
+      std::fprintf(stderr,
+                   "mpc: MPC_SBY_DIV / MPC_RATE_HZ must be below COM_MPC_TOUT (the rate loop "
+                   "would see a stale command at the hand-over)\n");
+      return false;
+    }
     flat_cfg_.phi = flatness::PhiCoefficients{};
     flat_cfg_.phi.phi33 = param::get(param::Id::MPC_PHI33);
     return ScheduleOnInterval(period_us_);
@@ -170,6 +178,15 @@ class MpcModule final : public module::Module, public wq::WorkItem {
         disturbance_.update(Eigen::Vector3d(s.specific_force_mps2[0], s.specific_force_mps2[1],
                                             s.specific_force_mps2[2]),
                             ms.attitude, air_velocity, ms.cz_per_m));
+
+    // Standby (the commander has another controller fly): the solution only has to be ready
+    // for the hand-over, which restarts it from the allocator's thrusts (below), so it is
+    // refreshed every standby_div_-th cycle; the estimators above run every cycle. An injected
+    // failure is consumed one cycle at a time, as a real one would show every cycle.
+    const bool injecting = injected_fail_cycles_ > 0 || injected_slow_cycles_ > 0;
+    const bool standby = status_.control_source != msg::CommanderStatus::CONTROL_MPC && !injecting;
+    standby_cycle_ = standby ? standby_cycle_ + 1 : 0;
+    if (standby && standby_cycle_ % standby_div_ != 1 % standby_div_) return;
 
     const uint64_t t0 = time::wall_ns();
     // f_c is not measured: while the MPC flies, it comes from its own previous solution (the
@@ -371,6 +388,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   aero_estimator::LowSpeedDisturbance disturbance_;  // MPC_DIST_*: hover / hold in wind
   uint64_t period_us_ = 20000;
   uint64_t prepared_for_us_ = 0;
+  uint32_t standby_div_ = 1, standby_cycle_ = 0;
   uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;
   uint32_t consecutive_failures_ = 0;
   uint32_t injected_fail_cycles_ = 0, injected_slow_cycles_ = 0;
