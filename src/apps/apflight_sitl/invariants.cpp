@@ -15,9 +15,10 @@ constexpr std::size_t kMaxReported = 10;
 constexpr int kMaxInstances = 8;  // msg_gen's bound on MAX_INSTANCES
 }  // namespace
 
-InvariantMonitor::InvariantMonitor(double motor_max_thrust_n)
+InvariantMonitor::InvariantMonitor(double motor_max_thrust_n, bool lockstep)
     : motor_max_thrust_n_(motor_max_thrust_n),
-      next_generation_(static_cast<std::size_t>(msg::kTopicCount) * kMaxInstances, 1) {
+      next_generation_(static_cast<std::size_t>(msg::kTopicCount) * kMaxInstances, 1),
+      lockstep_(lockstep) {
   std::size_t biggest = 0;
   for (const msg::TopicMeta& m : msg::kTopicMeta) biggest = std::max(biggest, m.size_bytes);
   scratch_.resize(biggest + 16);
@@ -53,7 +54,39 @@ void InvariantMonitor::check_topics(uint64_t t_us) {
   }
 }
 
-void InvariantMonitor::step(uint64_t t_us) {
+void InvariantMonitor::check_rate_loop(uint64_t t_us, uint64_t wall_us, bool armed, bool imu_now,
+                                       uint64_t imu_stamp_us, bool motors_now) {
+  if (lockstep_) {
+    if (!armed || !imu_now) return;
+    ++rate_cycles_;
+    if (!motors_now) {
+      ++rate_misses_;
+      violation(t_us, "IMU sample without motor_thrust before the next physics step");
+    }
+    return;
+  }
+  motors_since_imu_ = motors_since_imu_ || motors_now;
+  if (!armed) imu_pending_ = false;
+  if (!armed || !imu_now) return;
+  if (imu_pending_) {
+    const uint64_t half_period_us = (imu_stamp_us - imu_stamp_us_) / 2;
+    if (wall_us - imu_wall_us_ < half_period_us) {
+      ++sim_late_imu_samples_;
+    } else {
+      ++rate_cycles_;
+      if (!motors_since_imu_) {
+        ++rate_misses_;
+        violation(t_us, "IMU sample without motor_thrust before the next IMU sample");
+      }
+    }
+  }
+  imu_pending_ = true;
+  motors_since_imu_ = false;
+  imu_wall_us_ = wall_us;
+  imu_stamp_us_ = imu_stamp_us;
+}
+
+void InvariantMonitor::step(uint64_t t_us, uint64_t wall_us) {
   check_topics(t_us);
   msg::CommanderStatus st{};
   const bool armed = status_sub_.copy(&st) && st.armed;
@@ -72,13 +105,7 @@ void InvariantMonitor::step(uint64_t t_us) {
       }
     }
   }
-  if (armed && imu_now) {
-    ++rate_cycles_;
-    if (!motors_now) {
-      ++rate_misses_;
-      violation(t_us, "IMU sample without motor_thrust before the next physics step");
-    }
-  }
+  check_rate_loop(t_us, wall_us, armed, imu_now, imu.timestamp_sample, motors_now);
   msg::DshotFrames df{};
   while (dshot_sub_.update(&df)) {
     for (uint16_t frame : df.frame) {
@@ -116,6 +143,7 @@ nlohmann::json InvariantMonitor::to_json() const {
           {"dshot_clamped", dshot_clamps_},
           {"rate_loop_cycles", rate_cycles_},
           {"rate_loop_misses", rate_misses_},
+          {"sim_late_imu_samples", sim_late_imu_samples_},
           {"queue_deadline_misses", queue_misses_},
           {"first_violations", first_violations_}};
 }

@@ -350,7 +350,7 @@ int main(int argc, char** argv) {
 
   // ---- firmware
   if (!o.realtime) time::enable_lockstep(0);
-  sitl_app::InvariantMonitor invariants(vehicle::motor_curve().max_thrust_n);
+  sitl_app::InvariantMonitor invariants(vehicle::motor_curve().max_thrust_n, !o.realtime);
   module::StartContext ctx;
   ctx.output_dir = o.out.c_str();
   ctx.lockstep = !o.realtime;
@@ -412,16 +412,18 @@ int main(int argc, char** argv) {
   // step. The stack's jitter cannot be smaller: it is the OS's share of the figures.
   wq::MicrosHistogram sim_wake_late;
   for (; t_us <= max_us && !op.finished() && !metrics.crashed(); t_us += dt_us) {
+    uint64_t wake_us = 0;
     if (o.realtime) {
       time::sleep_until_us(t_us);  // the firmware threads run meanwhile
-      sim_wake_late.add(time::age_us(t_us, time::now_us()));
+      wake_us = time::now_us();
+      sim_wake_late.add(time::age_us(t_us, wake_us));
       vehicle.publish_sensors(t_us);
     } else {
       vehicle.publish_sensors(t_us);
       mgr.advance_to(t_us);
     }
     vehicle.apply_actuators(t_us);
-    invariants.step(t_us);
+    invariants.step(t_us, wake_us);
     op.step(t_us);
     reference.update();
     replans.step(t_us, op.mission_start_us(), reference);
