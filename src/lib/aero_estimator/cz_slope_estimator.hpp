@@ -86,7 +86,7 @@ class CzSlopeEstimator {
 };
 
 // The MPC's kappa from the learnt slope: scale x slope, clamped. Measured in SITL with constant
-// kappas (docs/control.md): well below the slope in magnitude the MPC asks for more alpha than
+// kappas (docs/control_design.md): well below the slope in magnitude the MPC asks for more alpha than
 // the airframe needs (phi_theory, slope ~ -0.10 at 25-30 deg: kappa -0.05 swung alpha +-12 deg;
 // lyu_global at 14 m/s, slope ~ -0.15: -0.05 swung it +-12 deg), well above it the MPC withholds
 // alpha (ma_bspline on its plateau at 12 m/s: -0.17 swung +-9 deg). On a plateau the slope is ~0
