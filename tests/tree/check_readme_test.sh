@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
+# check_readme.py must fail on a README that names an option no app has, a make target the
+# Makefile lacks and a link to no file, and name each of them.
+set -u
+python=$1 checker=$2 bin=$3 root=$4
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+printf '%s\n' 'Fly with `apflight-sitl --speed 12 --no-such-option`, then `make no-such-target`;' \
+  'see [the manual](docs/no_such_file.md).' > "$dir/README.md"
+out=$("$python" "$checker" --bin "$bin" --root "$root" --readme "$dir/README.md")
+rc=$?
+echo "$out"
+[ "$rc" -eq 1 ] || { echo "expected exit 1, got $rc"; exit 1; }
+for what in "option --no-such-option" "make target 'no-such-target'" "link docs/no_such_file.md"; do
+  grep -qF "$what" <<<"$out" || { echo "not reported: $what"; exit 1; }
+done
+grep -qF -- "--speed" <<<"$out" && { echo "--speed reported although apflight-sitl has it"; exit 1; }
+exit 0
