@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 cmake_minimum_required(VERSION 3.25)
 include(cmake/apflight_board_toolchain.cmake)  # before project(): cross boards pick their toolchain
 project(apflight VERSION 0.1.0 LANGUAGES C CXX)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # apflight, PX4 habit: `make sitl` flies, `make test` tests. Everything sets itself up.
 #
 #   make sitl            flight-only set-up, build the two programs it runs, fly the default flight

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Resolve the board's Kconfig selection into CONFIG_* CMake variables.
 set(APFLIGHT_BOARD_CONF ${CMAKE_SOURCE_DIR}/boards/${APFLIGHT_BOARD}.conf)
 if(NOT EXISTS ${APFLIGHT_BOARD_CONF})

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Before project(): a board whose file names CONFIG_BOARD_TOOLCHAIN (cross-compiled boards)
 # selects that CMake toolchain file, so `cmake -DAPFLIGHT_BOARD=companion/aarch64` is enough.
 if(NOT DEFINED APFLIGHT_BOARD)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The small set of functions every library, module, test and benchmark registers with.
 #
 #   apflight_library(NAME <n> [SOURCES ...] [DEPENDS ...])   -> target apflight_<n>, alias apflight::<n>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Message generation: msg/*.msg -> C++ headers, the topic table, ULog formats and OMG IDL.
 set(APFLIGHT_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(GLOB APFLIGHT_MSG_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/msg/*.msg)

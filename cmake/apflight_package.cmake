@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The installable image of a companion board (CONFIG_BOARD_PACKAGE): a Debian package and a
 # tarball of the same tree (extract with `tar -xzf apflight-*.tar.gz -C /` where there is no
 # dpkg). Contents: /usr/bin/apflight, the board's parameters as /etc/apflight/params.yaml, the

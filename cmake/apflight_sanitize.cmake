@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Sanitizer and fuzzing build. One clang tree (build/sanitize, `make test-sanitize`, `make fuzz`)
 # serves both: every target is compiled with ASan + UBSan and libFuzzer's coverage
 # instrumentation; the test suite runs in it, and the fuzz targets link libFuzzer.

@@ -1,5 +1,12 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Integration tests that span several libraries, modules and processes, and the support code
 # shared by the libraries' own tests.
+
+# Checks on the source tree itself: every source file carries the licence line.
+add_test(NAME tree_spdx COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/check_spdx.py --root ${CMAKE_SOURCE_DIR})
+add_test(NAME tree_spdx_checker COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/check_spdx_test.py)
+set_tests_properties(tree_spdx tree_spdx_checker PROPERTIES TIMEOUT 60 LABELS tree)
+
 add_library(apflight_test_support STATIC support/allocation_counter.cpp support/run_command.cpp
   support/sitl_flight.cpp support/offboard_vehicle.cpp support/pty_pair.cpp)
 target_link_libraries(apflight_test_support PUBLIC apflight_build_flags nlohmann_json::nlohmann_json)

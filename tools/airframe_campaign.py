@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The `airframes` experiment of apflight-experiments: prior-free flight on drawn tail-sitters.
 
 Draws --count airframes of --seed with apflight-airframe (the family of sitl/airframes/README.md)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # CI: a small airframes campaign run as a cluster would run it. The job list of
 # `apflight-experiments airframes --emit-jobs` goes unchanged through GNU parallel, then
 # --merge tabulates it; every airframe must have been drawn, loaded and flown (the flight

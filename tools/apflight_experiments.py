@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """apflight-experiments: the paper's simulation experiments, reproduced with apflight-sitl.
 
 usage: apflight-experiments {benchmark,wind,wind-circuits,transition,airframes} [--build DIR] [--jobs N] [--runs DIR]

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Builds a board's image with cpack and checks it: the Debian package's file list
 # (dpkg-deb -c), architecture, control scripts and conffiles, the binary's architecture
 # (`file`), the parameters and unit it ships, and that the tarball holds the same files.

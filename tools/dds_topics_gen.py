@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """DDS bridge topic table generator.
 
 Reads msg/dds_topics.yaml and the .msg files and writes, into --out:

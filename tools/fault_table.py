@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """SITL fault campaign: flies apflight-sitl once per fault case, checks each run's verdict
 (metrics.json: faults[].as_expected, invariants, crash) and prints the fault table of docs/reliability.md.
 

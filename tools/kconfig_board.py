@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Resolve a board's Kconfig fragment and write it as CMake variables.
 
 usage: kconfig_board.py <Kconfig> <board.conf> <out.cmake> <out.config>

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """apflight MAVLink message generator.
 
 Reads src/lib/mavlink/messages.yaml (the subset of the MAVLink common/minimal messages apflight

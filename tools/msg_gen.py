@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """apflight message generator.
 
 Reads PX4-style .msg files and writes, into --out:

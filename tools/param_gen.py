@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """apflight parameter generator.
 
 Reads the module.yaml files declaring parameters (next to their module, like PX4) and writes

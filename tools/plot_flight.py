@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Flight figures from an apflight SITL run, like the paper's flight figures.
 
 usage: plot_flight.py RUN_DIR        (RUN_DIR holds csv/<topic>.csv from apflight-ulog csv)

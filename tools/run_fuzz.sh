@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Fuzzes every target of a sanitizer build for a bounded time: tools/run_fuzz.sh BUILD_DIR SECONDS [JOBS]
 # Targets and seed corpora come from BUILD_DIR/fuzz_targets.txt (apflight_fuzz in cmake/). New
 # inputs go to BUILD_DIR/fuzz/corpus/<name> (the committed seeds are only read); a crash leaves

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs what apflight needs on Debian 12. Idempotent: when everything is
 # present it only runs a few dpkg queries (well under a second).
 #

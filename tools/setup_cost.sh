@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # What a set-up profile costs a fresh Debian 12 machine: the packages apt would add to a base
 # system for `tools/setup.sh PROFILE`, their download and installed size (apt's Size and
 # Installed-Size). Installs nothing.

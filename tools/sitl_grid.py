@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Fly a grid of SITL flights and print the accuracy table (Markdown) that README.md and docs/results.md quote.
 
 usage: sitl_grid.py [--build build/sitl_default] [--speeds 8 10 12 14] [--airframes ...]

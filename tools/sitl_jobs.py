@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Running many independent apflight-sitl flights: one process and one output directory per job.
 
 Shared by tools/sitl_grid.py and tools/apflight_experiments.py. A job is a name (its directory

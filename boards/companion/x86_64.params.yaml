@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Companion board parameters (every module.yaml default applies unless set here).
 # Installed as /etc/apflight/params.yaml; the systemd unit starts apflight with it.
 LOG_ENABLE: true

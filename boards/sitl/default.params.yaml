@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # SITL board parameters (every module.yaml default applies unless set here).
 LOG_ENABLE: true
 # The simulated world's magnetic field (sitl/sensors MagParams: 0.216, 0.008, 0.428 gauss NED):

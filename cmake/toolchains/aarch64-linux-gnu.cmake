@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Cross-compiling for aarch64 Linux with Debian's g++-aarch64-linux-gnu (tools/setup.d/cross.sh).
 # The arm64 -dev packages are multiarch (/usr/lib/aarch64-linux-gnu, found through
 # CMAKE_LIBRARY_ARCHITECTURE); header-only ones are arch-independent. SUNDIALS and yaml-cpp

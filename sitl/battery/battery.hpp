@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The simulated flight battery: a lithium-polymer pack (open-circuit voltage from the state of
 // charge along a typical LiPo cell's discharge curve, one internal resistance) delivering the

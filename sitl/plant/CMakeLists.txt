@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # SITL plant: CVODE rigid-body tail-sitter with motors, aerodynamics and ground contact.
 apflight_library(NAME plant
   SOURCES plant.cpp plant_dynamics.cpp plant_params.cpp continuous_aero.cpp

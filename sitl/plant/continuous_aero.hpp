@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The airframe models are functions of alpha = atan2(v_z, v_x), which is undefined on the span
 // axis (v_x = v_z = 0, pure sideslip): there the direction of the air velocity in the x-z plane

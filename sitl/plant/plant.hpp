@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // SITL plant of the quadrotor tail-sitter: rigid body + four first-order motors + aerodynamics +
 // ground contact, integrated by SUNDIALS CVODE (Adams, fixed-point iteration).

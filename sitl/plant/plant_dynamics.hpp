@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Continuous-time rigid-body dynamics of the tail-sitter (paper Section II, eqs. translational-
 // and rotational-kinematics, thrust-model) on a packed state vector. Allocation-free.

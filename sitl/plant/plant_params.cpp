@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "plant/plant_params.hpp"
 
 #include <Eigen/Cholesky>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Configuration of the SITL tail-sitter plant: a plain struct with documented defaults and units.
 // Defaults: the 2.0 kg airframe of ../shared/aero/README.md, motor geometry as suggested there.

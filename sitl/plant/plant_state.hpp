@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Plain state and output structs of the SITL plant.
 #include <Eigen/Core>

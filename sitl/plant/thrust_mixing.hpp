@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The thrust model of the paper (eq. thrust-model), [F_x; M_x; M_y; M_z] = A f, f the four
 // thrusts, with one correction: the paper prints the M_x (propeller drag torque) row as

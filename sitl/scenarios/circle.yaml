@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Level circle: hover at the start point, forward transition along the circle, one lap of level
 # flight at speed_mps, backward transition, hover at the start point again.
 name: circle

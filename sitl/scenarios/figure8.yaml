@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Figure eight of two tangent circles at constant altitude, rest to rest at the crossing point
 # (bank reversal at the crossing).
 name: figure8

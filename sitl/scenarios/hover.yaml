@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Hover at the start point (no transition): the take-off / station-keeping reference.
 name: hover
 description: "Hover at the start point at rest"

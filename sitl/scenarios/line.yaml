@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Straight line: hover, forward transition, level flight, backward transition, hover at the end.
 name: line
 description: "Hover -> forward transition -> straight level flight -> backward transition -> hover"

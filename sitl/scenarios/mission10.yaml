@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Waypoint mission: 10 points, 30 m of climb in two legs, a 90 deg turn at waypoint 4 and a
 # 135 deg turn at waypoint 7, cruise 12 m/s. Hover at the start, forward transition, the route,
 # backward transition, hover at the last point. The two sharp turns are flown slower, at the

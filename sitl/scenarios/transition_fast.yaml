@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Aggressive transitions (the paper's fastest case: forward ~2 s, backward ~1.8 s): a short
 # straight line flown level at 12 m/s between a hard forward and a hard backward transition.
 name: transition_fast

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Short waypoint route: a 90 deg turn flown at 8 m/s, a climb, a 3 s hover at a point (backward
 # transition, hover, forward transition) and the last leg to the end hover. Format:
 # docs/missions.md.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # SITL sensor models: IMU, GNSS, barometer, magnetometer, pitot airspeed (seeded, deterministic).
 apflight_library(NAME sensors
   SOURCES imu.cpp gnss.cpp barometer.cpp magnetometer.cpp airspeed.cpp

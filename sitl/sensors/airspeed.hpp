@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Pitot-static airspeed sensor (MS4525DO class) along the thrust axis x_b: differential pressure
 // dp = 0.5 rho v_x |v_x| of the air velocity's x_b component, through a first-order lag (the

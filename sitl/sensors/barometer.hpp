@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Barometer model: altitude above the NED origin (-z) with white noise and a random-walk drift,
 // and the ISA static pressure of the measured altitude. Deterministic for a seed.

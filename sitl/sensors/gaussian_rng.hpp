@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Seeded standard-normal source on std::mt19937_64. The normal deviates are drawn with the
 // Marsaglia polar method on the raw 64-bit engine output, so the sequence is the same for a

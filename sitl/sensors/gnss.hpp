@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // GNSS receiver model: position and velocity in the local NED frame (origin = home) with white
 // noise, a fixed output rate and a latency: the sample published at t describes the vehicle at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // IMU model: gyro + accelerometer = truth + constant turn-on bias + random-walk bias + white
 // noise, saturated per axis. Deterministic for a seed. update() is allocation-free.

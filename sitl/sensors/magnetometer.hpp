@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Magnetometer model: the earth field (NED, a parameter) rotated into B, plus a constant
 // hard-iron offset and white noise. Deterministic for a seed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Fixed-rate sample schedule on the microsecond clock: samples fall on multiples of the period
 // (a 400 Hz sensor samples at 0, 2500, 5000, ... us), whatever the rate the caller ticks at.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Per-axis saturation of a sensor reading; a non-finite axis reads 0 and counts as clipped.
 #include <Eigen/Core>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Noise parameters of the SITL sensor models, with defaults and units. ideal() turns every
 // stochastic term off (the models then output the truth, saturated and delayed as configured).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // True vehicle state the sensor models sample (filled from the plant's state and outputs).
 #include <Eigen/Core>

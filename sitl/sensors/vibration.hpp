@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Airframe vibration on the accelerometer (a loose motor mount, a damaged propeller): three
 // incommensurate tones, one per axis, below the 200 Hz Nyquist frequency of a 400 Hz IMU so

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The simulated vehicle as the firmware sees it: a CVODE plant, its sensors and the wind,
 // connected to the firmware only through bus topics. Inputs: dshot_frames (decoded, CRC

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Every apflight command line keeps the documented exit status: 0 for --help, 2 for bad input
 // (no or an unknown subcommand, an unknown option, a value out of its range), never CLI11's own
 // codes; --help shows the defaults.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The offboard link end to end: a SITL vehicle process (apflight-sitl --offboard, the real
 // dds_bridge) and ground processes talking real Cyclone DDS over loopback only
 // (config/dds/cyclonedds_loopback.xml). Every wait is bounded in vehicle or wall time.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Cross-vendor interoperability: vehicle_state written by the Cyclone DDS bridge of a SITL
 // vehicle process is received by a Fast DDS subscriber process (fastddsgen types from the same
 // IDL) and decodes to exactly the values a Cyclone reader receives. Loopback only.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Onboard planning over the offboard link: a SITL vehicle process (apflight-sitl --offboard,
 // the real dds_bridge and planner module) and this test as the ground station, real Cyclone
 // DDS over loopback only. A mission is uploaded as scenario text and planned on the vehicle,

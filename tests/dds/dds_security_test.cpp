@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // DDS Security on the offboard link (tools/dds_security): a vehicle process with the test PKI's
 // identity, governance and permissions. An unauthenticated participant on the same domain still
 // reads the open telemetry, but cannot have a command accepted nor read the protected fmu/in

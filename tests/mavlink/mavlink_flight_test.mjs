@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // MAVLink with an independent implementation (node-mavlink): a SITL vehicle over loopback UDP
 // is listed, read and set (parameters), armed, taken off, landed and disarmed; every frame it
 // sends must pass node-mavlink's checksum with CRC_EXTRA; malformed input is ignored and

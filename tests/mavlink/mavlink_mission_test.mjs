@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The MAVLink mission protocol against an independent implementation (node-mavlink): a SITL
 // vehicle (--offboard) refuses a mission with an unsupported item and one the planner cannot
 // fly (with the planner's reason in a STATUSTEXT), denies a second ground station during an

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The MAVLink link over a serial device, as a telemetry radio gives it: a SITL vehicle process
 // (apflight-sitl --offboard --mavlink-serial) on the slave side of a pseudo-terminal pair, the
 // test as the ground station on the master side with the project's frame parser. Every wait is

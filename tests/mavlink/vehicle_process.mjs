@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Starts apflight-sitl (--offboard unless scripted) with its MAVLink link on a free loopback
 // port and a ground station on the vehicle's default GCS port (MAV_GCS_PORT); shared by the
 // MAVLink flight test and the measurement program.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The baseline controllers in closed loop through the real apflight-sitl binary (same bus,
 // estimator, commander and 400 Hz loop as ap-mpc; only the trajectory controller differs), one
 // short flight each, against error bounds a wrong controller (sign, frame, model) cannot meet.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Flies apflight-sitl (optionally under an emulator) and checks its metrics.json.
 
 usage: check_flight.py OUT_DIR [--max KEY=VALUE ...] -- COMMAND...

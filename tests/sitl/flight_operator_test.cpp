@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The SITL operator's command handshake, driven over the bus by the test in the commander's
 // place: a refusal followed by an acceptance is no failure; refusals until the retries run
 // out fail the flight with the vehicle's reason.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The SITL invariant monitor flags what it promises to flag (so a clean metrics.json means
 // something): a non-finite field on any topic, a motor demand out of range, an invalid DShot
 // frame, and an IMU sample the 400 Hz loop did not answer while armed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The default flight's ULog (`make sitl`: 12 m/s circle, lyu_global) holds PX4's topics with
 // PX4's field names, read back by an independent reader (@foxglove/ulog), and their values
 // agree with the project's own topics of the same timestamp (read by the project's reader).

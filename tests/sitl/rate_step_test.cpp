@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The 400 Hz inner loop on the real plant: hovering with rates held at zero, a 0.5 rad/s
 // body-rate step on each axis settles within 0.3 s with less than 20 % overshoot, on each
 // airframe. In-process lockstep: the SITL vehicle (CVODE plant, sensors, DShot decoding) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replanning in flight, closed loop: apflight-sitl (a second process: plant, estimator, MPC,
 // commander and the planner module) flies a circle and uploads a mission at cruise speed
 // (--replan-every); the vehicle replans from its active reference and hands over. Bad uploads

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // End-to-end SITL flights through the real apflight-sitl binary (separate processes, the
 // real plant, estimator, MPC and low-level loop), checked against the accuracy targets, and
 // the determinism of lockstep runs (identical metrics and byte-identical ULog files).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/support/allocation_counter.hpp"
 
 #include <atomic>

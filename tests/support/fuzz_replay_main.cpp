@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replay driver for fuzz targets outside the libFuzzer build: runs LLVMFuzzerTestOneInput once
 // on every file named on the command line or found (recursively) in a named directory, so the
 // committed seed corpora (and crash reproducers added to them) are regression tests in every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // An `apflight-sitl --offboard` vehicle process for the DDS tests (the binary in bin/ of the
 // test's working directory, the build tree), on loopback only, killed if still running when

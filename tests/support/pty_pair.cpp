@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/support/pty_pair.hpp"
 
 #include <fcntl.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A pseudo-terminal pair for the serial-link tests: the test holds the master side
 // (non-blocking), the code under test opens the slave device like a serial port.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Runs a shell command for a test (a real second process: the foxglove ULog reader, the SITL
 // binary) and returns its exit status with stdout and stderr captured.

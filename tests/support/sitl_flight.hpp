@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One apflight-sitl flight for a test: a real second process (the binary in
 // $APFLIGHT_BUILD_DIR/bin), its exit status, output and metrics.json.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Test PKI for DDS Security on the offboard link (SITL and tests only):
 #   make_test_pki.sh OUTDIR [VEHICLE_NS] [GCS_NAME]
 # Makes one CA (identity and permissions CA at once), an identity certificate per participant,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A minimal ground station on node-mavlink, the independent MAVLink implementation the tests and
 // measurements use: UDP on loopback, every datagram through node-mavlink's splitter (which
 // checks each frame's checksum with the message's CRC_EXTRA) and parser, decoded with the

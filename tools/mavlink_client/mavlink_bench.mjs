@@ -1,4 +1,5 @@
 #!/usr/bin/env node
+// SPDX-License-Identifier: BSD-3-Clause
 // Measures the MAVLink link of a SITL vehicle with node-mavlink over loopback UDP and prints the
 // figures of its targets:
 //   link  (apflight-sitl --offboard): each telemetry message's rate against its MAV_RATE_*

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Cross toolchain for the aarch64 companion board (sourced by tools/setup.sh).
 #
 # Installed only when wanted: in CI (CI=true, so `make test` also builds and tests the aarch64

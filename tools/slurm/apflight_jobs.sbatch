@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause
 # One line of an apflight-experiments job list (--emit-jobs FILE) per Slurm array task:
 #
 #   apflight-experiments airframes --count 100 --seed 1 --emit-jobs jobs.txt

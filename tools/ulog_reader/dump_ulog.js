@@ -1,4 +1,5 @@
 #!/usr/bin/env node
+// SPDX-License-Identifier: BSD-3-Clause
 // Independent ULog check: parses a log with @foxglove/ulog (the reader Foxglove Studio uses)
 // and prints a JSON summary: info, parameters, subscriptions with field names, sample counts
 // and the first and last sample of every subscription; with --samples a,b every sample of the

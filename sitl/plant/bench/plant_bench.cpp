@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // BM_PlantStep: max(1 ms, dt) of simulated flight per iteration, in physics steps of dt, with
 // the lyu_global aerodynamics from sitl/airframes via the aero loader (the phi test model if
 // that file cannot be loaded: see the label); with parts = 2 each step also evaluates the

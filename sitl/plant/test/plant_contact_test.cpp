@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Ground plane z = 0: touchdown without penetration or bounce, rest, friction, lift-off.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Crosswind along the wing: the airflow of a hovering tail-sitter with the wind on its span,
 // where alpha is undefined. With the lyu_global airframe (real model, real CVODE).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Every physically sensible state integrates: random attitudes, rates, velocities, winds and
 // throttles over the three airframe models (real models, real CVODE), a quarter of them with
 // the air along the wing, where alpha is undefined (see continuous_aero.hpp).

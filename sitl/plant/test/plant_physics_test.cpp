@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Plant physics against analytic results: free fall, torque-free rigid body, hover trim, motor
 // lag, thrust geometry from the motor positions, rotor gyroscopic moment.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // CVODE plant against an independent fixed-step RK4 reference of the same physics, written here
 // in rotation-matrix form from the paper's equations (Section II and eq. thrust-model) with the
 // motor positions as vectors: any sign or frame error in the plant shows as a large mismatch.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Bad input never crashes the plant or leaves NaN in its state; step() never allocates.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Small aerodynamic models for the plant's tests and benchmark (the airframe models proper live
 // in src/lib/aero). PhiTestAero: the phi-theory force of ../shared/aero/phi_theory.yaml plus a

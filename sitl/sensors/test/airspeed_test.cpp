@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Pitot airspeed model: the Bernoulli conversion, noise, lag and the three faults.
 #include <gtest/gtest.h>
 

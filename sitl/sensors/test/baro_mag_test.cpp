@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Barometer and magnetometer models.
 #include <gtest/gtest.h>
 

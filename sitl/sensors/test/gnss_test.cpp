@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // GNSS model: latency (the sample published at t describes t - latency), rate, noise statistics,
 // outage, determinism.
 #include <gtest/gtest.h>

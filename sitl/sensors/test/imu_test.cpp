@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // IMU model: noise statistics against the parameters, bias behaviour, saturation, schedule,
 // determinism.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The simulated vehicle from an airframe file: the file's vehicle section is the plant's
 // truth (a heavier vehicle falls at the thrust that holds the default one), and a vehicle whose
 // motors cannot lift it, from a file or from SIM_* values, is refused before anything flies.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The flight binary for companion boards (threaded, real-time work queues).
 add_executable(apflight main.cpp)
 target_link_libraries(apflight PRIVATE apflight_modules apflight::work_queue_options apflight::cli)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // apflight: the flight stack on a companion computer. Loads the board parameters, starts the
 // board's modules on real-time work queues (SCHED_FIFO, mlockall, WQ_CPU_* pinning), and runs
 // until SIGINT/SIGTERM. SIGUSR1 prints the work-queue status table (rate, run time, latency,

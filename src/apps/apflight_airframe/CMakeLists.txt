@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_executable(apflight_airframe main.cpp)
 target_link_libraries(apflight_airframe PRIVATE apflight_build_flags apflight::airframe_family
   apflight::aero apflight::cli nlohmann_json::nlohmann_json)

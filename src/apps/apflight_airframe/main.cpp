@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // apflight-airframe: the seeded tail-sitter family and airframe-file checks.
 //
 //   apflight-airframe generate --seed 1 --count 100 --out out/airframes

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # apflight-dds-bench: latency and control-loop figures of the DDS offboard link.
 if(TARGET apflight_module_dds_bridge)
   add_executable(apflight_dds_bench main.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // apflight-dds-bench: figures of the DDS offboard link on this machine (loopback).
 //
 //   apflight-dds-bench latency [--samples 3000]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # apflight-experiments: the paper's experiments (tools/apflight_experiments.py) with this build's
 # apflight-sitl as the default.
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/bin/apflight-experiments CONTENT

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # apflight-gcs: the ground station of the DDS offboard link.
 add_library(apflight_gcs_lib STATIC gcs_link.cpp fly.cpp telemetry_view.cpp param_command.cpp)
 target_include_directories(apflight_gcs_lib PUBLIC ${CMAKE_SOURCE_DIR}/src/apps)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_gcs/fly.hpp"
 
 #include <chrono>

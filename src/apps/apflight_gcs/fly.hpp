@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The ground station's flight: arm, take off to the trajectory's start height, upload the
 // trajectory (moved so that it starts where the vehicle holds), start, fly, land, disarm;

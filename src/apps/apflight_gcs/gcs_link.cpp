@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_gcs/gcs_link.hpp"
 
 #include "trajectory_msg/mission_text.hpp"

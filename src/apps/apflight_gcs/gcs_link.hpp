@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The ground side of the offboard link: one DDS participant with a reader for every fmu/out
 // topic and a writer for every fmu/in topic of the generated table (msg/dds_topics.yaml),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // apflight-gcs: the ground station of the DDS offboard link.
 //
 //   apflight-gcs watch                      live telemetry page (a few times a second)

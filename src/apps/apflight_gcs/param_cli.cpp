@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_gcs/param_cli.hpp"
 
 #include "apflight_gcs/param_command.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The `param` subcommand of apflight-gcs: get NAME | set NAME VALUE | list.
 #include <CLI/CLI.hpp>

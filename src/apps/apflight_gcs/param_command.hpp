@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // apflight-gcs param get|set|list: the vehicle's parameters at run time over DDS
 // (parameter_request / parameter_value, answered by the param_server module).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // apflight-gcs watch (a live terminal page) and record (every received sample as JSON lines,
 // decoded generically from the message's ULog format description).

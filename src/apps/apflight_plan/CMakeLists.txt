@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_executable(apflight_plan main.cpp)
 target_link_libraries(apflight_plan PRIVATE apflight_build_flags apflight::planner
   apflight::trajectory_json apflight::cli nlohmann_json::nlohmann_json)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // apflight-plan: plans a scenario's trajectory and writes it (apflight-trajectory JSON) plus
 // plan_metrics.json beside it. With the scenario's wind_ned_mps the tangential acceleration,
 // body rates and alpha in the metrics are air-frame values; peak_speed_mps is the ground speed.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # apflight-sitl: the stack + the simulated vehicle in lockstep.
 add_executable(apflight_sitl main.cpp flight_operator.cpp flight_metrics.cpp faults.cpp invariants.cpp
   offboard_flight.cpp active_reference.cpp replan_script.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_sitl/active_reference.hpp"
 
 #include "trajectory_msg/trajectory_msg.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The reference the vehicle flies, as the commander announces it: the trajectory whose id
 // commander_status names, on the clock commander_status gives (mission_start_us, moved by

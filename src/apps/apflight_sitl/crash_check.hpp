@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What counts as a crash in SITL, shared by the scripted and the offboard flights.
 #include "vehicle/sitl_vehicle.hpp"

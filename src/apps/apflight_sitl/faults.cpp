@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_sitl/faults.hpp"
 
 #include <algorithm>

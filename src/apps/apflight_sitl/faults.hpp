@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Fault injection for SITL runs (--fault KIND@T:ARG, repeatable, T in seconds after the mission
 // starts), the safe behaviour each fault must produce and the check that it did.

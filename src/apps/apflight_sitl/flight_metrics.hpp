@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Tracking, estimation and computation metrics of one SITL flight (metrics.json).
 #include <Eigen/Core>

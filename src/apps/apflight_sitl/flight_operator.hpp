@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The SITL operator: what a pilot with a ground station would do, as a script over the bus.
 // arm -> take off to the scenario's hover point -> settle -> upload the trajectory -> start

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Invariants checked on every physics step of every SITL run (metrics.json -> invariants; a
 // violation fails the run):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // apflight-sitl: the whole stack against the simulated vehicle, in lockstep, or with
 // --realtime on real-time work-queue threads (SCHED_FIFO, mlockall, WQ_CPU_* pinning, as on a
 // board) against the plant paced by the wall clock; then the work-queue status table (rate, run

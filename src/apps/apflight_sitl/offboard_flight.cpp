@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_sitl/offboard_flight.hpp"
 
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // apflight-sitl --offboard: the simulated vehicle with no scripted operator. The DDS bridge and
 // the MAVLink link run and whoever is on them (apflight-gcs, QGroundControl, a test) flies it;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_sitl/replan_script.hpp"
 
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Scripted replans in flight (apflight-sitl --replan-every S): every S seconds of a mission the
 // operator uploads a mission (scenario YAML text) as a ground station would, and the vehicle

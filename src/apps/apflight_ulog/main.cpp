@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // apflight-ulog: inspect a ULog file or export it to one CSV per topic (what the plots read).
 //   apflight-ulog info FILE
 //   apflight-ulog csv FILE OUTDIR [--topics a,b,c]

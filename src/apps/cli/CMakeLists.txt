@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The parsing and exit-status convention every apflight command line shares.
 add_library(apflight_cli INTERFACE)
 target_include_directories(apflight_cli INTERFACE ${CMAKE_SOURCE_DIR}/src/apps)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Command-line parsing shared by the apflight programs: the documented exit status is 0 after
 // --help, 2 for any bad input (a missing or unknown subcommand, a bad option or value), never

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Aerodynamic models of the virtual airframes (plant data; see sitl/airframes/README.md).
 apflight_library(NAME aero
   SOURCES air_angles.cpp bspline.cpp phi_theory_model.cpp ma_bspline_model.cpp

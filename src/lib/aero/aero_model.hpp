@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Full-envelope aerodynamic models of the virtual airframes (../shared/aero, copied to
 // sitl/airframes/). They are plant data: the SITL plant uses them, and so do the

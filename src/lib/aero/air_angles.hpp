@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Relative-wind angles shared by the airframe models, and the wrench_at() convenience.
 //   V = |v_B|, alpha = atan2(v_Bz, v_Bx), beta = asin(v_By / V), alpha = beta = 0 below 0.5 m/s.

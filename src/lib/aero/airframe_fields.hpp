@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Reading the fields of an airframe file (YAML or JSON) with the line each one is on, so that
 // every problem is reported as "<file>:<line>: <what>" (set-up code: allocates, never throws).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero/airframe_loader.hpp"
 
 #include <algorithm>

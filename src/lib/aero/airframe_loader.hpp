@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Loading the virtual airframes from sitl/airframes/ or any file in one of their three formats
 // (set-up code: allocates, never throws). Every failure returns nullptr (nullopt) and, if

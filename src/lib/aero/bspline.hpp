@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Clamped cubic B-spline s(x) = sum_i c_i N_{i,3}(x) on a non-decreasing knot vector t
 // (first and last knot repeated 4 times), evaluated by the Cox-de Boor recursion.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero/lyu_global_model.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Global (all-attitude) model of a quadrotor tail-sitter (sitl/airframes/lyu_global.json).
 // q = 0.5 rho V^2; each coefficient C in {CL, CD, CY, Cl, Cm, Cn} is k_C . r_C(alpha, beta), the

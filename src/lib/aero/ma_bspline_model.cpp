@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero/ma_bspline_model.hpp"
 
 #include <cmath>

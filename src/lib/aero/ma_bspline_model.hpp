@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Wind-tunnel wing at all angles of attack (sitl/airframes/ma_bspline.yaml):
 //   F_B = scale_factor V^2 cos(beta) [Cx(alpha), 0, Cz(alpha)],

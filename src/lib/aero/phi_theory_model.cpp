@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero/phi_theory_model.hpp"
 
 #include "aero/air_angles.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // phi-theory airframe (sitl/airframes/phi_theory.yaml): F_B = Phi v_B |v_B|, no moment.
 // A flat-plate-like wing whose normal force is sin(alpha) shaped; it needs no air angles.

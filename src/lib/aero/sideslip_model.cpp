@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero/sideslip_model.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Lateral-directional (sideslip) wrench of the tail-sitter's fins, body and wing, for the
 // airframe models whose data have none (phi_theory: Phi has a zero y row; ma_bspline: a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The vehicle an airframe file describes besides its aerodynamics: mass, inertia, motors and
 // wing reference geometry (the optional `vehicle` section of every airframe format;

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Online estimate of the MPC's aerodynamic parameter c_z from the accelerometer (paper Sec. IV-C),
 # its local slope dc_z/dalpha (the MPC's kappa), and the low-speed disturbance the c_z V^2 model
 # cannot carry (hover in wind).

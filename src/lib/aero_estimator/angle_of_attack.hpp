@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Angle of attack from the attitude and the velocity, alpha = atan2(v_Bz, v_Bx) (paper eq.
 // def-alpha), with the ground velocity standing in for the air velocity (the framework's

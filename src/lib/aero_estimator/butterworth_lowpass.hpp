@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Second-order Butterworth low-pass, discretised by the bilinear transform with frequency
 // prewarping (the digital filter has exactly -3 dB at the cutoff), in transposed direct form II.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Online estimate of the MPC's aerodynamic parameter c_z (paper Sec. IV-C, eq. cz-estimation):
 //   c_z = a_p,Bz / V^2,

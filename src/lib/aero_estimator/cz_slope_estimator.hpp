@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Online estimate of the local slope dc_z/dalpha of the normal-force coefficient, the gain
 // kappa of the MPC's c_z model dc_z/dt = kappa alpha_dot (not in the paper, which fixes kappa).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Low-speed disturbance estimate for the MPC's prediction model (not in the paper).
 //

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A seeded family of physically consistent tail-sitters written as airframe files
 # (sitl/airframes/README.md, "Airframe family"); the generator of apflight-airframe.
 apflight_library(NAME airframe_family

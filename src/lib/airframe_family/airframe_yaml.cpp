@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "airframe_family/airframe_yaml.hpp"
 
 #include <cmath>

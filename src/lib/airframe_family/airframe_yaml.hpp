@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A drawn airframe written in the ma_bspline format (sitl/airframes/README.md, "Your own
 // airframe"), so it can be flown with apflight-sitl --airframe-file: the wing's C_x, C_z and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A seeded family of physically consistent quadrotor tail-sitters (sitl/airframes/README.md,
 // "Airframe family"): each airframe is drawn from its own stream of (seed, index), so airframe

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Full-envelope coefficients of a drawn tail-sitter wing (sitl/airframes/README.md, "Airframe
 // family"): attached flow (linear lift about the zero-lift angle, parabolic induced drag)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The message bus: generated messages + static topic storage + typed publish/subscribe.
 add_library(apflight_bus STATIC topic_buffer.cpp ${APFLIGHT_GENERATED_DIR}/apflight/msg/topics.cpp)
 add_dependencies(apflight_bus apflight_msg_gen)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Typed publish/subscribe on the static topic storage (uORB-like).
 //

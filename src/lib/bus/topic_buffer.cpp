@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "bus/topic_buffer.hpp"
 
 namespace apflight::bus {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Static storage of one topic: a ring of sequence-locked slots per instance.
 //

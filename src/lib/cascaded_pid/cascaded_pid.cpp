@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "cascaded_pid/cascaded_pid.hpp"
 
 #include <algorithm>

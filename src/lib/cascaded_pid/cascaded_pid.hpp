@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The paper's Cascaded-PID baseline (Sec. V-A; Quan et al., lift-wing flatness controllers):
 //   position loop:  a_des = a_ref + Kp e_p + Kd e_v + Ki int(e_p)        (e = ref - measured)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The flight battery's warning level from its state of charge, as PX4's BAT_LOW_THR and
 // BAT_CRIT_THR set it. A level once reached stays: a pack does not recharge in flight, and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Vehicle state machine (pure logic: status snapshot and commands in, state, events and the
 // control request out; the module publishes and logs the events).

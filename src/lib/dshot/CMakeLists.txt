@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 apflight_library(NAME dshot SOURCES dshot_frame.cpp dshot_line.cpp motor_output.cpp
   DEPENDS apflight::motor)
 apflight_test(NAME dshot

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "dshot/dshot_frame.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // DShot frame (16 bits, MSB first on the wire):
 //   bits 15..5  value      11 bits: 0 = motor stop / disarmed, 1..47 = ESC commands,

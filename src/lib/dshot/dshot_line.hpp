@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Bit-level line encoding of DShot600 for DMA backends, and the matching decoders for the SITL
 // plant.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "dshot/motor_output.hpp"
 
 #include <algorithm>

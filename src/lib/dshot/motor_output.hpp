@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Output stage: per-motor thrust demand (N) -> throttle (inverse static thrust curve) -> DShot
 // value -> frame. The last line of defence before the ESCs:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Error-state (multiplicative) EKF for a tail-sitter: IMU-driven strapdown prediction,
 // GNSS position/velocity, barometric height and magnetic heading fusion.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Configuration of the error-state EKF. Plain struct, SI units, documented defaults.
 // Noise defaults are "in-flight effective" values for an ICM-42688-class MEMS IMU on a

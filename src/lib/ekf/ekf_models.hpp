@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Pure kinematic and measurement models of the error-state EKF (no filter state): nominal
 // propagation, error-state transition, boxplus/boxminus and measurement Jacobians.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Inputs, state, output and status of the error-state EKF.
 #include <Eigen/Core>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Fixed-capacity FIFO ring buffer (no heap). Used for the IMU samples between the fusion
 // horizon and "now", and for sensor samples waiting for the horizon to reach their time.

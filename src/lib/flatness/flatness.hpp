@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Coordinated-flight differential-flatness map D_F of a tail-sitter with the phi-theory
 // aerodynamic model (paper Sec. III-A, eqs. stablity-frame-df ... omega-b). Flat output: the

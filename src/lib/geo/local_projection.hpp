@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Local North-East coordinates about a reference point <-> WGS84 latitude/longitude, with the
 // azimuthal equidistant projection on a sphere (the one PX4 uses for its local frame): exact

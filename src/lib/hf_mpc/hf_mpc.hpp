@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The paper's high-fidelity MPC upper bound (Lu et al., IJRR 2024): the vehicle model
 //   p' = v,  v' = g + R (a_T e_x + f_a(R^T v) / m),  R' = R [Omega]x

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Limited-memory BFGS with the Lewis-Overton weak-Wolfe line search (paper Alg. 1, lines 9-11).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The conventional tail-sitter transition of the paper's fast-transition comparison (Lyu et al.,
 // 2018): the pitch angle of the thrust axis follows linear ramps, hover (90 deg) -> level pitch

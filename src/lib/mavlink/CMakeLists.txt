@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # MAVLink: message structs generated from messages.yaml, framing, checksum, signing, parser and
 # the protocol's pieces (telemetry, commands, parameters, UDP, serial). No topics, no threads.
 set(_mav_table ${CMAKE_CURRENT_SOURCE_DIR}/messages.yaml)

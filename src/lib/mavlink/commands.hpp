@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // MAVLink commands (COMMAND_LONG, COMMAND_INT) translated into the vehicle's actions, or the
 // MAV_RESULT with which they are refused before reaching the vehicle.

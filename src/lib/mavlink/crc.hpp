@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The X.25 (CRC-16/MCRF4XX) checksum MAVLink puts on every frame: initial 0xFFFF, reflected
 // polynomial 0x1021, no final XOR; the message's CRC_EXTRA byte is accumulated last.

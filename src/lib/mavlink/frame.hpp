@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // MAVLink framing: encoding a message into a MAVLink 2 frame (optionally signed) and the frame
 // layout constants the parser shares. One frame is at most kMaxFrameBytes; nothing allocates.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What the telemetry streams cost a serial link: the bytes per second of every stream at its
 // rate (MAVLink 2 frames at their full payload, unsigned: the worst case, as a zero-trimmed

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The MAVLink enumeration values apflight uses (MAVLink common/minimal definitions).
 #include <cstdint>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The MAVLink messages apflight speaks: the subset of the MAVLink common/minimal definitions it
 # sends and receives. Fields are listed in definition order (as in the MAVLink XML); the
 # generator (tools/mavlink_gen.py) sorts them into wire order (by type size, stable), computes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // MAVLink mission items (MISSION_ITEM_INT) converted into the waypoint-route scenario the
 // onboard planner plans (`path: type: waypoints`, docs/missions.md), or the MAV_MISSION_RESULT

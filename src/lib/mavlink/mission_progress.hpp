@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Progress through an accepted mission, for MISSION_CURRENT and MISSION_ITEM_REACHED: the
 // point items in order, each reached when the vehicle enters the box the planner threads the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The MAVLink mission protocol, vehicle side (https://mavlink.io/en/services/mission.html):
 // upload (MISSION_COUNT, MISSION_REQUEST_INT / MISSION_ITEM_INT, MISSION_ACK), download

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The MAVLink PARAM protocol's view of the parameter table: PARAM_VALUE of a parameter, names
 // in the 16-byte param_id field, and the value of a PARAM_SET. Integer parameters travel

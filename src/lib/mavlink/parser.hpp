@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // MAVLink 1 and 2 frame parser: bytes in, checked frames out. Every frame is checked against
 // the message table (an id apflight does not speak cannot be checked and is dropped), its

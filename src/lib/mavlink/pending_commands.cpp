@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mavlink/pending_commands.hpp"
 
 namespace apflight::mavlink {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Commands handed to the vehicle and waiting for its answer: who sent each (to address the
 // COMMAND_ACK) and until when the answer may take (then the command failed). Fixed table.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A serial device (telemetry radio, USB-serial adapter) in raw 8N1 mode, non-blocking. No
 // threads: the owner polls. A write the device cannot take whole is dropped, never waited for:

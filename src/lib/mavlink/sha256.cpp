@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mavlink/sha256.hpp"
 
 namespace apflight::mavlink {

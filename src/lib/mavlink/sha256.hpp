@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // SHA-256 (FIPS 180-4), the hash of MAVLink 2 message signing. Incremental, no allocation.
 #include <array>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mavlink/signing.hpp"
 
 #include "mavlink/frame.hpp"

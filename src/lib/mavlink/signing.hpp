@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // MAVLink 2 message signing: a 6-byte truncated SHA-256 of a shared 32-byte secret, the frame
 // and a 48-bit timestamp (10 us units since 2015-01-01 UTC) that must increase per link stream,

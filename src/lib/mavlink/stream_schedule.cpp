@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mavlink/stream_schedule.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // When each telemetry stream is due: a stream at rate r goes out every 1/r s on a fixed grid
 // (next = previous + period, so the mean rate is exact however late a cycle runs); a cycle that

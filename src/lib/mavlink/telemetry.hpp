@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What the vehicle tells a ground station: the telemetry messages built from a plain snapshot
 // of the vehicle (the module fills it from its topics).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A non-blocking IPv4 UDP socket and the table of ground stations heard on it. No threads: the
 // owner polls.

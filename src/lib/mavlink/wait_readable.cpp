@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mavlink/wait_readable.hpp"
 
 #include <poll.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One wait for every link of the MAVLink module (UDP socket, serial device).
 #include <cstdint>

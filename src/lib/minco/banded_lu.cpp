@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "minco/banded_lu.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // LU factorisation without pivoting of a banded matrix, and solves with A and A^T.
 // Used by MINCO, whose band matrix has a nonzero, well-scaled diagonal by construction

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "minco/minco_s4.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // MINCO with s = 4: the minimum-snap 7th-order spline through given intermediate waypoints
 // with given piece durations and fixed head/tail states (p, v, a, j), and the adjoint map that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Onboard mission planning: turns a mission request (a scenario YAML text, a goto or a return)
 // into the trajectory to fly. On the ground or in hold it plans from rest (the mission is then

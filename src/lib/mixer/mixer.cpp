@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mixer/mixer.hpp"
 
 #include <Eigen/LU>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Control allocation for the quadrotor tail-sitter: body wrench demand -> four motor thrusts.
 //

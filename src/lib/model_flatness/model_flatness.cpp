@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "model_flatness/model_flatness.hpp"
 
 #include <Eigen/Geometry>

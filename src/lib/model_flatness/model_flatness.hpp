@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The coordinated-flight flatness map with the angle of attack solved numerically from a full
 // aerodynamic model (paper eq. alpha-cal-body-frame-z, the prior-based baselines' subroutine):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Modules: thin layers that wire a library to topics and a work queue (PX4's ModuleBase,
 // without its heap). Each module folder defines one class and registers it with

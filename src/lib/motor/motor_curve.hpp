@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Static thrust curve of one motor + propeller: thrust as a function of normalised throttle.
 //   thrust_n = max_thrust_n * (k * t^2 + (1 - k) * t),  t in [0, 1], k in [0, 1]

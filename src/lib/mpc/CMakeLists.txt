@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Aerodynamic-prior-free MPC: prediction model with RK4 sensitivities, SQP-RTI on the Riccati IPM.
 apflight_library(NAME mpc SOURCES tailsitter_model.cpp tailsitter_mpc.cpp trajectory_reference.cpp
                  DEPENDS Eigen3::Eigen apflight::qp apflight::flatness apflight::trajectory)

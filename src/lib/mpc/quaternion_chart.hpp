@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Local 3-parameter chart of the unit quaternions, used by the MPC to linearise on the manifold.
 //

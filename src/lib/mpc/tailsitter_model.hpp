@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Prediction model of the aerodynamic-prior-free MPC (paper Sec. IV-A), its explicit RK4
 // discretisation and the exact forward sensitivities of that discretisation.

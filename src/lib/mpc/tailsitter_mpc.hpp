@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Aerodynamic-prior-free MPC of the tail-sitter (paper Sec. IV-B), solved by SQP real-time
 // iterations (one Gauss-Newton QP per control step) on the prediction model of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mpc/trajectory_reference.hpp"
 
 #include <algorithm>

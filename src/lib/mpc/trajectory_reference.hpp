@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The MPC's per-stage reference from the planned flat output: position and velocity of the
 // trajectory, and the lateral axis y_b of the coordinated-flight attitude the flatness map gives

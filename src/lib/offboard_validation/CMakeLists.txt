@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Validation of offboard commands and trajectory uploads (pure functions; fuzzable).
 apflight_library(NAME offboard_validation SOURCES offboard_validation.cpp)
 apflight_test(NAME offboard_validation SOURCES test/offboard_validation_test.cpp

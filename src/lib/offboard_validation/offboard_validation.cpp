@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "offboard_validation/offboard_validation.hpp"
 
 #include <cmath>

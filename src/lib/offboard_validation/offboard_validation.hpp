@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Validation of what an offboard link (ground station, offboard planner) asks the vehicle to do,
 // before any of it reaches the bus. Pure functions on plain views of the sample: no DDS, no

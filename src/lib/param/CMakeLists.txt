@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_library(apflight_param STATIC param.cpp ${APFLIGHT_GENERATED_DIR}/apflight/param/param_table.cpp)
 add_dependencies(apflight_param apflight_param_gen)
 target_link_libraries(apflight_param PUBLIC apflight_build_flags PRIVATE yaml-cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Typed parameters, declared next to their module (module.yaml) and generated into a table.
 //

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 apflight_library(NAME planner SOURCES corridor.cpp planner.cpp replan.cpp route.cpp scenario.cpp
   DEPENDS apflight::geo apflight::minco apflight::trajectory apflight::flatness apflight::lbfgs yaml-cpp Eigen3::Eigen)
 apflight_test(NAME planner SOURCES test/corridor_test.cpp test/planner_test.cpp test/replan_test.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Waypoint corridors: convex polytopes in H-representation {x : A x <= b} and GCOPTER's smooth
 // surjection from an unconstrained vector xi onto a polytope through its vertices:

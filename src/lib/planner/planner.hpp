@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Aerodynamic-prior-free spatial-temporal trajectory planner (paper Sec. III-B, Algorithm 1):
 // GCOPTER-style optimisation of a MINCO s = 4 spline over the intermediate waypoints (each kept

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The planner's unconstrained NLP (internal; exposed for the gradient tests).
 #include <Eigen/Core>

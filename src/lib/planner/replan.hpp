@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Planning from a moving start: the problem of a replan in flight. The new trajectory starts
 // at the state (p, v, a, j) of the reference it takes over from, follows a transfer curve to

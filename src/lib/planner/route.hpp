@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Waypoint routes (path.type waypoints) and the planner's entry point for any scenario.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Flight scenarios (sitl/scenarios/<name>.yaml), shared by apflight-plan and the SITL: where
 // the vehicle takes off to and hovers, the path it flies (every scenario starts and ends in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Trapezoidal speed profile along a path of given length, from v_start to v_end (rest to rest by
 // default): the initial guess of the time allocation (and of where the waypoints sit in time).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # OCP-structured QP: data, Riccati interior-point solver, problem files.
 apflight_library(NAME qp SOURCES ocp_qp_io.cpp DEPENDS Eigen3::Eigen)
 apflight_test(NAME qp SOURCES test/riccati_ipm_test.cpp test/ocp_qp_io_test.cpp

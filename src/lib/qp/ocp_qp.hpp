@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Optimal-control-structured QP (the problem the MPC hands to our interior-point solver).
 //

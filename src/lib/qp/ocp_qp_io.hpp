@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Plain-text file format for OcpQp problems (and optionally their solution), so that QPs met in
 // flight or simulation can be recorded and replayed in tests and benchmarks. Set-up code only

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Settings of the reference solution stored in a recorded QP file (bench/data/*.qp): the same
 // solver driven far past the flight tolerances, so that a solve at 1e-8 can be checked against

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Primal-dual interior-point solver (Mehrotra predictor-corrector) for the OCP-structured QP of
 // qp/ocp_qp.hpp. Each Newton system is solved by a Riccati recursion over the stages.

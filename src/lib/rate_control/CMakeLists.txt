@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 apflight_library(NAME rate_control
   SOURCES rate_controller.cpp moment_observer.cpp thrust_controller.cpp hover_controller.cpp
   DEPENDS Eigen3::Eigen apflight::mixer)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Attitude-level hover controller: the fallback when the MPC is stale or has failed, and the
 // controller of the take-off, hold and landing phases. It produces the same commands as the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Discrete low-pass filters for the 400 Hz loop: first order (exact discretisation of
 // 1/(tau s + 1)) or second-order Butterworth (bilinear transform with pre-warping, so the -3 dB

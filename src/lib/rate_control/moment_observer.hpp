@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // External-moment observer for the body-rate loop (incremental / disturbance-observer idea of
 // INDI controllers for tail-sitters): the moment the airframe receives from anything but the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One PID channel shared by the body-rate and thrust-axis loops:
 //   u = kp e + I - kd d(y)/dt,   e = r - y,   I += ki e dt  (clamped to +-integrator_limit)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Body-rate loop (the 400 Hz inner loop under the MPC, paper Sec. II "low-level controller"):
 //   alpha_sp = LPF( PID(Omega_sp - Omega) + alpha_ff )           (rad/s^2, per body axis)

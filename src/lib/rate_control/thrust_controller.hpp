@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Thrust-axis loop: tracks the MPC's specific-force command along x_b (a_T, paper eq.
 // nmpc-ap-simple-modeling; the accelerometer measures a_p,x = (f_T + f_a,x) / m):

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 apflight_library(NAME trajectory SOURCES poly_trajectory.cpp flight_phases.cpp window.cpp DEPENDS Eigen3::Eigen)
 apflight_library(NAME trajectory_json SOURCES trajectory_json.cpp
   DEPENDS apflight::trajectory nlohmann_json::nlohmann_json)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "trajectory/flight_phases.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Phases of a full-envelope trajectory: forward transition from rest until the speed first
 // reaches `fraction` of its peak, backward transition after it last leaves it, level flight

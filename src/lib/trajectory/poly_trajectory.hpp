@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Piecewise 7th-order 3-D polynomial trajectory (the MINCO s = 4 output), fixed capacity.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "trajectory/trajectory_json.hpp"
 
 #include <cmath>

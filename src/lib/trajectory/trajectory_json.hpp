@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The trajectory file format ("apflight-trajectory", version 1), written by apflight-plan and
 // read by the commander / SITL at set-up time (allocates; not for the flight loops).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Cutting and joining piecewise-polynomial trajectories: the part of a trajectory over a time
 // window as a trajectory of its own, and appending one trajectory after another. A replan in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // ULog reader: parses a whole file held in memory. Used by the tests, the CSV exporter that
 // feeds the plots, and fuzzed: any byte string gives either a parsed log or a clear error.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // PX4 ULog file format writer (https://docs.px4.io/main/en/dev_log/ulog_file_format.html).
 //

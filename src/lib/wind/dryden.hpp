@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Dryden turbulence shaping filters (MIL-F-8785C), exactly discretised.
 //

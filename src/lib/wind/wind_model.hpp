@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Wind for the SITL plant: constant wind + discrete 1-cosine gusts + Dryden turbulence.
 // All vectors NED, m/s. step() is allocation-free and deterministic for a seed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "wind_estimator/wind_estimator.hpp"
 
 #include <algorithm>

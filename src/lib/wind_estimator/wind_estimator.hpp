@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Onboard horizontal wind from the slip ball, without an airspeed sensor (a pitot is optional).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Per-work-item run statistics: run count, run time, start latency, period jitter and misses.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "work_queue/work_queue.hpp"
 
 #include <pthread.h>

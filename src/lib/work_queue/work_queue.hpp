@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Fixed-rate work queues (PX4's WorkQueue/ScheduledWorkItem, without the heap).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // baseline_control: the prior-based baseline controllers of the paper's benchmark, selected by
 // CTL_CONTROLLER (2 = hf-mpc, 3 = cascaded-pid, 4 = linear-transition; otherwise idle, the mpc
 // module flies). They run

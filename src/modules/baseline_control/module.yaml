@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 module_name: baseline_control
 parameters:
   CTL_CONTROLLER:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // commander module: the vehicle state machine on the lp_default queue. Runs on every
 // vehicle_command and at 50 Hz; publishes commander_status (what to fly), command acks and a
 // log_message for every transition.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 module_name: commander
 parameters:
   COM_TKO_HEIGHT:

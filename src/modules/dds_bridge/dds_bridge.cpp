@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // dds_bridge module: the offboard link. Carries the bus topics listed in msg/dds_topics.yaml to
 // DDS (rt/<ns>/fmu/out/<topic>, rate-limited in vehicle time) and from DDS (rt/<ns>/fmu/in/...)
 // onto the bus after validation (commands, trajectories, parameter requests), entirely from the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # DDS side of the offboard link, shared by the bridge module, apflight-gcs and the tests:
 # idlc's C types for the messages, the topic table generated from msg/dds_topics.yaml, and the
 # participant / QoS / naming helpers. Not a module (no work items); always built.

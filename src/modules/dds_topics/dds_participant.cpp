@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "dds_topics/dds_participant.hpp"
 
 #include <cctype>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The DDS naming, QoS and endpoint rules of the offboard link, shared by the vehicle's bridge
 // and the ground side (apflight-gcs, tests): one place decides what a topic is called and

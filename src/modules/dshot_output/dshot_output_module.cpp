@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // dshot_output: motor_thrust -> DShot600 frames, on the rate_ctrl queue at the same instant.
 // The SITL backend publishes the frames on dshot_frames for the plant; a board backend hands
 // dshot::encode_spi_bitstream() output to its DMA.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // estimator: runs the EKF on every IMU sample (a callback on sensor_imu, estimator queue) and
 // publishes vehicle_state and estimator_status, then the wind estimate (wind_estimate) and the
 // c_z estimate (aero_estimate) on the air-relative velocity. EST_SOURCE = 1 replaces the state

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The logger module: writes a PX4 ULog file of the topics in its profile, each at its rate
 // limit, from the lowest-priority work queue.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // ULog sink for real-time mode: a fixed ring buffer filled by the logger work item and
 // drained to the file by a writer thread, so file I/O never blocks a work queue. When the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // mavlink module: the MAVLink 2 link to ground stations (QGroundControl, MAVSDK, pymavlink)
 // over UDP and, for a telemetry radio, a serial device (both at once when both are set up).
 // Telemetry streams at their MAV_RATE_* rates, commands onto vehicle_command (their COMMAND_ACK

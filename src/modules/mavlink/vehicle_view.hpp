@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The snapshot of the vehicle the telemetry is built from, read from the bus topics.
 #include "apflight/msg/topics.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 module_name: mpc
 parameters:
   MPC_RATE_HZ:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // mpc: the aerodynamic-prior-free NMPC on the mpc queue (50 Hz). Samples the active
 // trajectory through the flatness map into per-stage references (p, v, y_b), runs one SQP
 // real-time iteration (feedback now, preparation for the next cycle right after), and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "param_server/param_reply.hpp"
 
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The answers to the offboard link's parameter requests, from the parameter table: plain
 // functions of a request, so that the module only moves them between topics.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // param_server module: answers the offboard link's parameter requests (parameter_request, put
 // on the bus by the DDS bridge) with parameter_value: a get by name or index, a set at run time
 // (range enforced; while airborne only parameters declared in_flight in module.yaml), and a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // planner module: onboard mission planning on the lowest-priority work queue (lp_planner), so
 // that an optimisation of tens of milliseconds never delays the 400 Hz and 50 Hz loops.
 //

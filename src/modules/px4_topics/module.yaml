@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 module_name: px4_topics
 parameters:
   PX4_HOME_LAT_DEG:

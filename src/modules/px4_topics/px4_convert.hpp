@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The project's topics as PX4's (vehicle_local_position, vehicle_attitude, ...), with PX4's
 // field names, units, mode numbers and tail-sitter conventions, so that Flight Review, pyulog

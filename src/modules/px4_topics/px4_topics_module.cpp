@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // px4_topics: republishes the project's topics as PX4's (px4_convert.hpp) for the logger, from
 // the lowest-priority queue, so that a flight log opens in PX4's tools. Every source message
 // gives one PX4 message with the same timestamp; the logger's profile sets the logged rates.

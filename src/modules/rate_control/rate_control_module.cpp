@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // rate_control: the 400 Hz inner loop on the rate_ctrl queue, run on every vehicle_state
 // (one per IMU sample). Tracks the MPC's body-rate and thrust-axis acceleration commands;
 // falls back to the nose-up hover controller when they are stale or the commander asks for

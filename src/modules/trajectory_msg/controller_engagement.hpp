@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // When a trajectory controller module (mpc, baseline_control) computes a command: in the
 // navigation states the commander hands to it, and only on a fresh, fully valid state estimate.

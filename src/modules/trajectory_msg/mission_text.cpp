@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "trajectory_msg/mission_text.hpp"
 
 #include <cstring>

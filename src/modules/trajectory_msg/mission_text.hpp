@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A scenario's YAML text in a mission_request (shared by apflight-gcs and the SITL's replan
 // script): reading it from a file and putting it in the message, within its bound.

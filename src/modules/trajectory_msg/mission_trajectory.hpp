@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The trajectory a controller module flies, as it arrives on the `trajectory` topic, and when
 // it is the one to fly: shared by the mpc and baseline_control modules, so that "in a mission",

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Conversion between the planner's PolyTrajectory and the `trajectory` bus message (shared by
 // the MPC module, the SITL operator, and the DDS bridge).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 module_name: vehicle
 # The airframe as the firmware believes it to be (mass, inertia, motor geometry and curve).
 # Shared by the MPC, the rate controller, the mixer and the DShot output. No aerodynamics:

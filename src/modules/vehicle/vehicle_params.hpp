@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One place that turns the VEH_* parameters into the configurations of the libraries that
 // need the airframe's mass, inertia and motor layout (mixer, motor curve, controllers).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 apflight_module(NAME work_queue_status SOURCES work_queue_status_module.cpp)
 # The board's WQ_* parameters as work-queue thread options (used by the flight binaries).
 apflight_library(NAME work_queue_options SOURCES thread_options.cpp DEPENDS apflight::work_queue apflight::param)

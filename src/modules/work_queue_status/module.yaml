@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 module_name: work_queue_status
 # Real-time execution of the work queues on a board (apflight, apflight-sitl --realtime).
 parameters:

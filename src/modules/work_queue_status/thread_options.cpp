@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "work_queue_status/thread_options.hpp"
 
 #include <cmath>

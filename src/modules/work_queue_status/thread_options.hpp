@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The board's real-time settings (WQ_* parameters) as work-queue thread options.
 #include "work_queue/work_queue.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // work_queue_status: publishes every work item's run-time statistics as work_queue_status
 // (one message per item, every 1/WQ_STATUS_HZ) from the lowest-priority queue, so the logger
 // records them and a ground station can watch them. The numbers are wall-clock measurements:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Fast DDS peer of the interoperability test: fastddsgen types from the same generated IDL.
 set(_fdg_dir ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen)
 set(_fdg_out ${_fdg_dir}/vehicle_state.cxx ${_fdg_dir}/vehicle_statePubSubTypes.cxx)

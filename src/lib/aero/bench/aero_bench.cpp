@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // BM_AeroWrench/<airframe>: one wrench() call on a sweep of air velocities (all attitudes).
 #include <benchmark/benchmark.h>
 

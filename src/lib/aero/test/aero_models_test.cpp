@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The three airframe models against the reference table of the data README, hand
 // computations, an independent straightforward implementation of the lyu regressors, sign and
 // symmetry properties, and robustness at V = 0 / tiny / huge / non-finite.

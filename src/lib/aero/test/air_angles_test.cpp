@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero/air_angles.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // wrench() must not touch the heap (it runs inside the plant's ODE right-hand side at kHz).
 // Every global allocation in this binary is counted; the count must not move across calls.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero/bspline.hpp"
 
 #include <gtest/gtest.h>

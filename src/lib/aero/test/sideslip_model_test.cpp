@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The sideslip wrench (sideslip_model.hpp) alone and composed by load_airframe with phi_theory
 // and ma_bspline: signs (side force against the sideslip, weathercock yaw, dihedral roll), zero
 // and unchanged airframe at beta = 0, odd in beta, its derivatives at beta = 0 equal to the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The estimator module's per-IMU-sample aerodynamic work at 400 Hz: the c_z estimate, one
 // sample into the c_z(alpha) table and the slope at the current alpha (a full neighbourhood).
 #include <benchmark/benchmark.h>

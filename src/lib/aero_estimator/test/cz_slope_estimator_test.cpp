@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero_estimator/cz_slope_estimator.hpp"
 
 #include <gtest/gtest.h>

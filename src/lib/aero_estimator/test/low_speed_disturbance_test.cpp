@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero_estimator/low_speed_disturbance.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The family: seeded and reproducible, every drawn value inside its stated range, every
 // vehicle hovering with >= 30 % margin, and the written file flying the drawn wing.
 #include "airframe_family/family.hpp"

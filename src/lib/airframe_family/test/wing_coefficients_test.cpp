@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The drawn wing's physics: linear lift before the stall, a lift break at the stall angle, the
 // flat plate beyond, drag polar and body-frame signs of the ma_bspline format.
 #include "airframe_family/wing_coefficients.hpp"

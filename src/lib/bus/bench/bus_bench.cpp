@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // BM_BusPublishCopy/<bytes>: one publish followed by one copy of the newest message, single
 // thread. The issue target: <= 50 ns for 64 B.
 #include <benchmark/benchmark.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "commander/battery_warning.hpp"
 
 #include <gtest/gtest.h>

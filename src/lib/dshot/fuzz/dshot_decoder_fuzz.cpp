@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: the DShot decoders (the SITL plant's side of the motor line).
 // Input: byte 0 = ticks per bit, byte 1 selects the decoder, the rest is the frame word, the
 // PWM duty buffer (little-endian uint16) or the SPI bit stream.

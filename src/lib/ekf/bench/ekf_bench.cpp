@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // BM_EkfPredict: one IMU step (strapdown + 16x16 covariance prediction, no fusion due).
 // BM_EkfFuseGnss: one GNSS position + velocity fusion (two 3-D Joseph-form updates) plus the
 // output re-propagation through the IMU buffer that a correction triggers.

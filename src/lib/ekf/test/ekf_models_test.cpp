@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Unit tests of the pure EKF models: Jacobians against central finite differences, the
 // strapdown step against analytic motion, static alignment against known attitudes.
 #include "ekf/ekf_models.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Closed-loop tests of the EKF against the deterministic truth generator (truth_sim.hpp):
 // tracking accuracy, GNSS outage, outlier rejection, NEES consistency, covariance health,
 // NaN robustness and latency compensation.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Deterministic truth generator + sensor synthesis for the EKF tests and benchmarks.
 // Trajectory (NED, circle centre at the origin, radius 25 m):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Heap-allocation check: Eigen reports any allocation through eigen_assert, which Release
 // builds compile out, so route it to a flag that the NoHeapAllocation test reads.
 #define EIGEN_RUNTIME_NO_MALLOC

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "geo/local_projection.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The high-fidelity MPC on a hover reference and along a level turn on the wind-tunnel airframe.
 #include "hf_mpc/hf_mpc.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: the MAVLink parser on arbitrary datagrams (the bytes a ground station, or anyone
 // on the network, may send). Properties: no crash; every delivered frame is a message of the
 // table and counted; a delivered frame, encoded again, parses back to the same payload (less

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: the mission protocol state machine on arbitrary message sequences from two ground
 // stations, with the clock advancing and planner verdicts in between. Input: records of
 // [operation, clock step (10 ms units), 38 payload bytes]. Properties: no crash; every item

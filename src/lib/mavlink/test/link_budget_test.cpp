@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mavlink/link_budget.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The serial link on a pseudo-terminal pair: the port on the slave side, the test on the master.
 #include "mavlink/serial_port.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mission_planner/mission_planner.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The model-based alpha against the closed form on the phi-theory airframe, and the force balance
 // a_T x_b + f_a / m = a - g on the wind-tunnel airframes.
 #include "model_flatness/model_flatness.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // MPC timing on realistic problems, flown in closed loop against the MPC's prediction model as
 // the plant with a c_z that follows the angle of attack (flat plate), the MPC receiving c_z as
 // its estimate.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "mpc/tailsitter_mpc.hpp"
 
 #include <gtest/gtest.h>

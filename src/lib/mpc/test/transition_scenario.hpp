@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Test / benchmark scenario: from hover, a straight-line acceleration north to a cruise speed at
 // constant altitude, flown by the MPC against its own prediction model as the plant.

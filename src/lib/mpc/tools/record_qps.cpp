@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Records realistic MPC QPs (qp/ocp_qp_io.hpp format) for the QP solver's tests and benchmarks:
 // the aggressive transition of the MPC benchmark (hover -> 12 m/s in 2 s, flat-plate c_z(alpha)
 // plant), one QP at hover and one mid-transition with a gust-like disturbance (active bounds).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: inbound DDS sample validation (what the bridge runs on every received command and
 // trajectory before anything reaches the bus). The input's bytes become a command (code and
 // four parameters), a trajectory message's fields (piece count, durations, coefficients, start

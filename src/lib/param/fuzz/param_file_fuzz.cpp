@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: the board parameter file loader (YAML NAME: value).
 // Properties: all-or-nothing (a rejected file changes no parameter and says why; an accepted
 // one leaves every parameter finite and within its declared range).

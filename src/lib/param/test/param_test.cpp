@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "param/param.hpp"
 
 #include <gtest/gtest.h>

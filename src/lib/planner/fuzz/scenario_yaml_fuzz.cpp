@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: the scenario file parser and the planning problem built from it (everything
 // apflight-plan and apflight-sitl do with a scenario before the optimiser runs).
 // Property: rejected with a message, or a scenario whose problem builds or is rejected with a

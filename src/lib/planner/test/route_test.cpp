@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Waypoint routes: the checks that refuse a route (one test per reason) and the threading of the
 // planned trajectory through the points, inside their corridors.
 #include "planner/route.hpp"

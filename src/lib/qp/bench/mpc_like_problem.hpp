@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A synthetic QP shaped like the tail-sitter NMPC's (NX = 18, NU = 4, N = 20, dt = 0.05 s):
 // linearised rigid body about a 12 m/s circle with first-order motor states and two position

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // BM_QpSolve: the Riccati IPM on the synthetic NMPC-sized QP (NX = 18, NU = 4, N = 20).
 // BM_QpSolveFile: every recorded problem in src/lib/qp/bench/data/*.qp (the NMPC's QPs: NX = 17,
 // NU = 4, NMAX = 40; see docs/performance.md for where they come from), solved one per benchmark

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Test-only helpers: random OCP QPs and an independent dense reference solver.
 //

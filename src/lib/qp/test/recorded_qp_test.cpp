@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The recorded NMPC QPs of bench/data against the reference solutions stored in them
 // (tools/qp_reference.cpp): the solver at its default tolerances must land on the reference.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "qp/riccati_ipm.hpp"
 
 #include <gtest/gtest.h>

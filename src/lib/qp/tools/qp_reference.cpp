@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Stores the reference solution (qp/reference_solution.hpp) in recorded QP files: each file is
 // read, solved cold to the reference tolerances and rewritten with that solution in place of the
 // one it held. A file that does not read or whose solve does not converge is left unchanged.

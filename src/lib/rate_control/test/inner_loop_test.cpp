@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Rate loop + mixer + four first-order motors on the full rigid body (coupled, gyroscopic):
 // checks the wiring of the saturation flags and the allocation priorities end to end.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // External-moment observer: on its own against a rigid body with first-order motors (the
 // estimate converges to the true external moment), and in the rate loop (a fast aerodynamic
 // moment ramp, as in a tail-sitter pitch-up, is rejected far better than by the integrator).

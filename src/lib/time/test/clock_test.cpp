@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The clock's helpers for threaded real-time mode.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: the trajectory file parser (apflight-plan output, --trajectory, uploads).
 // Property: any byte string is either rejected with a message or gives a trajectory whose
 // samples (position to snap) are finite everywhere and that survives a write/read round trip.

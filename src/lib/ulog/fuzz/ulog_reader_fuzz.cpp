@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: the ULog reader behind apflight-ulog (CSV export for the plots).
 // Property: any byte string gives a parsed log or an error message; reading every field of
 // every data record of a parsed log (what the CSV export does) stays inside the buffer.

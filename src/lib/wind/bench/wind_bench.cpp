@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // BM_WindStep: one WindModel::step with gusts and Dryden turbulence on.
 #include <benchmark/benchmark.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The estimator module's per-IMU-sample wind work at 400 Hz, averaged over a fusion window
 // (19 accumulations and one lateral-force update).
 #include <benchmark/benchmark.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The wind estimator against a kinematic circle flight in a known wind: the vehicle's span is
 // kept horizontal and perpendicular to its air velocity as the controller would (with the
 // estimate, or with the ground velocity before it is used), the lateral specific force is the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Threaded (real-time clock) mode: items run on their queue's thread. Waits on a condition
 // variable with a bounded timeout; never sleeps.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Proof that the bus and the work queues never allocate after start-up: the malloc family
 // is interposed with counting versions, and 10 s of simulated flight-like traffic (a 400 Hz
 // "IMU" publisher, a callback subscriber, a 50 Hz consumer, a queued topic) must count zero.

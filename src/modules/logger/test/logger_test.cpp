@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The logger in lockstep: what it writes parses with our reader and with @foxglove/ulog and
 // holds every sample at the configured rate. (Byte-identical logs across identical runs are
 // checked by the SITL determinism test, which runs two fresh processes.)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The planner module on the bus, in lockstep: what it answers (mission_ack) and publishes
 // (trajectory) for requests in a mission, in hold and on the ground. The planning itself is
 // tested in src/lib/mission_planner.

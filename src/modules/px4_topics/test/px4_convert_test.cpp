@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "px4_topics/px4_convert.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The status publisher and the WQ_* parameters. Driven by the lockstep clock (the module is
 // started as on a board, ctx.lockstep = false, but time only moves when the test says so),
 // so every figure is exact.
