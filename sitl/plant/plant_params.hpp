@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "aero/vehicle_description.hpp"
+#include "constants/constants.hpp"
 #include "motor/motor_curve.hpp"
 
 namespace apflight::sitl {
@@ -82,7 +83,7 @@ struct PlantParams {
   double mass_kg = 2.0;
   Eigen::Matrix3d inertia_kgm2 =
       Eigen::Vector3d(0.01715066, 0.01818037, 0.01987597).asDiagonal().toDenseMatrix();
-  double gravity_mps2 = 9.80665;  // along +z (NED)
+  double gravity_mps2 = kGravity_mps2;  // along +z (NED)
   MotorGeometry geometry;
   motor::MotorCurve motor_curve{12.0, 0.7};  // thrust target from commanded throttle
   double motor_time_constant_s = 0.076;      // first-order thrust response

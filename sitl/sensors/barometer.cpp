@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "constants/constants.hpp"
+
 namespace apflight::sitl::sensors {
 
 namespace {
@@ -14,7 +16,8 @@ bool non_negative(double x) {
   return std::isfinite(x) && x >= 0.0;
 }
 constexpr double kLapseRateKPerM = 0.0065;
-constexpr double kIsaExponent = 9.80665 * 0.0289644 / (8.3144598 * kLapseRateKPerM);  // 5.2559
+constexpr double kIsaExponent =
+    kGravity_mps2 * 0.0289644 / (8.3144598 * kLapseRateKPerM);  // 5.2559
 }  // namespace
 
 const char* baro_params_error(const BaroParams& p) {

@@ -13,6 +13,7 @@
 
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
+#include "constants/constants.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
@@ -43,7 +44,7 @@ struct CommandSource final : wq::WorkItem {
     c.timestamp = s.timestamp;
     for (int i = 0; i < 3; ++i)
       c.angular_velocity_radps[i] = s.timestamp >= step_us && i == axis ? 0.5 : 0.0;
-    c.thrust_acc_mps2 = 9.80665;
+    c.thrust_acc_mps2 = kGravity_mps2;
     c.valid = true;
     cmd.publish(c);
   }

@@ -4,13 +4,12 @@
 
 #include <cmath>
 
+#include "constants/constants.hpp"
 #include "plant/plant.hpp"
 #include "test_aero_models.hpp"
 
 namespace apflight::sitl {
 namespace {
-
-constexpr double kG = 9.80665;
 constexpr double kDt = 0.0005;
 
 TEST(PlantContact, DropFromOneMetreComesToRestAndStays) {
@@ -27,8 +26,8 @@ TEST(PlantContact, DropFromOneMetreComesToRestAndStays) {
   const PlantOutputs out = plant.outputs();
   EXPECT_TRUE(plant.ground_contact());
   EXPECT_EQ(out.touchdown_count, 1u);
-  EXPECT_NEAR(out.touchdown_vertical_speed_mps, std::sqrt(2.0 * kG * 1.0), 1e-5);
-  EXPECT_NEAR(out.touchdown_speed_mps, std::sqrt(2.0 * kG * 1.0), 1e-5);
+  EXPECT_NEAR(out.touchdown_vertical_speed_mps, std::sqrt(2.0 * kGravity_mps2 * 1.0), 1e-5);
+  EXPECT_NEAR(out.touchdown_speed_mps, std::sqrt(2.0 * kGravity_mps2 * 1.0), 1e-5);
   const Eigen::Vector3d rest = plant.state().position_ned_m;
   EXPECT_NEAR(rest.z(), 0.0, 1e-9);
   for (int k = 0; k < 20000; ++k) {  // 10 s at rest
@@ -42,7 +41,7 @@ TEST(PlantContact, DropFromOneMetreComesToRestAndStays) {
   EXPECT_EQ(plant.outputs().touchdown_count, 1u);  // no bounce
   EXPECT_NEAR((rest.head<2>() - Eigen::Vector2d(1.0, 2.0)).norm(), 0.0, 1e-12);
   // At rest upright the accelerometer reads +g along the thrust axis (the ground reaction).
-  EXPECT_NEAR(plant.outputs().specific_force_b_mps2.x(), kG, 1e-9);
+  EXPECT_NEAR(plant.outputs().specific_force_b_mps2.x(), kGravity_mps2, 1e-9);
   EXPECT_NEAR(plant.outputs().specific_force_b_mps2.tail<2>().norm(), 0.0, 1e-9);
 }
 
@@ -60,7 +59,7 @@ TEST(PlantContact, FastImpactDoesNotBounceOrPenetrate) {
   }
   EXPECT_EQ(plant.outputs().touchdown_count, 1u);
   EXPECT_NEAR(plant.state().position_ned_m.z(), -0.15, 1e-9);
-  const double v_impact = std::sqrt(30.0 * 30.0 + 2.0 * kG * (20.0 - 0.15));
+  const double v_impact = std::sqrt(30.0 * 30.0 + 2.0 * kGravity_mps2 * (20.0 - 0.15));
   EXPECT_NEAR(plant.outputs().touchdown_vertical_speed_mps, v_impact, 1e-4);
 }
 
@@ -72,7 +71,7 @@ TEST(PlantContact, CoulombFrictionStopsSliding) {
   ASSERT_TRUE(plant.reset(s0));
   EXPECT_TRUE(plant.ground_contact());
   for (int k = 0; k < 4000; ++k) ASSERT_TRUE(plant.step(kDt));
-  const double mu_g = p.ground.friction_coefficient * kG;
+  const double mu_g = p.ground.friction_coefficient * kGravity_mps2;
   // Constant deceleration mu g: stops after v^2 / (2 mu g).
   EXPECT_NEAR(plant.state().position_ned_m.x(), 2.0 * 2.0 / (2.0 * mu_g), 2e-3);
   EXPECT_EQ(plant.state().velocity_ned_mps.norm(), 0.0);
@@ -95,7 +94,7 @@ TEST(PlantContact, StaticFrictionHoldsTheVehicleInWind) {
   EXPECT_EQ(plant.state().position_ned_m, s0.position_ned_m);
   EXPECT_EQ(plant.state().velocity_ned_mps.norm(), 0.0);
   const Eigen::Vector3d reaction_b =
-      plant.state().attitude_b_to_ned.conjugate() * Eigen::Vector3d(0.0, 0.0, -kG);
+      plant.state().attitude_b_to_ned.conjugate() * Eigen::Vector3d(0.0, 0.0, -kGravity_mps2);
   EXPECT_LT((o.specific_force_b_mps2 - reaction_b).norm(), 1e-9);
 }
 
@@ -127,7 +126,7 @@ TEST(PlantContact, TakeOffThenLandAgain) {
   PlantParams p;
   Plant plant(p, nullptr);
   ASSERT_TRUE(plant.reset(PlantState{}));
-  const double weight_share = p.mass_kg * kG / 4.0;
+  const double weight_share = p.mass_kg * kGravity_mps2 / 4.0;
   const double u_climb = p.motor_curve.throttle_from_thrust(1.3 * weight_share);
   const double u_sink = p.motor_curve.throttle_from_thrust(0.8 * weight_share);
   // Thrust below weight: stays on the ground although the motors spin up.
@@ -166,7 +165,7 @@ TEST(PlantContact, TakeOffThenLandAgain) {
 TEST(PlantContact, MotorsSpinningDownThroughTheWeightWithinAStep) {
   PlantParams p;
   Plant plant(p, nullptr);
-  const double weight_share = p.mass_kg * kG / 4.0;
+  const double weight_share = p.mass_kg * kGravity_mps2 / 4.0;
   for (double excess : {1e-6, 1e-4, 1e-3, 1e-2}) {
     PlantState s0;
     s0.motor_thrust_n.fill(weight_share * (1.0 + excess));

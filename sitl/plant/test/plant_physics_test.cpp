@@ -5,13 +5,12 @@
 
 #include <cmath>
 
+#include "constants/constants.hpp"
 #include "plant/plant.hpp"
 #include "test_aero_models.hpp"
 
 namespace apflight::sitl {
 namespace {
-
-constexpr double kG = 9.80665;
 
 PlantState airborne_state(double altitude_m) {
   PlantState s;
@@ -30,8 +29,8 @@ TEST(PlantPhysics, FreeFallMatchesAnalytic) {
       const double t = k * dt;
       const PlantState& s = plant.state();
       EXPECT_NEAR(s.time_s, t, 1e-12);
-      EXPECT_NEAR(s.position_ned_m.z(), -1000.0 + 0.5 * kG * t * t, 1e-7) << "t=" << t;
-      EXPECT_NEAR(s.velocity_ned_mps.z(), kG * t, 1e-9) << "t=" << t;
+      EXPECT_NEAR(s.position_ned_m.z(), -1000.0 + 0.5 * kGravity_mps2 * t * t, 1e-7) << "t=" << t;
+      EXPECT_NEAR(s.velocity_ned_mps.z(), kGravity_mps2 * t, 1e-9) << "t=" << t;
       EXPECT_NEAR(s.position_ned_m.head<2>().norm(), 0.0, 1e-12);
       // An accelerometer in free fall reads zero.
       EXPECT_NEAR(plant.outputs().specific_force_b_mps2.norm(), 0.0, 1e-9);
@@ -87,7 +86,7 @@ TEST(PlantPhysics, HoverTrimHoldsPosition) {
   EXPECT_LT((plant.state().position_ned_m - s0.position_ned_m).norm(), 1e-3);
   EXPECT_LT(plant.state().attitude_b_to_ned.angularDistance(s0.attitude_b_to_ned), 1e-6);
   // Hovering, the accelerometer reads +g along the thrust axis.
-  EXPECT_NEAR(plant.outputs().specific_force_b_mps2.x(), kG, 1e-6);
+  EXPECT_NEAR(plant.outputs().specific_force_b_mps2.x(), kGravity_mps2, 1e-6);
   // x_B points up.
   EXPECT_NEAR((plant.state().attitude_b_to_ned * Eigen::Vector3d::UnitX()).z(), -1.0, 1e-12);
 }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "aero/airframe_loader.hpp"
+#include "constants/constants.hpp"
 #include "vehicle/sitl_vehicle.hpp"
 
 namespace {
@@ -17,8 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using apflight::sitl::SitlVehicle;
 using apflight::sitl::SitlVehicleConfig;
-
-constexpr double kG = 9.80665;
 
 // phi_theory's tables plus a vehicle section of this mass and motor thrust.
 fs::path airframe_with_vehicle(const std::string& name, double mass_kg, double max_thrust_n) {
@@ -42,7 +41,7 @@ double vertical_speed_after_40ms(const SitlVehicleConfig& base, const fs::path& 
   SitlVehicleConfig cfg = base;
   cfg.airframe_file = file.string();
   cfg.start_position_ned_m = Eigen::Vector3d(0.0, 0.0, -20.0);
-  cfg.start_motor_thrust_n = 2.0 * kG / 4.0;
+  cfg.start_motor_thrust_n = 2.0 * apflight::kGravity_mps2 / 4.0;
   SitlVehicle vehicle;
   std::string error;
   EXPECT_TRUE(vehicle.init(cfg, &error)) << error;
@@ -66,7 +65,7 @@ TEST(SitlVehicleAirframe, TheFilesVehicleIsThePlantsTruth) {
   EXPECT_DOUBLE_EQ(vehicle.plant().params().inertia_kgm2(2, 2), 0.023);
   // Thrust for 2 kg: the 2 kg vehicle holds, the 3 kg one falls at g / 3.
   EXPECT_NEAR(vertical_speed_after_40ms(cfg, light), 0.0, 0.005);
-  EXPECT_NEAR(vertical_speed_after_40ms(cfg, heavy), kG / 3.0 * 0.04, 0.01);
+  EXPECT_NEAR(vertical_speed_after_40ms(cfg, heavy), apflight::kGravity_mps2 / 3.0 * 0.04, 0.01);
   fs::remove(light);
   fs::remove(heavy);
 }

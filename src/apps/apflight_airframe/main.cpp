@@ -22,6 +22,7 @@
 #include "aero/airframe_loader.hpp"
 #include "airframe_family/airframe_yaml.hpp"
 #include "airframe_family/family.hpp"
+#include "constants/constants.hpp"
 
 namespace fs = std::filesystem;
 using namespace apflight;
@@ -33,28 +34,28 @@ constexpr double kHoverMarginThrustToWeight = 1.3;  // the family's promise: >= 
 nlohmann::json drawn_json(const airframe_family::DrawnAirframe& d, const std::string& file) {
   const auto& w = d.wing;
   const auto& v = d.vehicle;
-  return {{"file", file},
-          {"seed", d.seed},
-          {"index", d.index},
-          {"lift_slope_per_rad", w.lift_slope_per_rad},
-          {"aspect_ratio", w.aspect_ratio},
-          {"stall_angle_deg", w.stall_angle_rad * 180.0 / 3.141592653589793},
-          {"stall_sharpness_per_rad", w.stall_sharpness_per_rad},
-          {"zero_lift_angle_deg", w.zero_lift_angle_rad * 180.0 / 3.141592653589793},
-          {"zero_lift_drag", w.zero_lift_drag},
-          {"pitch_moment_fraction", d.pitch_moment_fraction},
-          {"mass_kg", v.mass_kg},
-          {"wing_area_m2", v.wing_area_m2},
-          {"wing_span_m", v.wing_span_m},
-          {"inertia_kgm2", v.inertia_kgm2},
-          {"motor_max_thrust_n", v.motor_max_thrust_n},
-          {"motor_quadratic_k", v.motor_quadratic_k},
-          {"motor_time_constant_s", v.motor_time_constant_s},
-          {"motor_arm_y_m", v.motor_arm_y_m},
-          {"motor_arm_z_m", v.motor_arm_z_m},
-          {"motor_torque_coefficient_m", v.motor_torque_coefficient_m},
-          {"thrust_to_weight",
-           aero::thrust_to_weight(v.mass_kg, v.motor_max_thrust_n, airframe_family::kGravityMps2)}};
+  return {
+      {"file", file},
+      {"seed", d.seed},
+      {"index", d.index},
+      {"lift_slope_per_rad", w.lift_slope_per_rad},
+      {"aspect_ratio", w.aspect_ratio},
+      {"stall_angle_deg", w.stall_angle_rad * 180.0 / 3.141592653589793},
+      {"stall_sharpness_per_rad", w.stall_sharpness_per_rad},
+      {"zero_lift_angle_deg", w.zero_lift_angle_rad * 180.0 / 3.141592653589793},
+      {"zero_lift_drag", w.zero_lift_drag},
+      {"pitch_moment_fraction", d.pitch_moment_fraction},
+      {"mass_kg", v.mass_kg},
+      {"wing_area_m2", v.wing_area_m2},
+      {"wing_span_m", v.wing_span_m},
+      {"inertia_kgm2", v.inertia_kgm2},
+      {"motor_max_thrust_n", v.motor_max_thrust_n},
+      {"motor_quadratic_k", v.motor_quadratic_k},
+      {"motor_time_constant_s", v.motor_time_constant_s},
+      {"motor_arm_y_m", v.motor_arm_y_m},
+      {"motor_arm_z_m", v.motor_arm_z_m},
+      {"motor_torque_coefficient_m", v.motor_torque_coefficient_m},
+      {"thrust_to_weight", aero::thrust_to_weight(v.mass_kg, v.motor_max_thrust_n, kGravity_mps2)}};
 }
 
 int generate(uint64_t seed, int count, const std::string& out) {
@@ -90,7 +91,7 @@ int generate(uint64_t seed, int count, const std::string& out) {
       return 1;
     }
     const auto& v = *loaded->vehicle;
-    if (aero::thrust_to_weight(v.mass_kg, v.motor_max_thrust_n, airframe_family::kGravityMps2) <
+    if (aero::thrust_to_weight(v.mass_kg, v.motor_max_thrust_n, kGravity_mps2) <
         kHoverMarginThrustToWeight) {
       std::fprintf(stderr, "apflight-airframe: %s has less than 30 %% thrust margin\n",
                    file.c_str());
@@ -117,8 +118,7 @@ int check(const std::string& path) {
     return 0;
   }
   const auto& v = *file->vehicle;
-  const double tw =
-      aero::thrust_to_weight(v.mass_kg, v.motor_max_thrust_n, airframe_family::kGravityMps2);
+  const double tw = aero::thrust_to_weight(v.mass_kg, v.motor_max_thrust_n, kGravity_mps2);
   std::printf(
       ", mass %.3f kg, inertia [%.5f, %.5f, %.5f] kg m^2, wing %.3f m^2 x %.3f m,\n"
       "  motors %.2f N (thrust/weight %.2f, hover at %.0f %% of full thrust), arms "

@@ -8,6 +8,7 @@
 #include "apflight/msg/vehicle_command.hpp"
 #include "apflight_sitl/flight_operator.hpp"
 #include "commander/commander.hpp"
+#include "constants/constants.hpp"
 #include "ekf/ekf_config.hpp"
 #include "ekf/ekf_models.hpp"
 #include "param/param.hpp"
@@ -21,7 +22,6 @@ constexpr double kRecoveredErrorM = 0.15;
 constexpr double kWatchAfterS = 2.0;
 constexpr double kGustDurationS = 2.0;
 constexpr double kDegToRad = M_PI / 180.0;
-constexpr double kGravityMps2 = 9.80665;
 constexpr double kDriftRampS = 10.0;          // gnss_drift reaches its offset in this time
 constexpr double kRtkFloatStdM = 0.5;         // gnss_degrade position noise and accuracy
 constexpr double kBaroWatchS = 10.0;          // baro_step: the response is watched this long
@@ -306,7 +306,7 @@ void FaultInjector::hold_sensor_faults(const FaultObservation& obs,
         if (active) sf.mag_heading_offset_rad += f.arg * kDegToRad;
         break;
       case FaultKind::kImuClip:
-        if (active) sf.accel_range_mps2 = sf.accel_vibration_mps2 = f.arg * kGravityMps2;
+        if (active) sf.accel_range_mps2 = sf.accel_vibration_mps2 = f.arg * kGravity_mps2;
         break;
       default: break;
     }

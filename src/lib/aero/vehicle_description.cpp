@@ -3,10 +3,11 @@
 
 #include <cmath>
 
+#include "constants/constants.hpp"
+
 namespace apflight::aero {
 
 namespace {
-constexpr double kStandardGravityMps2 = 9.80665;
 bool positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
@@ -44,7 +45,7 @@ const char* vehicle_description_error(const VehicleDescription& v) {
         std::isfinite(v.yaw_damping_per_rad) && v.yaw_damping_per_rad <= 0.0)) {
     return "roll_damping_per_rad and yaw_damping_per_rad must be finite and <= 0 (damping)";
   }
-  if (!(thrust_to_weight(v.mass_kg, v.motor_max_thrust_n, kStandardGravityMps2) > 1.0)) {
+  if (!(thrust_to_weight(v.mass_kg, v.motor_max_thrust_n, kGravity_mps2) > 1.0)) {
     return "cannot hover: the four motors at full throttle (4 x motor_max_thrust_n) do not lift "
            "mass_kg x g";
   }

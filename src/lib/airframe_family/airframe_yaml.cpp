@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "constants/constants.hpp"
+
 namespace apflight::airframe_family {
 
 namespace {
@@ -68,8 +70,8 @@ std::string generated_section(const DrawnAirframe& d) {
          entry("pitch_moment_fraction", d.pitch_moment_fraction) +
          entry("thrust_to_weight",
                aero::thrust_to_weight(d.vehicle.mass_kg, d.vehicle.motor_max_thrust_n,
-                                      kGravityMps2)) +
-         entry("wing_loading_n_per_m2", d.vehicle.mass_kg * kGravityMps2 / d.vehicle.wing_area_m2);
+                                      kGravity_mps2)) +
+         entry("wing_loading_n_per_m2", d.vehicle.mass_kg * kGravity_mps2 / d.vehicle.wing_area_m2);
 }
 
 }  // namespace

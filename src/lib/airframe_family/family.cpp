@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "constants/constants.hpp"
+
 namespace apflight::airframe_family {
 
 namespace {
@@ -55,7 +57,7 @@ WingParams draw_wing(Stream& s, const FamilyRanges& r, double* section_slope) {
 void draw_mass_and_wing_size(Stream& s, const FamilyRanges& r, double aspect_ratio,
                              aero::VehicleDescription* v) {
   v->mass_kg = s.uniform(r.mass_kg);
-  v->wing_area_m2 = v->mass_kg * kGravityMps2 / s.uniform(r.wing_loading_n_per_m2);
+  v->wing_area_m2 = v->mass_kg * kGravity_mps2 / s.uniform(r.wing_loading_n_per_m2);
   v->wing_span_m = std::sqrt(aspect_ratio * v->wing_area_m2);
   const auto& i0 = kReferenceInertiaKgm2;
   const double two_m0 = 2.0 * kReferenceMassKg;
@@ -73,7 +75,7 @@ void draw_mass_and_wing_size(Stream& s, const FamilyRanges& r, double aspect_rat
 // geometrically similar propellers at the same tip speed tau grows with the diameter, and the
 // thrust with its square).
 void draw_motors(Stream& s, const FamilyRanges& r, aero::VehicleDescription* v) {
-  v->motor_max_thrust_n = s.uniform(r.thrust_to_weight) * v->mass_kg * kGravityMps2 / 4.0;
+  v->motor_max_thrust_n = s.uniform(r.thrust_to_weight) * v->mass_kg * kGravity_mps2 / 4.0;
   v->motor_quadratic_k = s.uniform(r.motor_quadratic_k);
   v->motor_torque_coefficient_m = s.uniform(r.motor_torque_coefficient_m);
   v->motor_time_constant_s =

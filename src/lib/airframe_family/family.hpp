@@ -9,6 +9,7 @@
 #include "aero/sideslip_model.hpp"
 #include "aero/vehicle_description.hpp"
 #include "airframe_family/wing_coefficients.hpp"
+#include "constants/constants.hpp"
 
 namespace apflight::airframe_family {
 
@@ -47,7 +48,6 @@ inline constexpr double kReferenceAreaM2 = 0.25;
 inline constexpr std::array<double, 3> kReferenceInertiaKgm2{0.01715066, 0.01818037, 0.01987597};
 inline constexpr double kReferenceMotorThrustN = 12.0;
 inline constexpr double kReferenceMotorTauS = 0.076;
-inline constexpr double kGravityMps2 = 9.80665;
 inline constexpr double kAirDensityKgPerM3 = 1.225;
 
 struct DrawnAirframe {

@@ -7,11 +7,13 @@
 // aliasing, as is usual for flight EKF tuning.
 #include <Eigen/Core>
 
+#include "constants/constants.hpp"
+
 namespace apflight::ekf {
 
 struct EkfConfig {
   // --- physical constants -----------------------------------------------------------
-  double gravity_mps2 = 9.80665;  // +z (down) in NED
+  double gravity_mps2 = kGravity_mps2;  // +z (down) in NED
 
   // --- IMU noise (continuous-time spectral densities) -------------------------------
   double gyro_noise_radps_rthz = 3.0e-3;     // angle random walk

@@ -76,6 +76,8 @@
 #include <cmath>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "constants/constants.hpp"
+
 namespace apflight::flatness {
 
 // Mass-normalised phi-theory coefficients, 1/m, frame B (f_a / m = Phi (c, 0, s) V^2).
@@ -97,7 +99,7 @@ inline PhiCoefficients planner_phi(double rho_kgpm3 = 1.225, double wing_area_m2
 
 struct FlatnessConfig {
   PhiCoefficients phi;
-  double gravity_mps2 = 9.80665;
+  double gravity_mps2 = kGravity_mps2;
   // Yaw (rad, from north towards east) of the forward axis at rest; see regularisation 1.
   double hover_heading_rad = 0.0;
   // Below this speed x_s blends from v/V to the hover heading (regularisation 1), m/s.

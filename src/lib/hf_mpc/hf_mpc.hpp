@@ -21,6 +21,7 @@
 #include <cstdint>
 
 #include "aero/aero_model.hpp"
+#include "constants/constants.hpp"
 #include "flatness/flatness.hpp"
 #include "qp/ocp_qp.hpp"
 #include "qp/riccati_ipm.hpp"
@@ -31,7 +32,7 @@ inline constexpr int kNx = 9, kNu = 4, kMaxStages = 40;
 
 struct HfMpcParams {
   double mass_kg = 2.0;
-  double gravity_mps2 = 9.80665;
+  double gravity_mps2 = kGravity_mps2;
   Eigen::Vector3d q_position = Eigen::Vector3d(15.0, 15.0, 80.0);  // [1/m^2]
   Eigen::Vector3d q_velocity = Eigen::Vector3d(1.0, 1.0, 1.0);     // [s^2/m^2]
   Eigen::Vector3d q_attitude = Eigen::Vector3d(20.0, 20.0, 20.0);  // [1/rad^2]

@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "constants/constants.hpp"
+
 namespace apflight::linear_transition {
 
 struct LinearTransitionParams {
@@ -25,7 +27,7 @@ struct LinearTransitionParams {
   Eigen::Vector3d k_att_per_s = Eigen::Vector3d(2.0, 6.0, 6.0);
   Eigen::Vector3d rate_max_radps = Eigen::Vector3d(1.5, 3.5, 1.5);
   double thrust_acc_max_mps2 = 24.0;
-  double gravity_mps2 = 9.80665;
+  double gravity_mps2 = kGravity_mps2;
 };
 
 bool valid(const LinearTransitionParams& p);

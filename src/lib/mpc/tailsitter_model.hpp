@@ -33,6 +33,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "constants/constants.hpp"
+
 namespace apflight::mpc {
 
 inline constexpr int kNs = 18;  // augmented state
@@ -69,7 +71,7 @@ struct MpcModelParams {
   // motor pairs spin the same way on a real quadrotor, hence [+1, -1, -1, +1], the same default
   // as mixer/mixer.hpp. Must match the plant / mixer in use.
   Eigen::Vector4d torque_signs = Eigen::Vector4d(1.0, -1.0, -1.0, 1.0);
-  double gravity_mps2 = 9.80665;
+  double gravity_mps2 = kGravity_mps2;
   // kappa in dc_z/dt = kappa * alpha_dot [1/(m rad)]. Negative: pitching up (alpha_dot > 0)
   // makes c_z more negative (more normal force), as the paper states. -0.1 is of the order of
   // the flat-plate slope (-0.094 1/m at alpha = 0) and below the pre-stall wind-tunnel slopes.

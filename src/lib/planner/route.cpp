@@ -8,13 +8,12 @@
 #include <limits>
 #include <string>
 
+#include "constants/constants.hpp"
 #include "planner/speed_profile.hpp"
 
 namespace apflight::planner {
 
 namespace {
-
-constexpr double kGravity_mps2 = 9.80665;
 
 // Lateral acceleration of a coordinated turn at the bank limit, g tan(bank).
 double max_lateral_acc_mps2(const RouteLimits& limits) {

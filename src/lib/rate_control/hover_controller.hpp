@@ -24,13 +24,15 @@
 #include <cmath>
 #include <cstdint>
 
+#include "constants/constants.hpp"
+
 namespace apflight::rate_control {
 
 enum class VerticalMode : std::uint8_t { kHoldAltitude, kVerticalSpeed };
 
 struct HoverControlConfig {
   double sample_rate_hz = 400.0;
-  double gravity_mps2 = 9.80665;
+  double gravity_mps2 = kGravity_mps2;
   Eigen::Vector3d attitude_gain_per_s{2.5, 6.0, 6.0};  // x_b (heading), y_b, z_b
   Eigen::Vector3d max_rate_rad_s{1.0, 3.0, 3.0};
   double altitude_gain_per_s = 1.2;        // vertical speed per altitude error

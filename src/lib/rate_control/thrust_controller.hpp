@@ -9,6 +9,7 @@
 // accelerometer filter (2nd order, 15 Hz). kp = 0.5, ki = 6 1/s: the loop crosses over near
 // 6 rad/s, below the motor pole, so the loop is well damped; a disturbance step is ~90 % removed
 // within 0.5 s (tested with the motor model).
+#include "constants/constants.hpp"
 #include "mixer/mixer.hpp"
 #include "rate_control/low_pass.hpp"
 #include "rate_control/pid.hpp"
@@ -27,14 +28,14 @@ struct ThrustControlConfig {
   double derivative_cutoff_hz = 20.0;
   double min_thrust_n = 0.0;  // collective clamp
   double max_thrust_n = 48.0;
-  double default_thrust_accel_mps2 = 9.80665;  // used until the first finite command
-  double max_specific_force_mps2 = 160.0;      // accelerometer range (16 g): beyond is a bad sample
+  double default_thrust_accel_mps2 = kGravity_mps2;  // used until the first finite command
+  double max_specific_force_mps2 = 160.0;  // accelerometer range (16 g): beyond is a bad sample
 };
 
 struct ThrustControlInput {
-  double thrust_accel_sp_mps2 = 9.80665;  // a_T command (specific force along x_b)
-  double specific_force_x_mps2 = 0.0;     // accelerometer x, frame B
-  mixer::SaturationFlags saturation{};    // previous mixer call (axis kThrust)
+  double thrust_accel_sp_mps2 = kGravity_mps2;  // a_T command (specific force along x_b)
+  double specific_force_x_mps2 = 0.0;           // accelerometer x, frame B
+  mixer::SaturationFlags saturation{};          // previous mixer call (axis kThrust)
 };
 
 struct ThrustControlOutput {
@@ -63,7 +64,7 @@ class ThrustController {
   ThrustControlConfig config_{};
   PidChannel pid_{};
   LowPassFilter accel_filter_{};
-  double last_command_mps2_ = 9.80665;
+  double last_command_mps2_ = kGravity_mps2;
   bool clamped_high_ = false;  // own output clamp hit last cycle (anti-windup)
   bool clamped_low_ = false;
 };

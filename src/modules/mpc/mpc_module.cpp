@@ -24,6 +24,7 @@
 #include "aero_estimator/low_speed_disturbance.hpp"
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
+#include "constants/constants.hpp"
 #include "flatness/flatness.hpp"
 #include "module/module.hpp"
 #include "mpc/tailsitter_mpc.hpp"
@@ -182,7 +183,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
         setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;
     if (!mpc_.initialized() || !mpc_in_control) {
       msg::MotorThrust am{};
-      Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * 9.80665 / 4.0);
+      Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * kGravity_mps2 / 4.0);
       if (motors_sub_.copy(&am) && am.armed)
         f = Eigen::Vector4f(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3])
                 .cast<double>();

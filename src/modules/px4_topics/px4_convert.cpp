@@ -5,11 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "constants/constants.hpp"
+
 namespace apflight::px4_topics {
 
 namespace {
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
-constexpr double kGravityMps2 = 9.80665;
 
 Eigen::Quaterniond quat(const double q[4]) {
   return {q[0], q[1], q[2], q[3]};
@@ -63,7 +64,7 @@ msg::VehicleLocalPosition local_position(const msg::VehicleState& s, const Home&
   const Eigen::Quaterniond q = quat(s.q);
   const Eigen::Vector3d f_b(s.specific_force_mps2[0], s.specific_force_mps2[1],
                             s.specific_force_mps2[2]);
-  const Eigen::Vector3d a = q * f_b + Eigen::Vector3d(0.0, 0.0, kGravityMps2);
+  const Eigen::Vector3d a = q * f_b + Eigen::Vector3d(0.0, 0.0, kGravity_mps2);
   p.ax = static_cast<float>(a.x());
   p.ay = static_cast<float>(a.y());
   p.az = static_cast<float>(a.z());

@@ -18,6 +18,7 @@
 
 #include "aero/air_angles.hpp"
 #include "aero/airframe_loader.hpp"
+#include "constants/constants.hpp"
 
 namespace {
 
@@ -298,8 +299,8 @@ TEST_P(Sideslip, MagnitudesComparableWithLyuGlobalsIdentification) {
   const double lyu_yaw = q * (lp.yaw - lm.yaw) / 2;
   // Ours at the same q and trimmed lift (F_z = -m g): the roll from the normal force directly.
   const double speed = kSpeed * std::sqrt(lyu->rho_kg_per_m3() / kParams.air_density_kg_per_m3);
-  const aero::AeroWrench ours =
-      aero::sideslip_wrench(kParams, aero::air_velocity_b(speed, kAlpha, kBeta), -2.0 * 9.80665);
+  const aero::AeroWrench ours = aero::sideslip_wrench(
+      kParams, aero::air_velocity_b(speed, kAlpha, kBeta), -2.0 * apflight::kGravity_mps2);
   auto ratio = [](double a, double b) { return a / b; };
   EXPECT_GT(ratio(ours.force_b_n.y(), lyu_side), 0.5);
   EXPECT_LT(ratio(ours.force_b_n.y(), lyu_side), 2.0);

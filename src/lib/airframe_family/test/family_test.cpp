@@ -13,6 +13,7 @@
 #include "aero/air_angles.hpp"
 #include "aero/airframe_loader.hpp"
 #include "airframe_family/airframe_yaml.hpp"
+#include "constants/constants.hpp"
 
 namespace {
 
@@ -46,9 +47,9 @@ TEST(AirframeFamily, EveryDrawInsideTheStatedRangesAndHoversWithMargin) {
     EXPECT_GE(d.pitch_moment_fraction, 0.0);
     EXPECT_LE(d.pitch_moment_fraction, 1.0);
     EXPECT_EQ(aero::vehicle_description_error(d.vehicle), nullptr) << i;
-    EXPECT_GE(
-        aero::thrust_to_weight(d.vehicle.mass_kg, d.vehicle.motor_max_thrust_n, af::kGravityMps2),
-        1.3);
+    EXPECT_GE(aero::thrust_to_weight(d.vehicle.mass_kg, d.vehicle.motor_max_thrust_n,
+                                     apflight::kGravity_mps2),
+              1.3);
     EXPECT_LE(d.vehicle.motor_arm_y_m, 0.45 * d.vehicle.wing_span_m + 1e-12);
     EXPECT_EQ(aero::sideslip_params_error(d.sideslip), nullptr);
   }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "aero/airframe_loader.hpp"
+#include "constants/constants.hpp"
 #include "model_flatness/model_flatness.hpp"
 
 namespace apflight::cascaded_pid {
@@ -50,7 +51,7 @@ TEST(CascadedPid, PositionErrorsGiveRestoringCommands) {
       Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));  // nose up
   st.position_m = ref.position_m + Eigen::Vector3d(0, 0, 0.5);                    // 0.5 m low
   CascadedPidOutput o = pid.update(st, ref, ref, 0.02, 0.02);
-  EXPECT_GT(o.thrust_acc_mps2, 9.80665 + 1.0);
+  EXPECT_GT(o.thrust_acc_mps2, kGravity_mps2 + 1.0);
   pid.reset();
   st.position_m = ref.position_m + Eigen::Vector3d(-0.5, 0, 0);  // 0.5 m south: tilt north
   o = pid.update(st, ref, ref, 0.02, 0.02);

@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "../test/truth_sim.hpp"
+#include "constants/constants.hpp"
 #include "ekf/ekf.hpp"
 
 namespace {
@@ -101,7 +102,7 @@ void BM_EkfPropagateNominal(benchmark::State& state) {
   const apflight::ekf::ImuDelta imu{0, Eigen::Vector3d(0.1, -0.2, 0.5),
                                     Eigen::Vector3d(9.8, 0.3, -0.2), 0.0025};
   for (auto _ : state) {
-    x = apflight::ekf::propagate_nominal(x, imu, 9.80665);
+    x = apflight::ekf::propagate_nominal(x, imu, apflight::kGravity_mps2);
     benchmark::DoNotOptimize(x);
   }
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "constants/constants.hpp"
 #include "ekf/ekf.hpp"
 #include "ekf/ring_buffer.hpp"
 
@@ -17,8 +18,6 @@ namespace {
 
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
-
-constexpr double kG = 9.80665;
 
 NominalState randomState(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
@@ -57,8 +56,8 @@ TEST(EkfModels, StrapdownAtRestAndConstantRate) {
   // Tail-sitter at rest, thrust axis up: the accelerometer reads +g on body x.
   NominalState x;
   x.att = Quaterniond::FromTwoVectors(Vector3d::UnitX(), Vector3d(0, 0, -1));
-  ImuDelta imu{0, Vector3d::Zero(), Vector3d(kG, 0, 0), 0.0025};
-  for (int i = 0; i < 4000; ++i) x = propagate_nominal(x, imu, kG);
+  ImuDelta imu{0, Vector3d::Zero(), Vector3d(kGravity_mps2, 0, 0), 0.0025};
+  for (int i = 0; i < 4000; ++i) x = propagate_nominal(x, imu, kGravity_mps2);
   EXPECT_LT(x.vel_ned_mps.norm(), 1e-9);
   EXPECT_LT(x.pos_ned_m.norm(), 1e-9);
 
@@ -72,10 +71,10 @@ TEST(EkfModels, StrapdownAtRestAndConstantRate) {
     // Mean specific force over the step in body axes (Simpson on the rotating frame).
     const double t0 = i * dt;
     const auto f_at = [&](double t) {
-      return Vector3d(quat_exp(w * t).conjugate() * (a_ned - Vector3d(0, 0, kG)));
+      return Vector3d(quat_exp(w * t).conjugate() * (a_ned - Vector3d(0, 0, kGravity_mps2)));
     };
     const Vector3d f = (f_at(t0) + 4.0 * f_at(t0 + 0.5 * dt) + f_at(t0 + dt)) / 6.0;
-    y = propagate_nominal(y, ImuDelta{0, w, f, dt}, kG);
+    y = propagate_nominal(y, ImuDelta{0, w, f, dt}, kGravity_mps2);
   }
   const double T = n * dt;
   EXPECT_LT(y.att.angularDistance(quat_exp(w * T)), 1e-12);
@@ -89,13 +88,14 @@ TEST(EkfModels, ErrorTransitionMatchesFiniteDifferences) {
     const NominalState x = randomState(rng);
     std::normal_distribution<double> n(0.0, 1.0);
     const ImuDelta imu{0, Vector3d(n(rng), n(rng), n(rng)) * 2.0,
-                       Vector3d(kG, 0, 0) + 5.0 * Vector3d(n(rng), n(rng), n(rng)), 0.0025};
+                       Vector3d(kGravity_mps2, 0, 0) + 5.0 * Vector3d(n(rng), n(rng), n(rng)),
+                       0.0025};
     const Covariance phi = error_transition(x, imu);
     const double eps = 1e-6;
     for (int i = 0; i < kNumStates; ++i) {
-      const NominalState yp = propagate_nominal(box_plus(x, eps * unit(i)), imu, kG);
-      const NominalState ym = propagate_nominal(box_plus(x, -eps * unit(i)), imu, kG);
-      const NominalState y0 = propagate_nominal(x, imu, kG);
+      const NominalState yp = propagate_nominal(box_plus(x, eps * unit(i)), imu, kGravity_mps2);
+      const NominalState ym = propagate_nominal(box_plus(x, -eps * unit(i)), imu, kGravity_mps2);
+      const NominalState y0 = propagate_nominal(x, imu, kGravity_mps2);
       const StateVector col = (box_minus(yp, y0) - box_minus(ym, y0)) / (2.0 * eps);
       // Phi drops O(dt^3) terms and the right-Jacobian of the small step rotation.
       EXPECT_LT((col - phi.col(i)).norm(), 2e-6) << "trial " << trial << " column " << i << "\n"
@@ -179,14 +179,14 @@ TEST(EkfModels, StaticAlignmentRecoversAttitude) {
           Quaterniond::FromTwoVectors(Vector3d::UnitX(), Vector3d(0, 0, -1))};
   for (int i = 0; i < 30; ++i) attitudes.push_back(quat_exp(randomState(rng).att.vec() * 3.0));
   for (const Quaterniond& truth : attitudes) {
-    const Vector3d f_body = truth.conjugate() * Vector3d(0, 0, -kG);
+    const Vector3d f_body = truth.conjugate() * Vector3d(0, 0, -kGravity_mps2);
     const Vector3d m_body = truth.conjugate() * (0.5 * earth);
     Quaterniond est;
     ASSERT_TRUE(align_attitude(f_body, m_body, earth, est));
     EXPECT_LT(est.angularDistance(truth), 1e-9);
   }
   Quaterniond est;
-  const Vector3d f_body(0, 0, -kG);  // level, field straight down -> no heading
+  const Vector3d f_body(0, 0, -kGravity_mps2);  // level, field straight down -> no heading
   EXPECT_FALSE(align_attitude(f_body, Vector3d(0, 0, 0.5), earth, est));
   EXPECT_FALSE(align_attitude(Vector3d::Zero(), Vector3d(0.2, 0, 0.4), earth, est));
   EXPECT_FALSE(align_attitude(Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0),

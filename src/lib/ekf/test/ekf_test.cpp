@@ -14,6 +14,7 @@
 #include <functional>
 #include <vector>
 
+#include "constants/constants.hpp"
 #include "truth_sim.hpp"
 
 namespace apflight::ekf {
@@ -79,7 +80,7 @@ TEST(Ekf, InitialisesFromAccelAndMagAtRestInTailSitterHover) {
   // At rest with the thrust axis up the filtered specific force is +g along body x.
   // (averaged over 1 s: the 30 Hz low-pass leaves ~0.3 m/s^2 of vibration noise per sample).
   const Vector3d force_mean = force_sum / force_n;
-  EXPECT_NEAR(force_mean.x(), 9.80665, 0.05);
+  EXPECT_NEAR(force_mean.x(), kGravity_mps2, 0.05);
   EXPECT_LT(force_mean.tail<2>().norm(), 0.05);
 }
 
@@ -92,7 +93,7 @@ TEST(Ekf, DoesNotInitialiseWhileMoving) {
   for (int i = 1; i <= 400; ++i) {
     imu.time_us = static_cast<std::uint64_t>(i) * 2500;
     imu.gyro_radps = Vector3d(0.0, 0.0, (i % 2 == 0) ? 1.0 : 0.0);  // not at rest
-    imu.accel_mps2 = Vector3d(9.80665, 0.0, 0.0);
+    imu.accel_mps2 = Vector3d(kGravity_mps2, 0.0, 0.0);
     ekf.update(imu);
   }
   EXPECT_FALSE(ekf.status().initialized);
@@ -398,7 +399,7 @@ TEST(Ekf, FlagsAndDeweightsClippedAccelerometerSamples) {
   const std::uint64_t t0 = clipped.output().time_us + 2500;
   for (int i = 0; i < 120; ++i) {
     s.time_us = t0 + static_cast<std::uint64_t>(i) * 2500;
-    s.accel_mps2 = Vector3d(9.80665, 0.0, 0.0);
+    s.accel_mps2 = Vector3d(kGravity_mps2, 0.0, 0.0);
     s.accel_clipped = false;
     clean.update(s);
     s.accel_clipped = true;

@@ -14,6 +14,7 @@
 #include <deque>
 #include <random>
 
+#include "constants/constants.hpp"
 #include "ekf/ekf.hpp"
 
 namespace apflight::ekf::test {
@@ -30,7 +31,7 @@ struct Trajectory {
   double radius_m = 25.0;
   double cruise_speed_mps = 12.0;
   double pitch_over_rad = 75.0 * 3.14159265358979323846 / 180.0;
-  double gravity_mps2 = 9.80665;
+  double gravity_mps2 = kGravity_mps2;
   TruthPoint at(double t_s) const;
   // Mean body rate over [t0, t1] (exact rotation between the end points).
   Eigen::Vector3d meanRate(double t0_s, double t1_s) const;

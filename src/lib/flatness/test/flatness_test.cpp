@@ -18,6 +18,8 @@ bool g_eigen_assert_failed = false;
 #include <cmath>
 #include <random>
 
+#include "constants/constants.hpp"
+
 namespace {
 
 using apflight::flatness::FlatnessConfig;
@@ -29,7 +31,6 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kG = 9.80665;
 
 using Outputs = Eigen::Matrix<double, 6, 1>;
 
@@ -121,7 +122,7 @@ struct PaperReference {
 
 PaperReference paper_formulas(const Vector3d& v, const Vector3d& a, const Vector3d& j,
                               const PhiCoefficients& phi) {
-  const Vector3d g(0, 0, kG);
+  const Vector3d g(0, 0, apflight::kGravity_mps2);
   const Vector3d ap = a - g;
   const double V = v.norm();
   const Vector3d xs = v / V;
@@ -167,7 +168,7 @@ TEST(Flatness, ExactlyThePaperMapAwayFromTheSingularSet) {
     const Vector3d v = speed(rng) * random_unit(rng);
     const Vector3d a(acc(rng), acc(rng), acc(rng));
     const Vector3d j(jerk(rng), jerk(rng), jerk(rng));
-    const Vector3d ap = a - Vector3d(0, 0, kG);
+    const Vector3d ap = a - Vector3d(0, 0, apflight::kGravity_mps2);
     const double lat = (ap - ap.dot(v.normalized()) * v.normalized()).norm();
     if (lat < 1.0) continue;  // outside the exact region by construction
     const PaperReference ref = paper_formulas(v, a, j, cfg.phi);
@@ -334,9 +335,9 @@ TEST(Flatness, ThrustPlusPhiAeroReconstructsProperAcceleration) {
   // Level cruise, planner model: a_T balances nothing along x (phi11 = 0), alpha > 0 small.
   const FlatState<double> cruise =
       forward<double>(Vector3d(15, 0, 0), Vector3d::Zero(), Vector3d::Zero(), FlatnessConfig{});
-  const double expected_alpha = std::atan2(kG, 0.0941 * 225.0);
+  const double expected_alpha = std::atan2(apflight::kGravity_mps2, 0.0941 * 225.0);
   EXPECT_NEAR(cruise.alpha_rad, expected_alpha, 1e-4);
-  EXPECT_NEAR(cruise.thrust_acc_mps2, kG * std::sin(expected_alpha), 1e-3);
+  EXPECT_NEAR(cruise.thrust_acc_mps2, apflight::kGravity_mps2 * std::sin(expected_alpha), 1e-3);
   EXPECT_GT(cruise.R_b(2, 0), -1.0);
   EXPECT_LT(cruise.R_b(2, 0), 0.0);  // nose above the horizon (NED: negative z component)
 }
@@ -350,7 +351,7 @@ TEST(Flatness, HoverAtRest) {
   EXPECT_LT((s.R_b.col(0) - Vector3d(0, 0, -1)).norm(), 1e-12);
   EXPECT_LT((s.R_b.col(1) - Vector3d(0, 1, 0)).norm(), 1e-12);
   EXPECT_LT((s.R_b.col(2) - Vector3d(1, 0, 0)).norm(), 1e-12);
-  EXPECT_NEAR(s.thrust_acc_mps2, kG, 1e-12);
+  EXPECT_NEAR(s.thrust_acc_mps2, apflight::kGravity_mps2, 1e-12);
   EXPECT_NEAR(s.alpha_rad, kPi / 2, 1e-12);
   EXPECT_LT(s.omega_b_radps.norm(), 1e-12);
 
@@ -364,7 +365,7 @@ TEST(Flatness, HoverAtRest) {
     const Vector3d a(acc(rng), acc(rng), acc(rng));
     const Vector3d j(jerk(rng), jerk(rng), jerk(rng));
     const FlatState<double> r = forward<double>(Vector3d::Zero(), a, j, c2);
-    const Vector3d ap = a - Vector3d(0, 0, kG);
+    const Vector3d ap = a - Vector3d(0, 0, apflight::kGravity_mps2);
     const Vector3d xb = ap.normalized();
     EXPECT_LT((r.R_b.col(0) - xb).norm(), 1e-12);
     EXPECT_NEAR(r.thrust_acc_mps2, ap.norm(), 1e-12);
@@ -441,7 +442,7 @@ TEST(Flatness, NonFiniteInputFallsBackToHover) {
     const FlatState<double> s = forward<double>(bad, Vector3d::Zero(), Vector3d::Zero(), cfg);
     EXPECT_FALSE(s.finite);
     EXPECT_TRUE(all_finite(s));
-    EXPECT_NEAR(s.thrust_acc_mps2, kG, 1e-12);
+    EXPECT_NEAR(s.thrust_acc_mps2, apflight::kGravity_mps2, 1e-12);
     const auto jac = forward_with_jacobian(Vector3d::Zero(), bad, Vector3d::Zero(), cfg);
     EXPECT_FALSE(jac.value.finite);
     EXPECT_TRUE(jac.d_out_d_vaj.allFinite());
@@ -600,7 +601,8 @@ TEST(Flatness, HoverHeadingOnlyAffectsTheRestPhase) {
   const FlatState<double> rest = forward<double>(v, a, j, cfg);
   EXPECT_NEAR(rest.y_s.dot(Vector3d(1, 0, 0)), 0.0, 1e-12);  // wing perpendicular to north
   EXPECT_GT(rest.y_s.dot(Vector3d(0, 1, 0)), 0.5);
-  EXPECT_LT((rest.R_b.col(0) - (a - Vector3d(0, 0, kG)).normalized()).norm(), 1e-12);
+  EXPECT_LT((rest.R_b.col(0) - (a - Vector3d(0, 0, apflight::kGravity_mps2)).normalized()).norm(),
+            1e-12);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "aero/airframe_loader.hpp"
+#include "constants/constants.hpp"
 #include "model_flatness/model_flatness.hpp"
 
 namespace apflight::hf_mpc {
@@ -37,13 +38,13 @@ TEST(HfMpc, HoverOnTheReferenceNeedsGravityAndNoRates) {
   ASSERT_TRUE(usable(mpc.solve(st, &out)));
   st.attitude = Eigen::Quaterniond(out.attitude_ref);
   ASSERT_TRUE(usable(mpc.solve(st, &out)));
-  EXPECT_NEAR(out.thrust_acc_mps2, 9.80665, 1e-3);
+  EXPECT_NEAR(out.thrust_acc_mps2, kGravity_mps2, 1e-3);
   EXPECT_LT(out.body_rate_radps.norm(), 1e-3);
   // 0.5 m below the reference: climb (more thrust); 0.5 m south of it: tilt north, i.e. the
   // thrust axis (up at hover) rotates towards north, a negative rate about y_b at heading north.
   st.position_m.z() += 0.5;
   ASSERT_TRUE(usable(mpc.solve(st, &out)));
-  EXPECT_GT(out.thrust_acc_mps2, 9.80665 + 0.5);
+  EXPECT_GT(out.thrust_acc_mps2, kGravity_mps2 + 0.5);
   st.position_m = ref.position_m + Eigen::Vector3d(-0.5, 0, 0);
   ASSERT_TRUE(usable(mpc.solve(st, &out)));
   EXPECT_LT(out.body_rate_radps.y(), -0.05);

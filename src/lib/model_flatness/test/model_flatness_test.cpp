@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "aero/airframe_loader.hpp"
+#include "constants/constants.hpp"
 
 namespace apflight::model_flatness {
 namespace {
@@ -51,7 +52,7 @@ TEST(ModelFlatness, PhiTheoryAirframeMatchesTheClosedForm) {
 }
 
 TEST(ModelFlatness, ForceBalanceOnTheWindTunnelAirframes) {
-  const Eigen::Vector3d g(0.0, 0.0, 9.80665);
+  const Eigen::Vector3d g(0.0, 0.0, kGravity_mps2);
   for (const char* name : {"lyu_global", "ma_bspline"}) {
     auto model = load(name);
     ASSERT_TRUE(model);

@@ -9,12 +9,11 @@
 #include <cmath>
 #include <random>
 
+#include "constants/constants.hpp"
 #include "mpc/quaternion_chart.hpp"
 
 namespace apflight::mpc {
 namespace {
-
-constexpr double kG = 9.80665;
 
 // Hover attitude: body x up (-z world), y east, z north: rotation of +90 deg about y.
 Eigen::Quaterniond hover_attitude() {
@@ -45,9 +44,9 @@ StateVec transition_state(std::mt19937* rng) {
 TEST(TailsitterModel, HoverIsAnEquilibrium) {
   const MpcModelParams p;
   const TailsitterModel m(p);
-  const StateVec s =
-      make_state(Eigen::Vector3d(1, 2, -3), Eigen::Vector3d::Zero(), hover_attitude(),
-                 Eigen::Vector3d::Zero(), -0.1, Eigen::Vector4d::Constant(p.mass_kg * kG / 4.0));
+  const StateVec s = make_state(Eigen::Vector3d(1, 2, -3), Eigen::Vector3d::Zero(),
+                                hover_attitude(), Eigen::Vector3d::Zero(), -0.1,
+                                Eigen::Vector4d::Constant(p.mass_kg * kGravity_mps2 / 4.0));
   const StateVec f = m.derivative(s, InputVec::Zero());
   EXPECT_LT(f.norm(), 1e-12) << f.transpose();
 }
@@ -63,7 +62,7 @@ TEST(TailsitterModel, ThrustMomentMatrixAndAcceleration) {
   const StateVec f = m.derivative(s, InputVec(1, 2, 3, 4));
   // a_p = a_T x_b + c_z V^2 z_b, v-dot = g + a_p
   EXPECT_NEAR(f(sidx::kVel + 0), 4.0 / p.mass_kg, 1e-12);
-  EXPECT_NEAR(f(sidx::kVel + 2), kG + cz * 100.0, 1e-12);
+  EXPECT_NEAR(f(sidx::kVel + 2), kGravity_mps2 + cz * 100.0, 1e-12);
   // rows (c_M s_1, d_z, -d_y) of eq. thrust-model, divided by the inertia
   EXPECT_NEAR(f(sidx::kRate + 0), 4.0 * p.torque_coeff_m * p.torque_signs(0) / p.inertia_kgm2.x(),
               1e-12);
@@ -250,7 +249,7 @@ TEST(TailsitterModel, SensitivitiesMatchFiniteDifferences) {
   // hover, at rest: the regularised alpha-dot branch
   const StateVec hover = make_state(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.05, 0.0, -0.02),
                                     hover_attitude(), Eigen::Vector3d(0.1, -0.2, 0.05), -0.1,
-                                    Eigen::Vector4d::Constant(p.mass_kg * kG / 4.0));
+                                    Eigen::Vector4d::Constant(p.mass_kg * kGravity_mps2 / 4.0));
   check_sensitivities(m, hover, InputVec(1, -1, 2, 0), m.step(hover, InputVec::Zero(), 0.05, 1),
                       0.05, 1);
 }

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "constants/constants.hpp"
 #include "mpc/quaternion_chart.hpp"
 #include "mpc/test/transition_scenario.hpp"
 #include "qp/ocp_qp_io.hpp"
@@ -374,7 +375,7 @@ TEST(TailsitterMpc, PrepareBeforeInitializationAndHorizonParameters) {
   EXPECT_EQ(out.num_stages, 30);
   // at the hover trim with a hover reference nothing moves
   EXPECT_LT(out.body_rate_radps.norm(), 1e-6);
-  EXPECT_NEAR(out.thrust_accel_mps2, 9.80665, 1e-6);
+  EXPECT_NEAR(out.thrust_accel_mps2, kGravity_mps2, 1e-6);
   EXPECT_EQ(mpc->prepare(), MpcStatus::kOk);
   EXPECT_EQ(mpc->feedback(nominal_hover_state(), &out), MpcStatus::kOk);
 }

@@ -96,7 +96,7 @@ TEST(Route, RefusesATurnTighterThanTheSpeedAllowsAndAcceptsItSlower) {
 TEST(Route, TurnRadiusFollowsBankAndRateLimits) {
   const RouteLimits limits;
   PlannerConfig cfg;
-  // Bank: 12^2 / (9.80665 tan 35 deg) = 20.97 m; rate: 12 / 1.5 = 8 m.
+  // Bank: 12^2 / (g tan 35 deg) = 20.97 m; rate: 12 / 1.5 = 8 m.
   EXPECT_NEAR(min_turn_radius_m(12.0, limits, cfg), 20.97, 0.01);
   // At 2 m/s the body-rate bound binds: 2 / 1.5 m (the bank alone allows 0.58 m).
   EXPECT_NEAR(min_turn_radius_m(2.0, limits, cfg), 2.0 / 1.5, 1e-9);

@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "constants/constants.hpp"
 #include "qp/ocp_qp.hpp"
 
 namespace apflight::qp::bench {
@@ -41,7 +42,7 @@ Mat expm_taylor(const Mat& m) {
 
 inline void make_mpc_like_problem(MpcQp& qp, double initial_offset_m = 3.0) {
   constexpr int nx = kMpcNx, nu = kMpcNu;
-  const double dt = 0.05, g = 9.80665, speed = 12.0, radius = 30.0;
+  const double dt = 0.05, g = kGravity_mps2, speed = 12.0, radius = 30.0;
   const double turn_rate = speed / radius;
   const double bank = std::atan(speed * turn_rate / g);
   qp.clear(kMpcN);

@@ -7,14 +7,14 @@
 #include <limits>
 #include <numbers>
 
+#include "constants/constants.hpp"
+
 using apflight::rate_control::HoverController;
 using apflight::rate_control::HoverInput;
 using apflight::rate_control::HoverOutput;
 using apflight::rate_control::VerticalMode;
 
 namespace {
-
-constexpr double kG = 9.80665;
 
 // Point mass with thrust along x_b and perfect rate tracking (the inner loops are tested on
 // their own): checks the outer hover logic end to end.
@@ -28,9 +28,9 @@ struct Kinematic {
     const Eigen::Vector3d w = u.rate_sp_rad_s * dt;
     if (w.norm() > 0.0)
       q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized()))).normalized();
-    const Eigen::Vector3d a =
-        q * Eigen::Vector3d(u.thrust_accel_sp_mps2, 0.0, 0.0) +
-        Eigen::Vector3d(wind_accel_ne.x(), wind_accel_ne.y(), kG + accel_bias_down);
+    const Eigen::Vector3d a = q * Eigen::Vector3d(u.thrust_accel_sp_mps2, 0.0, 0.0) +
+                              Eigen::Vector3d(wind_accel_ne.x(), wind_accel_ne.y(),
+                                              apflight::kGravity_mps2 + accel_bias_down);
     p += dt * v + 0.5 * dt * dt * a;
     v += dt * a;
   }
@@ -64,7 +64,7 @@ TEST(HoverController, AtEquilibriumCommandsNothing) {
   hc.reset(k.q, k.p.z());
   const auto out = hc.update(k.input(VerticalMode::kHoldAltitude));
   EXPECT_LT(out.rate_sp_rad_s.norm(), 1e-12);
-  EXPECT_NEAR(out.thrust_accel_sp_mps2, kG, 1e-12);
+  EXPECT_NEAR(out.thrust_accel_sp_mps2, apflight::kGravity_mps2, 1e-12);
   EXPECT_NEAR(hc.heading_ned().x(), std::cos(0.7), 1e-12);
 }
 
@@ -81,7 +81,7 @@ TEST(HoverController, SmallTiltGivesProportionalRate) {
   EXPECT_NEAR(out.rate_sp_rad_s.x(), 0.0, 1e-9);
   EXPECT_NEAR(out.rate_sp_rad_s.z(), 0.0, 1e-9);
   // tilted thrust axis: a_T compensates 1 / cos(tilt)
-  EXPECT_NEAR(out.thrust_accel_sp_mps2, kG / std::cos(0.05), 1e-9);
+  EXPECT_NEAR(out.thrust_accel_sp_mps2, apflight::kGravity_mps2 / std::cos(0.05), 1e-9);
 }
 
 TEST(HoverController, RecoversFromLevelFlightToNoseUpHover) {
@@ -178,7 +178,7 @@ TEST(HoverController, BadInputsGiveSafeOutput) {
   EXPECT_TRUE(out.attitude_invalid);
   EXPECT_TRUE(out.vertical_invalid);
   EXPECT_TRUE(out.rate_sp_rad_s.isZero());
-  EXPECT_NEAR(out.thrust_accel_sp_mps2, kG, 1e-12);
+  EXPECT_NEAR(out.thrust_accel_sp_mps2, apflight::kGravity_mps2, 1e-12);
   in.attitude = Eigen::Quaterniond(0, 0, 0, 0);  // zero quaternion
   EXPECT_TRUE(hc.update(in).attitude_invalid);
   // an unnormalised but valid quaternion is accepted

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "constants/constants.hpp"
 #include "mixer/mixer.hpp"
 #include "rate_control/rate_controller.hpp"
 
@@ -63,7 +64,7 @@ InnerLoopResult fly(const Eigen::Vector3d& rate_sp, double thrust_demand_n, doub
 
 TEST(InnerLoop, CoupledRateStepAtHoverThrust) {
   const Eigen::Vector3d sp(0.5, -0.5, 0.5);
-  const auto r = fly(sp, 2.0 * 9.80665, 2.0);
+  const auto r = fly(sp, 2.0 * apflight::kGravity_mps2, 2.0);
   EXPECT_LT(r.settle_s.y(), 0.3);
   EXPECT_LT(r.settle_s.z(), 0.3);
   EXPECT_LT(r.settle_s.x(), 0.5);  // spin axis: prop torque only, may saturate briefly

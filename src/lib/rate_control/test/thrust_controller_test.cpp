@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "constants/constants.hpp"
+
 using apflight::mixer::kThrust;
 using apflight::rate_control::ThrustControlConfig;
 using apflight::rate_control::ThrustControlInput;
@@ -26,7 +28,7 @@ AxialResult run_axial(const ThrustControlConfig& cfg, double command, double dis
   ThrustController tc;
   EXPECT_TRUE(tc.configure(cfg));
   const double dt = 1.0 / cfg.sample_rate_hz;
-  double thrust = cfg.mass_kg * 9.80665;
+  double thrust = cfg.mass_kg * apflight::kGravity_mps2;
   tc.reset(thrust / cfg.mass_kg);
   ThrustControlInput in;
   in.thrust_accel_sp_mps2 = command;
@@ -61,7 +63,7 @@ TEST(ThrustController, RejectsConstantAxialDisturbance) {
 
 TEST(ThrustController, DisturbanceRejectionIsQuickAndDamped) {
   const ThrustControlConfig cfg;
-  const auto r = run_axial(cfg, 9.80665, 2.0, 1.5);
+  const auto r = run_axial(cfg, apflight::kGravity_mps2, 2.0, 1.5);
   EXPECT_LT(r.max_error_last_second, 0.15);  // most of 2 m/s^2 gone within 0.5 s
 }
 

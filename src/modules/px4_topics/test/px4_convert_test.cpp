@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "constants/constants.hpp"
+
 namespace apflight::px4_topics {
 namespace {
 
@@ -23,7 +25,7 @@ msg::VehicleState hover_state() {
   // Nose (x_b) up: pitch +90 deg about y.
   s.q[0] = std::sqrt(0.5);
   s.q[2] = std::sqrt(0.5);
-  s.specific_force_mps2[0] = 9.80665;  // thrust holding the weight, along the nose
+  s.specific_force_mps2[0] = kGravity_mps2;  // thrust holding the weight, along the nose
   s.position_std_m[0] = 0.3f;
   s.position_std_m[1] = 0.4f;
   s.position_std_m[2] = 0.5f;
