@@ -5,15 +5,13 @@
 
 #include <cmath>
 
+#include "validation/checks.hpp"
+
 namespace apflight::sitl {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
-bool non_negative(double x) {
-  return std::isfinite(x) && x >= 0.0;
-}
+using validation::non_negative;
+using validation::positive;
 }  // namespace
 
 const char* plant_params_error(const PlantParams& p) {

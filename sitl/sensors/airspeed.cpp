@@ -5,12 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "validation/checks.hpp"
+
 namespace apflight::sitl::sensors {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::positive;
 }  // namespace
 
 const char* airspeed_params_error(const AirspeedParams& p) {

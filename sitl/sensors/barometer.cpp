@@ -5,16 +5,13 @@
 #include <cmath>
 
 #include "constants/constants.hpp"
+#include "validation/checks.hpp"
 
 namespace apflight::sitl::sensors {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
-bool non_negative(double x) {
-  return std::isfinite(x) && x >= 0.0;
-}
+using validation::non_negative;
+using validation::positive;
 constexpr double kLapseRateKPerM = 0.0065;
 constexpr double kIsaExponent =
     kGravity_mps2 * 0.0289644 / (8.3144598 * kLapseRateKPerM);  // 5.2559

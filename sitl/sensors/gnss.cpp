@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "validation/checks.hpp"
+
 namespace apflight::sitl::sensors {
 
 namespace {
-bool non_negative(double x) {
-  return std::isfinite(x) && x >= 0.0;
-}
+using validation::non_negative;
 constexpr double kNoFixAccuracy = 1.0e4;
 }  // namespace
 

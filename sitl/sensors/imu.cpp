@@ -4,16 +4,13 @@
 #include <cmath>
 
 #include "sensors/saturate.hpp"
+#include "validation/checks.hpp"
 
 namespace apflight::sitl::sensors {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
-bool non_negative(double x) {
-  return std::isfinite(x) && x >= 0.0;
-}
+using validation::non_negative;
+using validation::positive;
 }  // namespace
 
 const char* imu_params_error(const ImuParams& p) {

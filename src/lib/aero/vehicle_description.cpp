@@ -4,13 +4,12 @@
 #include <cmath>
 
 #include "constants/constants.hpp"
+#include "validation/checks.hpp"
 
 namespace apflight::aero {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::positive;
 }  // namespace
 
 double thrust_to_weight(double mass_kg, double motor_max_thrust_n, double gravity_mps2) {

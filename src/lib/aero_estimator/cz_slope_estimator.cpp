@@ -5,12 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "validation/checks.hpp"
+
 namespace apflight::aero_estimator {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::positive;
 }  // namespace
 
 bool valid(const CzSlopeEstimatorParams& p) {

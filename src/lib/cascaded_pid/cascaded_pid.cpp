@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "model_flatness/model_flatness.hpp"
+#include "validation/checks.hpp"
 
 namespace apflight::cascaded_pid {
 
@@ -14,16 +15,15 @@ namespace {
 // lift curve (alpha moves < 5 deg per 20 ms cycle at the pitch-rate bound).
 constexpr double kAlphaWindowRad = 20.0 * M_PI / 180.0;
 
-bool positive(const Eigen::Vector3d& v) {
-  return v.allFinite() && (v.array() >= 0.0).all();
-}
+using validation::non_negative;
 
 }  // namespace
 
 bool valid(const CascadedPidParams& p) {
-  return std::isfinite(p.mass_kg) && p.mass_kg > 0.0 && positive(p.kp_per_s2) &&
-         positive(p.kd_per_s) && positive(p.ki_per_s3) && std::isfinite(p.integral_limit_mps2) &&
-         p.integral_limit_mps2 >= 0.0 && positive(p.k_att_per_s) && positive(p.rate_max_radps) &&
+  return std::isfinite(p.mass_kg) && p.mass_kg > 0.0 && non_negative(p.kp_per_s2) &&
+         non_negative(p.kd_per_s) && non_negative(p.ki_per_s3) &&
+         std::isfinite(p.integral_limit_mps2) && p.integral_limit_mps2 >= 0.0 &&
+         non_negative(p.k_att_per_s) && non_negative(p.rate_max_radps) &&
          std::isfinite(p.thrust_acc_max_mps2) && p.thrust_acc_max_mps2 > 0.0;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "model_flatness/model_flatness.hpp"
+#include "validation/checks.hpp"
 
 namespace apflight::hf_mpc {
 
@@ -18,15 +19,13 @@ Mat3 skew(const Vec3& w) {
   return m;
 }
 
-bool nonneg(const Vec3& v) {
-  return v.allFinite() && (v.array() >= 0.0).all();
-}
+using validation::non_negative;
 
 }  // namespace
 
 bool valid(const HfMpcParams& p) {
   return std::isfinite(p.mass_kg) && p.mass_kg > 0.0 && std::isfinite(p.gravity_mps2) &&
-         nonneg(p.q_position) && nonneg(p.q_velocity) && nonneg(p.q_attitude) &&
+         non_negative(p.q_position) && non_negative(p.q_velocity) && non_negative(p.q_attitude) &&
          p.r_rate.allFinite() && (p.r_rate.array() > 0.0).all() && std::isfinite(p.r_thrust) &&
          p.r_thrust > 0.0 && p.rate_max_radps.allFinite() &&
          (p.rate_max_radps.array() > 0.0).all() && std::isfinite(p.thrust_acc_max_mps2) &&

@@ -4,14 +4,13 @@
 #include <cmath>
 
 #include "mpc/quaternion_chart.hpp"
+#include "validation/checks.hpp"
 
 namespace apflight::mpc {
 
 namespace {
 
-bool finite_positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::positive;
 
 // Columns x_b and z_b of R(q) and their derivatives with respect to (w, x, y, z). The
 // unit-quaternion formula is used as is for the slightly non-unit RK4 stage values: the
@@ -48,11 +47,11 @@ Eigen::Matrix4d omega_matrix(const Eigen::Vector3d& om) {
 }  // namespace
 
 bool valid(const MpcModelParams& p) {
-  return finite_positive(p.mass_kg) && finite_positive(p.inertia_kgm2.x()) &&
-         finite_positive(p.inertia_kgm2.y()) && finite_positive(p.inertia_kgm2.z()) &&
-         std::isfinite(p.arm_y_m) && std::isfinite(p.arm_z_m) && std::isfinite(p.torque_coeff_m) &&
-         (p.torque_signs.array().abs() == 1.0).all() && std::isfinite(p.gravity_mps2) &&
-         std::isfinite(p.cz_alpha_gain_per_m_rad) && finite_positive(p.alpha_dot_speed_reg_mps);
+  return positive(p.mass_kg) && positive(p.inertia_kgm2.x()) && positive(p.inertia_kgm2.y()) &&
+         positive(p.inertia_kgm2.z()) && std::isfinite(p.arm_y_m) && std::isfinite(p.arm_z_m) &&
+         std::isfinite(p.torque_coeff_m) && (p.torque_signs.array().abs() == 1.0).all() &&
+         std::isfinite(p.gravity_mps2) && std::isfinite(p.cz_alpha_gain_per_m_rad) &&
+         positive(p.alpha_dot_speed_reg_mps);
 }
 
 Eigen::Quaterniond attitude(const StateVec& s) {

@@ -5,17 +5,14 @@
 
 #include "mpc/quaternion_chart.hpp"
 #include "qp/ocp_qp_io.hpp"
+#include "validation/checks.hpp"
 
 namespace apflight::mpc {
 
 namespace {
 
-bool finite_nonneg(const Eigen::Vector3d& v) {
-  return v.allFinite() && (v.array() >= 0.0).all();
-}
-bool finite_positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::non_negative;
+using validation::positive;
 
 bool trajectory_finite(const std::array<StateVec, kMaxStages + 1>& x,
                        const std::array<InputVec, kMaxStages>& u, int n) {
@@ -30,16 +27,15 @@ bool trajectory_finite(const std::array<StateVec, kMaxStages + 1>& x,
 bool valid(const MpcParams& p) {
   const MpcWeights& w = p.weights;
   const MpcLimits& l = p.limits;
-  return valid(p.model) && finite_positive(p.horizon_s) && p.num_stages >= 1 &&
+  return valid(p.model) && positive(p.horizon_s) && p.num_stages >= 1 &&
          p.num_stages <= kMaxStages && p.rk4_substeps >= 1 && p.rk4_substeps <= 16 &&
-         p.shift_stages >= 0 && p.shift_stages <= p.num_stages && finite_nonneg(w.position) &&
-         finite_nonneg(w.velocity) && finite_nonneg(w.lateral_axis) &&
-         finite_positive(w.thrust_rate) && finite_positive(w.slack_linear) &&
-         finite_positive(w.slack_quadratic) && l.body_rate_max_radps.allFinite() &&
-         (l.body_rate_max_radps.array() > 0.0).all() && std::isfinite(l.motor_thrust_min_n) &&
-         std::isfinite(l.motor_thrust_max_n) && l.motor_thrust_min_n < l.motor_thrust_max_n &&
-         finite_positive(l.thrust_rate_max_mps3) && p.qp.max_iterations >= 1 &&
-         std::isfinite(p.control_period_s) && p.control_period_s >= 0.0;
+         p.shift_stages >= 0 && p.shift_stages <= p.num_stages && non_negative(w.position) &&
+         non_negative(w.velocity) && non_negative(w.lateral_axis) && positive(w.thrust_rate) &&
+         positive(w.slack_linear) && positive(w.slack_quadratic) &&
+         l.body_rate_max_radps.allFinite() && (l.body_rate_max_radps.array() > 0.0).all() &&
+         std::isfinite(l.motor_thrust_min_n) && std::isfinite(l.motor_thrust_max_n) &&
+         l.motor_thrust_min_n < l.motor_thrust_max_n && positive(l.thrust_rate_max_mps3) &&
+         p.qp.max_iterations >= 1 && std::isfinite(p.control_period_s) && p.control_period_s >= 0.0;
 }
 
 const char* to_string(MpcStatus s) {
@@ -304,7 +300,7 @@ void TailsitterMpc::fill_output(MpcStatus status, MpcOutput* out) const {
   }
   // Nothing to fall back on: hover-hold fallback (zero rates, thrust balancing gravity).
   const double g = std::isfinite(params_.model.gravity_mps2) ? params_.model.gravity_mps2 : 0.0;
-  const double m = finite_positive(params_.model.mass_kg) ? params_.model.mass_kg : 0.0;
+  const double m = positive(params_.model.mass_kg) ? params_.model.mass_kg : 0.0;
   out->body_rate_radps.setZero();
   out->thrust_accel_mps2 = g;
   out->motor_thrust_n.setConstant(m * g / 4.0);

@@ -12,6 +12,7 @@
 #include "minco/minco_s4.hpp"
 #include "planner/planning_cost.hpp"
 #include "planner/speed_profile.hpp"
+#include "validation/checks.hpp"
 
 namespace apflight::planner {
 
@@ -19,9 +20,7 @@ using detail::PlanningCost;
 
 namespace {
 
-bool finite_vec(const Eigen::Vector3d& v) {
-  return v.allFinite();
-}
+using validation::positive;
 
 std::string format_g(double x) {
   char buf[32];
@@ -77,25 +76,26 @@ const char* to_string(Refusal r) {
 }
 
 std::string validate(const PlannerConfig& c) {
-  auto pos = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!pos(c.v_max_mps)) return "v_max_mps must be a positive finite number";
-  if (!pos(c.a_max_mps2)) return "a_max_mps2 must be a positive finite number";
-  if (!pos(c.a_min_mps2)) return "a_min_mps2 must be a positive finite number";
+  if (!positive(c.v_max_mps)) return "v_max_mps must be a positive finite number";
+  if (!positive(c.a_max_mps2)) return "a_max_mps2 must be a positive finite number";
+  if (!positive(c.a_min_mps2)) return "a_min_mps2 must be a positive finite number";
   for (int i = 0; i < 3; ++i) {
-    if (!pos(c.omega_max_radps(i))) return "omega_max_radps entries must be positive and finite";
+    if (!positive(c.omega_max_radps(i)))
+      return "omega_max_radps entries must be positive and finite";
   }
   if (!std::isfinite(c.time_weight) || c.time_weight < 0.0) return "time_weight must be >= 0";
   if (c.samples_per_piece < 2 || c.samples_per_piece > 1000)
     return "samples_per_piece must be in 2..1000";
-  if (!pos(c.weight_speed) || !pos(c.weight_tangential_acc) || !pos(c.weight_omega)) {
+  if (!positive(c.weight_speed) || !positive(c.weight_tangential_acc) ||
+      !positive(c.weight_omega)) {
     return "penalty weights must be positive and finite";
   }
-  if (!pos(c.penalty_smoothing)) return "penalty_smoothing must be positive";
+  if (!positive(c.penalty_smoothing)) return "penalty_smoothing must be positive";
   if (!std::isfinite(c.constraint_margin) || c.constraint_margin < 0.0 ||
       c.constraint_margin >= 0.5) {
     return "constraint_margin must be in [0, 0.5)";
   }
-  if (!pos(c.corridor_norm_weight)) return "corridor_norm_weight must be positive";
+  if (!positive(c.corridor_norm_weight)) return "corridor_norm_weight must be positive";
   if (!flatness::is_valid(c.flatness)) return "flatness configuration is invalid";
   if (!c.wind_ned_mps.allFinite() || !(c.wind_ned_mps.norm() <= kMaxWindSpeed_mps)) {
     return "wind_ned_mps must be finite with magnitude <= " + format_g(kMaxWindSpeed_mps) + " m/s";
@@ -178,14 +178,14 @@ PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense
     return finish(r);
   };
   if (const std::string e = validate(cfg); !e.empty()) return fail("planner config: " + e);
-  if (!finite_vec(problem.start_ned_m) || !finite_vec(problem.end_ned_m)) {
+  if (!problem.start_ned_m.allFinite() || !problem.end_ned_m.allFinite()) {
     return fail("start/end position is not finite");
   }
   const bool start_at_rest = problem.start_velocity_mps.isZero(0.0) &&
                              problem.start_acceleration_mps2.isZero(0.0) &&
                              problem.start_jerk_mps3.isZero(0.0);
-  if (!finite_vec(problem.start_velocity_mps) || !finite_vec(problem.start_acceleration_mps2) ||
-      !finite_vec(problem.start_jerk_mps3)) {
+  if (!problem.start_velocity_mps.allFinite() || !problem.start_acceleration_mps2.allFinite() ||
+      !problem.start_jerk_mps3.allFinite()) {
     return fail("start velocity/acceleration/jerk is not finite");
   }
   const size_t nw = problem.waypoints_ned_m.size();
@@ -211,7 +211,7 @@ PlanResult plan(const PlanProblem& problem, const PlannerConfig& cfg, bool dense
   std::vector<CorridorMap> maps;
   for (size_t i = 0; i < nw; ++i) {
     const auto& w = problem.waypoints_ned_m[i];
-    if (!finite_vec(w)) return fail("waypoint " + std::to_string(i) + " is not finite");
+    if (!w.allFinite()) return fail("waypoint " + std::to_string(i) + " is not finite");
     if (!contains(problem.corridors[i], w, 1e-6)) {
       return fail("waypoint " + std::to_string(i) + " lies outside its corridor");
     }

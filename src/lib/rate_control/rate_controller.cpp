@@ -5,12 +5,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "validation/checks.hpp"
+
 namespace apflight::rate_control {
 namespace {
 
-bool finite_non_negative(const Eigen::Vector3d& v) {
-  return v.allFinite() && (v.array() >= 0.0).all();
-}
+using validation::non_negative;
 
 bool filter_ok(double cutoff_hz, double sample_hz, int order) {
   LowPassFilter probe;
@@ -42,9 +42,9 @@ double integral_tail_prefilter_gain(double kp, double ki, double kd, double moto
 bool RateController::configure(const RateControlConfig& config) {
   const double fs = config.sample_rate_hz;
   if (!std::isfinite(fs) || fs <= 0.0) return false;
-  if (!finite_non_negative(config.kp_per_s) || !finite_non_negative(config.ki_per_s2) ||
-      !finite_non_negative(config.kd) || !finite_non_negative(config.integrator_limit_rad_s2) ||
-      !finite_non_negative(config.max_angular_accel_rad_s2)) {
+  if (!non_negative(config.kp_per_s) || !non_negative(config.ki_per_s2) ||
+      !non_negative(config.kd) || !non_negative(config.integrator_limit_rad_s2) ||
+      !non_negative(config.max_angular_accel_rad_s2)) {
     return false;
   }
   if (!std::isfinite(config.motor_time_constant_s) || config.motor_time_constant_s < 0.0)

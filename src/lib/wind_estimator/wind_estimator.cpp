@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "validation/checks.hpp"
+
 namespace apflight::wind_estimator {
 
 namespace {
 
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::positive;
 
 // Eigenvalues (smaller, larger) of a symmetric 2x2 matrix.
 Eigen::Vector2d eigenvalues(const Eigen::Matrix2d& m) {
