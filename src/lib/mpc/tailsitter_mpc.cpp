@@ -52,8 +52,15 @@ const char* to_string(MpcStatus s) {
   return "unknown";
 }
 
-TailsitterMpc::TailsitterMpc(const MpcParams& params)
-    : params_(params), params_ok_(valid(params)), model_(params.model) {
+bool TailsitterMpc::configure(const MpcParams& params) {
+  params_ = params;
+  params_ok_ = valid(params);
+  model_ = TailsitterModel(params.model);
+  reset();
+  needs_shift_ = false;
+  ref_set_.fill(false);
+  last_qp_status_ = qp::QpStatus::kInvalidInput;
+  last_qp_info_ = qp::IpmInfo{};
   n_ = params_ok_ ? params_.num_stages : 1;
   dt_ = params_ok_ ? params_.horizon_s / n_ : 0.0;
   const double m = params_.model.mass_kg;
@@ -62,7 +69,7 @@ TailsitterMpc::TailsitterMpc(const MpcParams& params)
   qp_.clear(n_);
   for (auto& x : x_) x.setZero();
   for (auto& u : u_) u.setZero();
-  if (!params_ok_) return;
+  if (!params_ok_) return false;
 
   // Constant parts of the QP: input Hessian and the softness of the state bounds.
   const double inf = std::numeric_limits<double>::infinity();
@@ -78,6 +85,7 @@ TailsitterMpc::TailsitterMpc(const MpcParams& params)
       qp_.Zl[k](i) = qp_.Zu[k](i) = params_.weights.slack_quadratic;
     }
   }
+  return true;
 }
 
 MpcStatus TailsitterMpc::set_reference(int k, const Eigen::Vector3d& p_ref_m,

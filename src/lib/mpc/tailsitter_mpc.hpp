@@ -143,7 +143,12 @@ class TailsitterMpc {
   using Qp = qp::OcpQp<kNe, kNu, kMaxStages>;
   using QpSolution = qp::OcpQpSolution<kNe, kNu, kMaxStages>;
 
-  explicit TailsitterMpc(const MpcParams& params);
+  explicit TailsitterMpc(const MpcParams& params) : model_(params.model) { configure(params); }
+
+  // Takes new parameters and drops the solution, the references and the warm start: the solver
+  // is then as if constructed with `params`. Returns params_valid(). Not for the control loop's
+  // hot path (it rewrites the whole QP), but allocation-free.
+  bool configure(const MpcParams& params);
 
   bool params_valid() const { return params_ok_; }
   const MpcParams& params() const { return params_; }

@@ -111,8 +111,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       return false;
     }
     // Parameters may have changed since static construction (board file, overrides).
-    new (&mpc_) mpc::TailsitterMpc(params_from_board());
-    if (!mpc_.params_valid()) {
+    if (!mpc_.configure(params_from_board())) {
       std::fprintf(stderr, "mpc: invalid MPC parameters\n");
       return false;
     }
@@ -212,7 +211,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     } else {
       publish_command(now, s.timestamp_sample, st, out);
       publish_status(now, st, &out);
-      publish_reference(now, ms);
+      publish_reference(now);
     }
     // Preparation phase for the next cycle, right after the feedback (real-time iteration).
     set_references(now + period_us_, ms);
@@ -351,7 +350,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     publish_status(now, s, out);
   }
 
-  void publish_reference(uint64_t now, const mpc::MpcState&) {
+  void publish_reference(uint64_t now) {
     msg::TrajectoryReference r{};
     r.timestamp = now;
     r.time_s = ref_t_;

@@ -346,6 +346,52 @@ TEST(TailsitterMpc, InvalidParamsAreRejectedSafely) {
   }
 }
 
+// configure() on a solver that has flown gives the same solver as constructing one: the same
+// outputs, bit for bit, over a few real-time iterations from an offset state.
+TEST(TailsitterMpc, ConfigureAfterUseActsAsFreshConstruction) {
+  MpcParams first;
+  first.num_stages = 12;
+  first.horizon_s = 0.6;
+  MpcParams second;
+  second.weights.thrust_rate *= 2.0;
+  auto used = std::make_unique<TailsitterMpc>(first);
+  set_hover_references(used.get());
+  MpcState s = nominal_hover_state();
+  s.position_m.x() += 1.0;
+  MpcOutput out_used, out_fresh;
+  ASSERT_TRUE(usable(used->feedback(s, &out_used)));
+  used->set_wind(Eigen::Vector3d(3.0, 0.0, 0.0));
+  used->set_external_acceleration(Eigen::Vector3d(0.0, 0.5, 0.0));
+
+  EXPECT_TRUE(used->configure(second));
+  EXPECT_FALSE(used->initialized());
+  auto fresh = std::make_unique<TailsitterMpc>(second);
+  EXPECT_EQ(used->num_stages(), fresh->num_stages());
+  // The references went with the old parameters: no solve until new ones are set.
+  EXPECT_EQ(used->feedback(s, &out_used), MpcStatus::kInvalidReference);
+  EXPECT_EQ(fresh->feedback(s, &out_fresh), MpcStatus::kInvalidReference);
+  for (int step = 0; step < 4; ++step) {
+    set_hover_references(used.get());
+    set_hover_references(fresh.get());
+    const MpcStatus st_used = used->feedback(s, &out_used);
+    ASSERT_EQ(st_used, fresh->feedback(s, &out_fresh)) << "step " << step;
+    ASSERT_TRUE(usable(st_used));
+    EXPECT_EQ(out_used.body_rate_radps, out_fresh.body_rate_radps) << "step " << step;
+    EXPECT_EQ(out_used.thrust_accel_mps2, out_fresh.thrust_accel_mps2) << "step " << step;
+    EXPECT_EQ(out_used.motor_thrust_n, out_fresh.motor_thrust_n) << "step " << step;
+    EXPECT_EQ(out_used.qp_iterations, out_fresh.qp_iterations) << "step " << step;
+    EXPECT_EQ(used->prepare(), fresh->prepare());
+    s.position_m.x() -= 0.2;
+  }
+
+  MpcParams invalid = second;
+  invalid.horizon_s = -1.0;
+  EXPECT_FALSE(used->configure(invalid));
+  EXPECT_FALSE(used->params_valid());
+  EXPECT_EQ(used->feedback(s, &out_used), MpcStatus::kInvalidParams);
+  expect_output_finite(out_used);
+}
+
 TEST(TailsitterMpc, QpIterationLimitIsUsable) {
   MpcParams p;
   p.qp.max_iterations = 2;
