@@ -35,6 +35,7 @@
 #include "apflight_sitl/faults.hpp"
 #include "apflight_sitl/flight_metrics.hpp"
 #include "apflight_sitl/flight_operator.hpp"
+#include "apflight_sitl/flight_plots.hpp"
 #include "apflight_sitl/invariants.hpp"
 #include "apflight_sitl/offboard_flight.hpp"
 #include "apflight_sitl/replan_script.hpp"
@@ -615,20 +616,9 @@ int main(int argc, char** argv) {
   }
 
   if (o.plots) {
-    // ULog -> CSV (our reader) -> matplotlib figures.
-    const std::string csv = o.out + "/csv";
-    fs::create_directories(csv, ec);
-    std::string ulog;
-    for (const auto& e : fs::directory_iterator(o.out)) {
-      if (e.path().extension() == ".ulg") ulog = e.path().string();
-    }
-    if (!ulog.empty()) {
-      const std::string cmd = std::string(APFLIGHT_BIN_DIR) + "/apflight-ulog csv " + ulog + " " +
-                              csv + " && /usr/bin/python3 " + APFLIGHT_SOURCE_DIR +
-                              "/tools/plot_flight.py " + o.out;
-      if (std::system(cmd.c_str()) != 0)
-        std::fprintf(stderr, "apflight-sitl: warning: plotting failed\n");
-    }
+    std::string error;
+    if (!sitl_app::make_flight_plots(o.out, &error))
+      std::fprintf(stderr, "apflight-sitl: warning: plotting failed: %s\n", error.c_str());
   }
   std::printf("  results in %s\n", o.out.c_str());
   return ok ? 0 : 1;
