@@ -103,4 +103,22 @@ TEST(CommandLine, FlightFiguresWithoutSimulatorTruth) {
   EXPECT_NE(status(std::string("test -e ") + dir + "/sideslip.png"), 0);
 }
 
+// apflight-sitl draws its figures itself (ULog -> CSV -> plot_flight.py, no shell); an
+// interpreter that does not exist is a warning that names it, and the flight still counts.
+TEST(CommandLine, SitlFiguresAndAMissingInterpreter) {
+  std::string out;
+  const std::string dir = "test_runs/cli_figures";
+  const std::string fly = "bin/apflight-sitl --scenario hover --quiet --out " + dir;
+  ASSERT_EQ(status("rm -rf " + dir + " && " + fly, &out), 0) << out;
+  EXPECT_EQ(status("test -s " + dir + "/top_view.png"), 0) << out;
+  ASSERT_EQ(status("rm -rf " + dir + " && APFLIGHT_PYTHON=/nonexistent/python3 " + fly, &out), 0)
+      << out;
+  EXPECT_NE(out.find("plotting failed: figures: cannot run '/nonexistent/python3'"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("set APFLIGHT_PYTHON"), std::string::npos) << out;
+  EXPECT_EQ(status("test -s " + dir + "/csv/vehicle_state.csv"), 0);  // the step before ran
+  EXPECT_NE(status("test -e " + dir + "/top_view.png"), 0);
+}
+
 }  // namespace
