@@ -25,6 +25,7 @@
 #include "param/param.hpp"
 #include "time/clock.hpp"
 #include "trajectory_msg/controller_engagement.hpp"
+#include "trajectory_msg/controller_topics.hpp"
 #include "trajectory_msg/mission_trajectory.hpp"
 #include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
@@ -155,7 +156,7 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     if (!trajectory_msg::controller_engaged(status_) || !have_state) {
       initialized_ = false;
       publish_status(now, have_state ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_NO_STATE);
-      publish_command(now, 0, false, Eigen::Vector3d::Zero(), 0.0);
+      topics_.publish_invalid_command(now);
       return;
     }
     const Eigen::Vector3d p(s.position_m[0], s.position_m[1], s.position_m[2]);
@@ -236,13 +237,14 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     const uint64_t t1 = time::wall_ns();
     ++steps_;
     if (!ok) ++failures_;
-    publish_command(now, s.timestamp_sample, ok, rate, thrust);
+    topics_.publish(
+        trajectory_msg::ControllerTopics::command(now, s.timestamp_sample, ok, rate, thrust));
     publish_status(now, ok ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_FAILED);
     publish_reference(now);
     msg::MpcTiming tm{};
     tm.timestamp = now;
     tm.feedback_us = tm.total_us = static_cast<float>(static_cast<double>(t1 - t0) * 1e-3);
-    timing_pub_.publish(tm);
+    topics_.publish(tm);
   }
 
   void set_heading(double heading_rad) {
@@ -293,40 +295,17 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
     return r;
   }
 
-  void publish_command(uint64_t now, uint64_t sample_us, bool ok, const Eigen::Vector3d& rate,
-                       double thrust) {
-    msg::MpcCommand c{};
-    c.timestamp = now;
-    c.timestamp_sample = sample_us;
-    ok = ok && rate.allFinite() && std::isfinite(thrust);
-    for (int i = 0; i < 3; ++i) c.angular_velocity_radps[i] = ok ? rate[i] : 0.0;
-    c.thrust_acc_mps2 = ok ? thrust : 0.0;
-    c.valid = ok;
-    command_pub_.publish(c);
-  }
-
   void publish_status(uint64_t now, uint8_t status) {
     msg::MpcStatus m{};
     m.timestamp = now;
     m.status = status;
-    consecutive_failures_ = status == msg::MpcStatus::STATUS_FAILED ? consecutive_failures_ + 1 : 0;
-    m.failure_count = consecutive_failures_;
-    status_pub_.publish(m);
+    topics_.publish_status(m);
   }
 
   void publish_reference(uint64_t now) {
-    msg::TrajectoryReference r{};
-    r.timestamp = now;
-    r.time_s = ref_t_;
-    for (int i = 0; i < 3; ++i) {
-      r.position_m[i] = ref_.position_m[i];
-      r.velocity_mps[i] = ref_.velocity_mps[i];
-      r.acceleration_mps2[i] = ref_.acceleration_mps2[i];
-      r.lateral_axis[i] = ref_yb_[i];
-    }
-    r.alpha_rad = ref_alpha_;
-    r.phase = mission_.phase_at(ref_t_);
-    reference_pub_.publish(r);
+    topics_.publish_reference(now, ref_t_, ref_.position_m, ref_.velocity_mps,
+                              ref_.acceleration_mps2, ref_yb_, ref_alpha_,
+                              mission_.phase_at(ref_t_));
   }
 
   int controller_ = 0;
@@ -339,7 +318,6 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
   trajectory_msg::MissionTrajectory mission_;
   uint64_t period_us_ = 20000;
   uint64_t steps_ = 0, failures_ = 0;
-  uint32_t consecutive_failures_ = 0;
   bool initialized_ = false;
   trajectory::TrajectorySample ref_;
   Eigen::Vector3d ref_yb_ = Eigen::Vector3d::UnitY();
@@ -349,10 +327,7 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::VehicleState> state_sub_{0};
   bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};
-  bus::Publication<msg::MpcCommand> command_pub_{0};
-  bus::Publication<msg::MpcStatus> status_pub_{0};
-  bus::Publication<msg::MpcTiming> timing_pub_{0};
-  bus::Publication<msg::TrajectoryReference> reference_pub_{0};
+  trajectory_msg::ControllerTopics topics_;
 };
 
 }  // namespace apflight::baseline_control

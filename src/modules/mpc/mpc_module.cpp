@@ -32,6 +32,7 @@
 #include "param/param.hpp"
 #include "time/clock.hpp"
 #include "trajectory_msg/controller_engagement.hpp"
+#include "trajectory_msg/controller_topics.hpp"
 #include "trajectory_msg/mission_trajectory.hpp"
 #include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
@@ -144,7 +145,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       prepared_for_us_ = 0;
       publish_status(now, have_state ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_NO_STATE,
                      nullptr);
-      publish_invalid_command(now);
+      topics_.publish_invalid_command(now);
       return;
     }
 
@@ -223,7 +224,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     tm.prepare_us = static_cast<float>(static_cast<double>((t1 - t0) + (t3 - t2)) * 1e-3);
     tm.feedback_us = static_cast<float>(static_cast<double>(t2 - t1) * 1e-3);
     tm.total_us = static_cast<float>(static_cast<double>(t3 - t0) * 1e-3);
-    timing_pub_.publish(tm);
+    topics_.publish(tm);
   }
 
   void take_failure_injection() {
@@ -305,27 +306,15 @@ class MpcModule final : public module::Module, public wq::WorkItem {
 
   void publish_command(uint64_t now, uint64_t sample_us, mpc::MpcStatus st,
                        const mpc::MpcOutput& out) {
-    msg::MpcCommand c{};
-    c.timestamp = now;
-    c.timestamp_sample = sample_us;
-    const bool ok =
-        mpc::usable(st) && out.body_rate_radps.allFinite() && std::isfinite(out.thrust_accel_mps2);
-    for (int i = 0; i < 3; ++i) c.angular_velocity_radps[i] = ok ? out.body_rate_radps[i] : 0.0;
-    c.thrust_acc_mps2 = ok ? out.thrust_accel_mps2 : 0.0;
+    msg::MpcCommand c = trajectory_msg::ControllerTopics::command(
+        now, sample_us, mpc::usable(st), out.body_rate_radps, out.thrust_accel_mps2);
+    const bool ok = c.valid;
     for (int i = 0; i < 4; ++i) c.motor_thrust_n[i] = ok ? out.motor_thrust_n[i] : 0.0;
     const auto q_next = out.predicted_state[1].segment<4>(mpc::sidx::kQuat);
     const bool q_ok = ok && q_next.allFinite();
     for (int i = 0; i < 4; ++i) c.q_predicted[i] = q_ok ? q_next[i] : (i == 0 ? 1.0 : 0.0);
-    c.valid = ok;
     if (!ok) ++failures_;
-    command_pub_.publish(c);
-  }
-
-  void publish_invalid_command(uint64_t now) {
-    msg::MpcCommand c{};
-    c.timestamp = now;
-    c.valid = false;
-    command_pub_.publish(c);
+    topics_.publish(c);
   }
 
   void publish_status(uint64_t now, uint8_t status, const mpc::MpcOutput* out) {
@@ -338,9 +327,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       m.c_z = out->predicted_state[0][mpc::sidx::kCz];
     }
     m.kappa_per_m_rad = mpc_.cz_alpha_gain();
-    consecutive_failures_ = status == msg::MpcStatus::STATUS_FAILED ? consecutive_failures_ + 1 : 0;
-    m.failure_count = consecutive_failures_;
-    status_pub_.publish(m);
+    topics_.publish_status(m);
   }
 
   void publish_status(uint64_t now, mpc::MpcStatus st, const mpc::MpcOutput* out) {
@@ -351,18 +338,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   }
 
   void publish_reference(uint64_t now) {
-    msg::TrajectoryReference r{};
-    r.timestamp = now;
-    r.time_s = ref_t_;
-    for (int i = 0; i < 3; ++i) {
-      r.position_m[i] = ref_p_[i];
-      r.velocity_mps[i] = ref_v_[i];
-      r.acceleration_mps2[i] = ref_a_[i];
-      r.lateral_axis[i] = ref_yb_[i];
-    }
-    r.alpha_rad = ref_alpha_;
-    r.phase = mission_.phase_at(ref_t_);
-    reference_pub_.publish(r);
+    topics_.publish_reference(now, ref_t_, ref_p_, ref_v_, ref_a_, ref_yb_, ref_alpha_,
+                              mission_.phase_at(ref_t_));
   }
 
   mpc::TailsitterMpc mpc_;
@@ -373,7 +350,6 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   uint64_t period_us_ = 20000;
   uint64_t prepared_for_us_ = 0;
   uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;
-  uint32_t consecutive_failures_ = 0;
   uint32_t injected_fail_cycles_ = 0, injected_slow_cycles_ = 0;
   uint64_t overruns_ = 0;
   Eigen::Vector3d hold_yb_ = Eigen::Vector3d::UnitY();
@@ -393,10 +369,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};
   bus::Subscription<msg::VehicleCommand> command_sub_{0};
-  bus::Publication<msg::MpcCommand> command_pub_{0};
-  bus::Publication<msg::MpcStatus> status_pub_{0};
-  bus::Publication<msg::MpcTiming> timing_pub_{0};
-  bus::Publication<msg::TrajectoryReference> reference_pub_{0};
+  trajectory_msg::ControllerTopics topics_;
 };
 
 }  // namespace apflight::mpc_module

@@ -81,6 +81,20 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
  private:
   enum class Mode { kOff, kIdle, kHover, kMpc };
 
+  // The rate and thrust-axis acceleration the loop tracks this cycle, and who set them.
+  struct Setpoint {
+    Eigen::Vector3d rate_sp_rad_s = Eigen::Vector3d::Zero();
+    double thrust_acc_sp_mps2 = 0.0;
+    uint8_t source = msg::RateSetpoint::SOURCE_IDLE;
+  };
+
+  // What the mixer made of it.
+  struct Actuation {
+    mixer::MixerOutput mix{};
+    Eigen::Vector3d moment_nm = Eigen::Vector3d::Zero();
+    double thrust_n = 0.0;
+  };
+
   void Run() override {
     msg::VehicleState s{};
     if (!state_sub_.update(&s)) return;
@@ -89,27 +103,34 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     const bool have_cmd = mpc_sub_.copy(&cmd_);
     const bool mpc_fresh =
         have_cmd && cmd_.valid && time::age_us(cmd_.timestamp, now) <= mpc_timeout_us_;
-
-    Mode mode = Mode::kOff;
-    uint8_t source = msg::RateSetpoint::SOURCE_IDLE;
     bool fallback = false;
-    switch (status_.control_source) {
-      case CommanderStatus::CONTROL_MOTORS_OFF: mode = Mode::kOff; break;
-      case CommanderStatus::CONTROL_IDLE: mode = Mode::kIdle; break;
-      case CommanderStatus::CONTROL_HOVER: mode = Mode::kHover; break;
-      case CommanderStatus::CONTROL_MPC:
-        mode = mpc_fresh ? Mode::kMpc : Mode::kHover;
-        fallback = !mpc_fresh;
-        break;
-      default: mode = Mode::kOff; break;
-    }
+    const Mode mode = select_mode(mpc_fresh, &fallback);
+    const Setpoint sp = setpoint(mode, fallback, s);
+    const bool active = mode == Mode::kHover || mode == Mode::kMpc;
+    const Actuation act = active ? track(sp, s) : idle(mode);
+    last_mode_ = mode;
+    motor_moment_nm_ = act.mix.achieved.tail<3>();
+    publish_motor_thrust(now, act.mix, mode, fallback);
+    publish_rate_setpoint(now, sp, act, active);
+  }
 
-    const Eigen::Quaterniond q(s.q[0], s.q[1], s.q[2], s.q[3]);
-    const Eigen::Vector3d rate(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
-                               s.angular_velocity_radps[2]);
-    Eigen::Vector3d rate_sp = Eigen::Vector3d::Zero();
-    double thrust_acc_sp = 0.0;
+  // The commander's control source; MPC commands that are stale fall back to hover.
+  Mode select_mode(bool mpc_fresh, bool* fallback) const {
+    switch (status_.control_source) {
+      case CommanderStatus::CONTROL_MOTORS_OFF: return Mode::kOff;
+      case CommanderStatus::CONTROL_IDLE: return Mode::kIdle;
+      case CommanderStatus::CONTROL_HOVER: return Mode::kHover;
+      case CommanderStatus::CONTROL_MPC:
+        *fallback = !mpc_fresh;
+        return mpc_fresh ? Mode::kMpc : Mode::kHover;
+      default: return Mode::kOff;
+    }
+  }
+
+  Setpoint setpoint(Mode mode, bool fallback, const msg::VehicleState& s) {
+    Setpoint sp;
     if (mode == Mode::kHover) {
+      const Eigen::Quaterniond q(s.q[0], s.q[1], s.q[2], s.q[3]);
       if (last_mode_ != Mode::kHover) hover_.reset(q.normalized(), s.position_m[2]);
       rate_control::HoverInput hi;
       hi.attitude = q;
@@ -123,61 +144,69 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       hi.vertical_speed_down_sp_mps = static_cast<double>(status_.vertical_speed_down_mps);
       hi.near_ground = status_.nav_state == CommanderStatus::NAV_LAND && in_ground_band(s);
       const rate_control::HoverOutput ho = hover_.update(hi);
-      rate_sp = ho.rate_sp_rad_s;
-      thrust_acc_sp = ho.thrust_accel_sp_mps2;
-      source = fallback ? msg::RateSetpoint::SOURCE_HOVER_FALLBACK
-                        : msg::RateSetpoint::SOURCE_TAKEOFF_LAND;
+      sp.rate_sp_rad_s = ho.rate_sp_rad_s;
+      sp.thrust_acc_sp_mps2 = ho.thrust_accel_sp_mps2;
+      sp.source = fallback ? msg::RateSetpoint::SOURCE_HOVER_FALLBACK
+                           : msg::RateSetpoint::SOURCE_TAKEOFF_LAND;
       if (fallback) ++fallback_cycles_;
     } else if (mode == Mode::kMpc) {
-      rate_sp = Eigen::Vector3d(cmd_.angular_velocity_radps[0], cmd_.angular_velocity_radps[1],
-                                cmd_.angular_velocity_radps[2]);
-      thrust_acc_sp = cmd_.thrust_acc_mps2;
-      source = msg::RateSetpoint::SOURCE_MPC;
+      sp.rate_sp_rad_s =
+          Eigen::Vector3d(cmd_.angular_velocity_radps[0], cmd_.angular_velocity_radps[1],
+                          cmd_.angular_velocity_radps[2]);
+      sp.thrust_acc_sp_mps2 = cmd_.thrust_acc_mps2;
+      sp.source = msg::RateSetpoint::SOURCE_MPC;
     }
+    return sp;
+  }
 
-    mixer::MixerOutput out{};
-    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-    double thrust_n = 0.0;
-    const bool active = mode == Mode::kHover || mode == Mode::kMpc;
-    if (active) {
-      if (last_mode_ != Mode::kHover && last_mode_ != Mode::kMpc) {
-        rate_.reset();
-        observer_.reset();
-        thrust_.reset(s.specific_force_mps2[0]);
-      }
-      rate_control::RateControlInput ri;
-      ri.rate_sp_rad_s = rate_sp;
-      ri.rate_rad_s = rate;
-      ri.saturation = saturation_;
-      // Near the ground in take-off and landing the observer is held at zero: a vehicle resting
-      // on its tail does not turn, so the moment it would learn is the ground's reaction, which
-      // disappears at lift-off (measured: -1.5 N m after a touchdown).
-      const bool near_ground = (status_.nav_state == CommanderStatus::NAV_TAKEOFF ||
-                                status_.nav_state == CommanderStatus::NAV_LAND) &&
-                               in_ground_band(s);
-      if (near_ground) observer_.reset();
-      ri.external_moment_nm =
-          near_ground ? Eigen::Vector3d::Zero() : observer_.update(rate, motor_moment_nm_);
-      const rate_control::RateControlOutput ro = rate_.update(ri);
-      rate_control::ThrustControlInput ti;
-      ti.thrust_accel_sp_mps2 = thrust_acc_sp;
-      ti.specific_force_x_mps2 = s.specific_force_mps2[0];
-      ti.saturation = saturation_;
-      const rate_control::ThrustControlOutput to = thrust_.update(ti);
-      if (ro.input_invalid || to.input_invalid) ++invalid_inputs_;
-      moment = ro.moment_nm;
-      thrust_n = to.thrust_n;
-      out = mixer_.mix(mixer::Wrench(thrust_n, moment.x(), moment.y(), moment.z()));
-      saturation_ = out.saturation;
-    } else {
-      saturation_ = {};
-      const double idle = mode == Mode::kIdle ? mixer_cfg_.min_thrust_n : 0.0;
-      out.thrust_n.setConstant(idle);
-      out.achieved = mixer_.effectiveness() * out.thrust_n;
+  // Hover or MPC: rate and thrust loops, moment observer, mixer.
+  Actuation track(const Setpoint& sp, const msg::VehicleState& s) {
+    const Eigen::Vector3d rate(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
+                               s.angular_velocity_radps[2]);
+    if (last_mode_ != Mode::kHover && last_mode_ != Mode::kMpc) {
+      rate_.reset();
+      observer_.reset();
+      thrust_.reset(s.specific_force_mps2[0]);
     }
-    last_mode_ = mode;
-    motor_moment_nm_ = out.achieved.tail<3>();
+    rate_control::RateControlInput ri;
+    ri.rate_sp_rad_s = sp.rate_sp_rad_s;
+    ri.rate_rad_s = rate;
+    ri.saturation = saturation_;
+    // Near the ground in take-off and landing the observer is held at zero: a vehicle resting
+    // on its tail does not turn, so the moment it would learn is the ground's reaction, which
+    // disappears at lift-off (measured: -1.5 N m after a touchdown).
+    const bool near_ground = (status_.nav_state == CommanderStatus::NAV_TAKEOFF ||
+                              status_.nav_state == CommanderStatus::NAV_LAND) &&
+                             in_ground_band(s);
+    if (near_ground) observer_.reset();
+    ri.external_moment_nm =
+        near_ground ? Eigen::Vector3d::Zero() : observer_.update(rate, motor_moment_nm_);
+    const rate_control::RateControlOutput ro = rate_.update(ri);
+    rate_control::ThrustControlInput ti;
+    ti.thrust_accel_sp_mps2 = sp.thrust_acc_sp_mps2;
+    ti.specific_force_x_mps2 = s.specific_force_mps2[0];
+    ti.saturation = saturation_;
+    const rate_control::ThrustControlOutput to = thrust_.update(ti);
+    if (ro.input_invalid || to.input_invalid) ++invalid_inputs_;
+    Actuation act;
+    act.moment_nm = ro.moment_nm;
+    act.thrust_n = to.thrust_n;
+    act.mix = mixer_.mix(
+        mixer::Wrench(act.thrust_n, act.moment_nm.x(), act.moment_nm.y(), act.moment_nm.z()));
+    saturation_ = act.mix.saturation;
+    return act;
+  }
 
+  // Motors off or idling: no loop runs, every motor at the same thrust.
+  Actuation idle(Mode mode) {
+    saturation_ = {};
+    Actuation act;
+    act.mix.thrust_n.setConstant(mode == Mode::kIdle ? mixer_cfg_.min_thrust_n : 0.0);
+    act.mix.achieved = mixer_.effectiveness() * act.mix.thrust_n;
+    return act;
+  }
+
+  void publish_motor_thrust(uint64_t now, const mixer::MixerOutput& out, Mode mode, bool fallback) {
     msg::MotorThrust am{};
     am.timestamp = now;
     for (int i = 0; i < 4; ++i) {
@@ -192,17 +221,19 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
     am.armed = mode != Mode::kOff;
     am.fallback_active = fallback;
     motors_pub_.publish(am);
+  }
 
+  void publish_rate_setpoint(uint64_t now, const Setpoint& sp, const Actuation& act, bool active) {
     msg::RateSetpoint rs{};
     rs.timestamp = now;
     for (int i = 0; i < 3; ++i) {
-      rs.angular_velocity_radps[i] = static_cast<float>(rate_sp[i]);
-      rs.moment_nm[i] = static_cast<float>(moment[i]);
+      rs.angular_velocity_radps[i] = static_cast<float>(sp.rate_sp_rad_s[i]);
+      rs.moment_nm[i] = static_cast<float>(act.moment_nm[i]);
       rs.external_moment_nm[i] = static_cast<float>(active ? observer_.estimate()[i] : 0.0);
     }
-    rs.thrust_n = static_cast<float>(thrust_n);
-    rs.thrust_acc_mps2 = static_cast<float>(thrust_acc_sp);
-    rs.source = source;
+    rs.thrust_n = static_cast<float>(act.thrust_n);
+    rs.thrust_acc_mps2 = static_cast<float>(sp.thrust_acc_sp_mps2);
+    rs.source = sp.source;
     setpoint_pub_.publish(rs);
   }
 
