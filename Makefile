@@ -6,6 +6,7 @@
 #   make bench           the Google Benchmark suite (JSON in build/sitl_default/bench.json)
 #   make experiments     the paper's experiments (benchmark, wind, transition) into docs/results
 #   make format          clang-format the tree
+#   make param-docs      docs/parameters.md from the module.yaml files
 #   make test-sanitize   the test suite under ASan + UBSan (clang tree build/sanitize)
 #   make fuzz            every libFuzzer target for FUZZ_SECONDS each (same tree)
 #   make <board>         build a board and its image, e.g. make companion_aarch64 (boards/companion/aarch64.conf)
@@ -29,7 +30,7 @@ CROSS_BOARD ?= companion/aarch64
 # What `make sitl` builds: the SITL program and the ULog tool its figures are made with.
 SITL_TARGETS := apflight_sitl apflight_ulog_tool
 
-.PHONY: all setup setup-flight configure configure-sitl build test sitl bench experiments format clean configure-sanitize test-sanitize fuzz $(BOARD_TARGETS)
+.PHONY: all setup setup-flight configure configure-sitl build test sitl bench experiments param-docs format clean configure-sanitize test-sanitize fuzz $(BOARD_TARGETS)
 
 all: build
 
@@ -85,6 +86,11 @@ bench: build
 experiments: build
 	@for e in benchmark wind wind-circuits; do $(BUILD_DIR)/bin/apflight-experiments $$e --build $(BUILD_DIR) $(EXPERIMENTS_ARGS) || exit 1; done
 	@for a in phi_theory ma_bspline lyu_global; do $(BUILD_DIR)/bin/apflight-experiments transition --build $(BUILD_DIR) --airframe $$a $(EXPERIMENTS_ARGS) || exit 1; done
+
+# docs/parameters.md from the module.yaml files (the build writes it into the build tree).
+param-docs:
+	@test -f $(BUILD_DIR)/CMakeCache.txt || { echo "no configured tree in $(BUILD_DIR): run make sitl or make build first" >&2; exit 1; }
+	@cmake --build $(BUILD_DIR) --target apflight_param_gen && cp $(BUILD_DIR)/docs/parameters.md docs/parameters.md
 
 format:
 	@git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format -i

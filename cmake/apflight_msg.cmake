@@ -20,14 +20,19 @@ if(APFLIGHT_MSG_FILES)
   add_custom_target(apflight_msg_gen DEPENDS ${APFLIGHT_MSG_OUTPUTS})
 endif()
 
-# Parameter generation: every module.yaml under src/modules and sitl -> the parameter table.
+# Parameter generation: every module.yaml under src/modules and sitl -> the parameter table, and
+# the parameter reference (as PX4's is) into the build tree: `make param-docs` copies it to
+# docs/parameters.md, and ctest docs_parameters fails while the checked-in copy differs from it.
 file(GLOB APFLIGHT_PARAM_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/modules/*/module.yaml ${CMAKE_SOURCE_DIR}/sitl/*/module.yaml)
 list(SORT APFLIGHT_PARAM_FILES)
-set(APFLIGHT_PARAM_OUTPUTS ${APFLIGHT_GENERATED_DIR}/apflight/param/param_table.hpp ${APFLIGHT_GENERATED_DIR}/apflight/param/param_table.cpp)
+set(APFLIGHT_PARAM_DOC ${CMAKE_BINARY_DIR}/docs/parameters.md)
+set(APFLIGHT_PARAM_OUTPUTS ${APFLIGHT_GENERATED_DIR}/apflight/param/param_table.hpp ${APFLIGHT_GENERATED_DIR}/apflight/param/param_table.cpp
+  ${APFLIGHT_PARAM_DOC})
 add_custom_command(
   OUTPUT ${APFLIGHT_PARAM_OUTPUTS}
-  COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/param_gen.py --out ${APFLIGHT_GENERATED_DIR} ${APFLIGHT_PARAM_FILES}
+  COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/param_gen.py --out ${APFLIGHT_GENERATED_DIR}
+          --markdown ${APFLIGHT_PARAM_DOC} ${APFLIGHT_PARAM_FILES}
   DEPENDS ${CMAKE_SOURCE_DIR}/tools/param_gen.py ${APFLIGHT_PARAM_FILES}
-  COMMENT "Generating the parameter table"
+  COMMENT "Generating the parameter table and reference"
   VERBATIM)
 add_custom_target(apflight_param_gen DEPENDS ${APFLIGHT_PARAM_OUTPUTS})

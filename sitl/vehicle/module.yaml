@@ -7,7 +7,9 @@ parameters:
     min: 400.0
     max: 20000.0
     unit: Hz
-    description: Physics step rate of the plant; a multiple of the 400 Hz IMU rate (800 Hz - every 2nd step - is within 1e-4 m of a fine RK4 reference over a 3 s manoeuvre; 2 kHz within 3e-5 m at twice the cost).
+    description:
+      short: "Physics step rate of the plant."
+      long: "A multiple of the 400 Hz IMU rate. 800 Hz stays within 1e-4 m of a fine RK4 reference over a 3 s manoeuvre; 2 kHz within 3e-5 m at twice the cost."
   SIM_MASS:
     type: float
     default: 2.0
@@ -69,7 +71,9 @@ parameters:
     min: 0.01
     max: 1.0
     unit: m
-    description: "Plant truth. Motor displacement toward the belly d_z. 0.3 m (upper and lower motor pairs 0.6 m apart), our stand-in for the paper's inclined motor layout that makes the aerodynamic moment negligible. With 0.2 m the lyu_global pitching moment (q Cm, up to 2.8 N m at 12 m/s) holds two motors at idle in level flight, which costs the x_b (roll) and pitch-up authority (level-turn sideslip 7 deg, backward transition 1.9 m MaxAE; docs/control.md); with 0.1 m it exceeds the authority outright."
+    description:
+      short: "Plant truth. Motor displacement toward the belly d_z."
+      long: "The upper and lower motor pairs are 2 d_z apart. The default stands in for the paper's inclined motor layout, which makes the aerodynamic pitching moment negligible; smaller values leave less pitch-up and x_b authority in level flight (docs/control.md). The firmware's value is VEH_ARM_Z."
   SIM_CM:
     type: float
     default: 0.016

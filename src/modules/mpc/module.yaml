@@ -33,7 +33,9 @@ parameters:
     min: -2.0
     max: 2.0
     unit: 1/(m rad)
-    description: Gain kappa of the c_z model dc_z/dt = kappa * alpha_dot. With MPC_KAPPA_EST = 1 only the fallback while no slope is learnt around the current alpha (hover, the first transition). -0.1 damps the pitch limit cycle seen with -0.03 and 0 on phi_theory (SITL sweep).
+    description:
+      short: "Gain kappa of the c_z model dc_z/dt = kappa * alpha_dot."
+      long: "With MPC_KAPPA_EST on, only the fallback while no slope is learnt around the current alpha (hover, the first transition). Values closer to 0 let the pitch loop oscillate (docs/control.md)."
   MPC_KAPPA_EST:
     type: bool
     default: true
@@ -43,7 +45,8 @@ parameters:
     default: 1.0
     min: 0.1
     max: 10.0
-    description: Factor on the learnt slope (1 = the slope itself; docs/control.md for the sweep).
+    description:
+      short: "Factor on the learnt slope (1 = the slope itself)."
   MPC_KAPPA_LO:
     type: float
     default: -0.3
@@ -57,7 +60,9 @@ parameters:
     min: -2.0
     max: 0.0
     unit: 1/(m rad)
-    description: Least negative kappa taken from the learnt slope (on a post-stall plateau the slope is ~0 and alpha would no longer change the modelled force; kappa 0 flew 40 deg sideslip).
+    description:
+      short: "Least negative kappa taken from the learnt slope."
+      long: "Keeps kappa away from 0 on a post-stall plateau, where the learnt slope is about 0 and alpha would no longer change the modelled force (the vehicle then flies with a large sideslip)."
   MPC_QP_XY:
     type: float
     default: 15.0
@@ -71,7 +76,9 @@ parameters:
     min: 0.0
     max: 1000.0
     unit: 1/m^2
-    description: Position weight, down. Table I has 10; 80 holds height through the backward transition of lifting airframes (lyu_global climbed ~2 m at 14 m/s).
+    description:
+      short: "Position weight, down."
+      long: "Higher than the paper's Table I value (10) so that lifting airframes hold their height through the backward transition."
   MPC_QV:
     type: float
     default: 1.0
@@ -118,7 +125,9 @@ parameters:
     min: 0.1
     max: 10.0
     unit: rad/s
-    description: Body-rate bound about y_b. Table I has 2.5; 3.5 lets the backward transition pitch up in time at 14 m/s.
+    description:
+      short: "Body-rate bound about y_b."
+      long: "Higher than the paper's Table I value (2.5 rad/s) so that the backward transition pitches up in time at 14 m/s."
   MPC_OMZ_MAX:
     type: float
     default: 1.5

@@ -7,7 +7,9 @@ parameters:
     min: 1.0
     max: 500.0
     unit: 1/s
-    description: Body-rate proportional gain (angular acceleration per rate error), all axes. 80-100 remove a pitch limit cycle of the MPC + rate loop seen at 45 (SITL sweep; 25 crashes); 80 keeps the 0.5 rad/s step overshoot at 14 % (21 % at 100).
+    description:
+      short: "Body-rate proportional gain (angular acceleration per rate error), all axes."
+      long: "Lower gains let the MPC and the rate loop oscillate in pitch (a limit cycle near 45, a crash at 25); higher gains raise the overshoot of a 0.5 rad/s rate step (14 % at 80, 21 % at 100)."
   RC_KI:
     type: float
     default: 100.0
@@ -96,7 +98,9 @@ parameters:
     min: 0.0
     max: 100.0
     unit: Hz
-    description: "Cutoff of the external-moment observer (rate loop; J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed, subtracted from the moment demand; held at zero within RC_HOV_GND_H of the ground in take-off and landing). 0 turns it off. It cancels the airframe's aerodynamic pitch stiffness, so it needs the MPC's kappa to fit the airframe (MPC_KAPPA_EST): with the constant kappa -0.1 lyu_global's 12 m/s level flight swung alpha 13-44 deg (docs/control.md)."
+    description:
+      short: "Cutoff of the external-moment observer of the rate loop; 0 turns it off."
+      long: "The observer (J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed) is subtracted from the moment demand and held at zero within RC_HOV_GND_H of the ground in take-off and landing. It cancels the airframe's aerodynamic pitch stiffness, so it needs the MPC's kappa to fit the airframe (MPC_KAPPA_EST on): with a constant kappa the angle of attack swings widely in level flight (docs/control.md)."
   RC_DOB_LIM:
     type: float
     default: 3.0

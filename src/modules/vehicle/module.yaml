@@ -45,7 +45,9 @@ parameters:
     min: 0.01
     max: 2.0
     unit: m
-    description: "Motor displacement toward the belly d_z. 0.3 m (upper and lower motor pairs 0.6 m apart), our stand-in for the paper's inclined motor layout that makes the aerodynamic moment negligible. With 0.2 m the lyu_global pitching moment (q Cm, up to 2.8 N m at 12 m/s) holds two motors at idle in level flight, which costs the x_b (roll) and pitch-up authority (level-turn sideslip 7 deg, backward transition 1.9 m MaxAE; docs/control.md); with 0.1 m it exceeds the authority outright."
+    description:
+      short: "Motor displacement toward the belly d_z."
+      long: "The upper and lower motor pairs are 2 d_z apart. The default stands in for the paper's inclined motor layout, which makes the aerodynamic pitching moment negligible; smaller values leave less pitch-up and x_b authority in level flight (docs/control.md). Must match the airframe (SIM_ARM_Z in the SITL)."
   VEH_CM:
     type: float
     default: 0.016
