@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "bus/field_vector.hpp"
 #include "trajectory_msg/trajectory_msg.hpp"
 
 namespace apflight::gcs {
@@ -179,8 +180,7 @@ class Flight {
     say("holding after take-off");
     if (!settle(o_.settle_s)) return false;
 
-    const Eigen::Vector3d hold(link_.status.hold_position_m[0], link_.status.hold_position_m[1],
-                               link_.status.hold_position_m[2]);
+    const Eigen::Vector3d hold = msg::to_eigen(link_.status.hold_position_m);
     flown_ = translated(traj_, hold - traj_.position(0.0));
     msg::Trajectory m{};
     const uint32_t id = static_cast<uint32_t>(monotonic_us() & 0x7fffffffu) | 1u;

@@ -7,6 +7,7 @@
 
 #include "apflight/msg/vehicle_command.hpp"
 #include "apflight_sitl/flight_operator.hpp"
+#include "bus/field_vector.hpp"
 #include "commander/commander.hpp"
 #include "constants/constants.hpp"
 #include "ekf/ekf_config.hpp"
@@ -361,10 +362,7 @@ void FaultInjector::track_estimator(Fault& f, const FaultObservation& obs, doubl
 void FaultInjector::step(const FaultObservation& obs, sitl::SitlVehicle* vehicle,
                          FlightOperator* op) {
   const double err = obs.have_estimate
-                         ? (Eigen::Vector3d(obs.estimate.position_m[0], obs.estimate.position_m[1],
-                                            obs.estimate.position_m[2]) -
-                            obs.true_position_m)
-                               .norm()
+                         ? (msg::to_eigen(obs.estimate.position_m) - obs.true_position_m).norm()
                          : 0.0;
   // A new failsafe transition is charged to the most recently injected fault.
   const bool new_transition = obs.status.transition_count != last_transition_count_;

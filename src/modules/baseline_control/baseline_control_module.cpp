@@ -16,6 +16,7 @@
 
 #include "aero/airframe_loader.hpp"
 #include "apflight/msg/topics.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
 #include "cascaded_pid/cascaded_pid.hpp"
 #include "flatness/flatness.hpp"
@@ -159,8 +160,8 @@ class BaselineControlModule final : public module::Module, public wq::WorkItem {
       topics_.publish_invalid_command(now);
       return;
     }
-    const Eigen::Vector3d p(s.position_m[0], s.position_m[1], s.position_m[2]);
-    const Eigen::Vector3d v(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
+    const Eigen::Vector3d p = msg::to_eigen(s.position_m);
+    const Eigen::Vector3d v = msg::to_eigen(s.velocity_mps);
     const Eigen::Quaterniond q = Eigen::Quaterniond(s.q[0], s.q[1], s.q[2], s.q[3]).normalized();
     msg::RateSetpoint rs{};
     const bool in_control = setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "apflight/msg/topics.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
 #include "commander/battery_warning.hpp"
 #include "commander/commander.hpp"
@@ -139,10 +140,8 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     s.estimate_valid =
         have_state && state_.attitude_valid && state_.velocity_valid && state_.position_valid;
     s.dead_reckoning = state_.dead_reckoning;
-    s.position_ned_m =
-        Eigen::Vector3d(state_.position_m[0], state_.position_m[1], state_.position_m[2]);
-    s.velocity_ned_mps =
-        Eigen::Vector3d(state_.velocity_mps[0], state_.velocity_mps[1], state_.velocity_mps[2]);
+    s.position_ned_m = msg::to_eigen(state_.position_m);
+    s.velocity_ned_mps = msg::to_eigen(state_.velocity_mps);
     msg::MpcStatus ms{};
     msg::MpcCommand mc{};
     const bool have_status = mpc_status_sub_.copy(&ms);
@@ -154,9 +153,7 @@ class CommanderModule final : public module::Module, public wq::WorkItem {
     if (trajectory_sub_.update(&trajectory_)) adopt_handover(now);
     if (trajectory_.piece_count > 0) {
       s.trajectory_loaded = trajectory_.piece_count > 0;
-      s.trajectory_start_ned_m =
-          Eigen::Vector3d(trajectory_.start_position_m[0], trajectory_.start_position_m[1],
-                          trajectory_.start_position_m[2]);
+      s.trajectory_start_ned_m = msg::to_eigen(trajectory_.start_position_m);
     }
     if (commander_.state() == State::kMission) {
       double total_s = 0.0;

@@ -12,6 +12,7 @@
 #include "aero_estimator/cz_estimator.hpp"
 #include "aero_estimator/cz_slope_estimator.hpp"
 #include "apflight/msg/topics.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
 #include "ekf/ekf.hpp"
 #include "module/module.hpp"
@@ -65,10 +66,6 @@ static_assert(msg::EstimatorStatus::HEALTH_OK == static_cast<int>(ekf::EkfHealth
               msg::EstimatorStatus::HEALTH_DEGRADED ==
                   static_cast<int>(ekf::EkfHealth::kDegraded) &&
               msg::EstimatorStatus::HEALTH_INVALID == static_cast<int>(ekf::EkfHealth::kInvalid));
-
-Eigen::Vector3d vec3(const double* a) {
-  return Eigen::Vector3d(a[0], a[1], a[2]);
-}
 
 }  // namespace
 
@@ -126,10 +123,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
       if (!use_truth_) {
         ekf::ImuSample s;
         s.time_us = imu.timestamp_sample;
-        s.gyro_radps =
-            Eigen::Vector3f(imu.gyro_radps[0], imu.gyro_radps[1], imu.gyro_radps[2]).cast<double>();
-        s.accel_mps2 =
-            Eigen::Vector3f(imu.accel_mps2[0], imu.accel_mps2[1], imu.accel_mps2[2]).cast<double>();
+        s.gyro_radps = msg::to_eigen(imu.gyro_radps).cast<double>();
+        s.accel_mps2 = msg::to_eigen(imu.accel_mps2).cast<double>();
         s.accel_clipped = (imu.clip_mask & kAccelClipBits) != 0;
         // Aiding samples that arrived since the last IMU sample go in first (time-ordered buffers).
         push_aiding();
@@ -148,7 +143,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
     } else {
       publish_estimate(imu);
     }
-    const Eigen::Vector3d air_velocity = vec3(last_state_.velocity_mps) - update_wind(last_state_);
+    const Eigen::Vector3d air_velocity =
+        msg::to_eigen(last_state_.velocity_mps) - update_wind(last_state_);
     publish_aero(last_state_, air_velocity);
   }
 
@@ -160,8 +156,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
       wind_.add_airspeed_sample(static_cast<double>(as.indicated_airspeed_mps));
     wind_estimator::WindInput in;
     in.attitude = Eigen::Quaterniond(v.q[0], v.q[1], v.q[2], v.q[3]);
-    in.velocity_ned_mps = vec3(v.velocity_mps);
-    in.specific_force_b_mps2 = vec3(v.specific_force_mps2);
+    in.velocity_ned_mps = msg::to_eigen(v.velocity_mps);
+    in.specific_force_b_mps2 = msg::to_eigen(v.specific_force_mps2);
     in.state_valid = v.attitude_valid && v.velocity_valid;
     wind_.add_imu_sample(in);
     const wind_estimator::WindEstimate& e = wind_.estimate();
@@ -230,9 +226,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
       if (g.fix_type < msg::SensorGnss::FIX_3D) continue;
       ekf::GnssSample s;
       s.time_us = g.timestamp_sample;
-      s.pos_ned_m = Eigen::Vector3d(g.position_m[0], g.position_m[1], g.position_m[2]);
-      s.vel_ned_mps =
-          Eigen::Vector3f(g.velocity_mps[0], g.velocity_mps[1], g.velocity_mps[2]).cast<double>();
+      s.pos_ned_m = msg::to_eigen(g.position_m);
+      s.vel_ned_mps = msg::to_eigen(g.velocity_mps).cast<double>();
       s.pos_std_m.setConstant(static_cast<double>(g.position_std_m));
       s.vel_std_mps.setConstant(static_cast<double>(g.velocity_std_mps));
       ekf_.push_gnss(s);
@@ -244,8 +239,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
     while (mag_sub_.update(&m)) {
       ekf::MagSample s;
       s.time_us = m.timestamp_sample;
-      s.field_body =
-          Eigen::Vector3f(m.field_gauss[0], m.field_gauss[1], m.field_gauss[2]).cast<double>();
+      s.field_body = msg::to_eigen(m.field_gauss).cast<double>();
       ekf_.push_mag(s);
     }
   }

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "apflight/msg/topics.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
 #include "mavlink/commands.hpp"
 #include "mavlink/frame.hpp"
@@ -546,8 +547,7 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
       broadcast(r, now);
     }
     if (cs.nav_state == CS::NAV_HOLD) {
-      mission_.set_start(
-          Eigen::Vector3d(cs.hold_position_m[0], cs.hold_position_m[1], cs.hold_position_m[2]));
+      mission_.set_start(msg::to_eigen(cs.hold_position_m));
     } else {
       mission_.set_start(std::nullopt);
     }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "bus/field_vector.hpp"
 #include "time/clock.hpp"
 #include "vehicle/vehicle_params.hpp"
 
@@ -37,26 +38,19 @@ void VehicleViewReader::read(uint64_t now_us, mavlink::VehicleView* v) {
   const bool have_state = fresh(state_.timestamp, now_us);
   v->state_valid = have_state && state_.attitude_valid && state_.position_valid;
   if (have_state) {
-    v->position_ned_m =
-        Eigen::Vector3d(state_.position_m[0], state_.position_m[1], state_.position_m[2]);
-    v->velocity_ned_mps =
-        Eigen::Vector3d(state_.velocity_mps[0], state_.velocity_mps[1], state_.velocity_mps[2]);
+    v->position_ned_m = msg::to_eigen(state_.position_m);
+    v->velocity_ned_mps = msg::to_eigen(state_.velocity_mps);
     const Eigen::Quaterniond q(state_.q[0], state_.q[1], state_.q[2], state_.q[3]);
     if (std::isfinite(q.norm()) && q.norm() > 0.5) v->body_to_ned = q.normalized();
-    v->rates_body_radps =
-        Eigen::Vector3d(state_.angular_velocity_radps[0], state_.angular_velocity_radps[1],
-                        state_.angular_velocity_radps[2]);
+    v->rates_body_radps = msg::to_eigen(state_.angular_velocity_radps);
   }
   gnss_sub_.copy(&gnss_);
   v->gnss.present = fresh(gnss_.timestamp, now_us);
   v->gnss.fix_type = gnss_.fix_type;
   v->gnss.satellites = gnss_.satellites_used;
   v->gnss.sample_us = gnss_.timestamp_sample;
-  v->gnss.position_ned_m =
-      Eigen::Vector3d(gnss_.position_m[0], gnss_.position_m[1], gnss_.position_m[2]);
-  v->gnss.velocity_ned_mps =
-      Eigen::Vector3f(gnss_.velocity_mps[0], gnss_.velocity_mps[1], gnss_.velocity_mps[2])
-          .cast<double>();
+  v->gnss.position_ned_m = msg::to_eigen(gnss_.position_m);
+  v->gnss.velocity_ned_mps = msg::to_eigen(gnss_.velocity_mps).cast<double>();
   v->gnss.position_std_m = static_cast<double>(gnss_.position_std_m);
   airspeed_sub_.copy(&airspeed_);
   v->airspeed_present = fresh(airspeed_.timestamp, now_us);

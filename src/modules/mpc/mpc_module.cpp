@@ -23,6 +23,7 @@
 #include "aero_estimator/cz_slope_estimator.hpp"
 #include "aero_estimator/low_speed_disturbance.hpp"
 #include "apflight/msg/topics.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
 #include "constants/constants.hpp"
 #include "flatness/flatness.hpp"
@@ -150,11 +151,10 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     }
 
     mpc::MpcState ms;
-    ms.position_m = Eigen::Vector3d(s.position_m[0], s.position_m[1], s.position_m[2]);
-    ms.velocity_mps = Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
+    ms.position_m = msg::to_eigen(s.position_m);
+    ms.velocity_mps = msg::to_eigen(s.velocity_mps);
     ms.attitude = Eigen::Quaterniond(s.q[0], s.q[1], s.q[2], s.q[3]).normalized();
-    ms.body_rate_radps = Eigen::Vector3d(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
-                                         s.angular_velocity_radps[2]);
+    ms.body_rate_radps = msg::to_eigen(s.angular_velocity_radps);
     msg::AeroEstimate ae{};
     const bool have_aero = aero_sub_.copy(&ae) && ae.valid;
     ms.cz_per_m = have_aero ? ae.c_z : 0.0;
@@ -168,10 +168,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       slope.slope_per_m_rad = ae.cz_alpha_slope_per_m_rad;
       mpc_.set_cz_alpha_gain(aero_estimator::mpc_kappa(slope, kappa_schedule_));
     }
-    mpc_.set_external_acceleration(
-        disturbance_.update(Eigen::Vector3d(s.specific_force_mps2[0], s.specific_force_mps2[1],
-                                            s.specific_force_mps2[2]),
-                            ms.attitude, air_velocity, ms.cz_per_m));
+    mpc_.set_external_acceleration(disturbance_.update(msg::to_eigen(s.specific_force_mps2),
+                                                       ms.attitude, air_velocity, ms.cz_per_m));
 
     const uint64_t t0 = time::wall_ns();
     // f_c is not measured: while the MPC flies, it comes from its own previous solution (the
@@ -184,9 +182,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     if (!mpc_.initialized() || !mpc_in_control) {
       msg::MotorThrust am{};
       Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * kGravity_mps2 / 4.0);
-      if (motors_sub_.copy(&am) && am.armed)
-        f = Eigen::Vector4f(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3])
-                .cast<double>();
+      if (motors_sub_.copy(&am) && am.armed) f = msg::to_eigen(am.thrust_n).cast<double>();
       if (!mpc_.initialized())
         hold_yb_ =
             horizontal_unit(ms.attitude * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY());
@@ -245,8 +241,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   Eigen::Vector3d model_wind() {
     msg::WindEstimate w{};
     if (!wind_sub_.copy(&w)) return Eigen::Vector3d::Zero();
-    const Eigen::Vector3d v(w.model_wind_ned_mps[0], w.model_wind_ned_mps[1],
-                            w.model_wind_ned_mps[2]);
+    const Eigen::Vector3d v = msg::to_eigen(w.model_wind_ned_mps);
     if (!v.allFinite() || !(v.norm() <= param::get(param::Id::WND_MAX)))
       return Eigen::Vector3d::Zero();
     return v;

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "apflight/msg/topics.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
 #include "mission_planner/mission_planner.hpp"
 #include "module/module.hpp"
@@ -92,8 +93,7 @@ class PlannerModule final : public module::Module, public wq::WorkItem {
                          : mission_planner::RequestKind::kMission;
     const size_t n = std::min<size_t>(m.text_length, sizeof(m.scenario_yaml));
     p.request.scenario_yaml.assign(m.scenario_yaml, strnlen(m.scenario_yaml, n));
-    p.request.target_ned_m =
-        Eigen::Vector3d(m.target_ned_m[0], m.target_ned_m[1], m.target_ned_m[2]);
+    p.request.target_ned_m = msg::to_eigen(m.target_ned_m);
     if (m.kind > MissionRequest::KIND_RETURN) p.kind = 255;  // refused in handle()
     return p;
   }
@@ -164,8 +164,7 @@ class PlannerModule final : public module::Module, public wq::WorkItem {
           static_cast<double>(static_cast<int64_t>(now - status_.mission_start_us)) * 1e-6;
       active.handover_s = active.now_s + static_cast<double>(lead_us) * 1e-6;
     }
-    const Eigen::Vector3d hold(status_.hold_position_m[0], status_.hold_position_m[1],
-                               status_.hold_position_m[2]);
+    const Eigen::Vector3d hold = msg::to_eigen(status_.hold_position_m);
     const mission_planner::Outcome o = mp_.plan(p.request, active, hold);
     if (!o.ok) return refuse(p, o.reason.c_str(), o.plan_ms);
     if (in_mission) {

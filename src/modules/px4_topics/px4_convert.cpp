@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "bus/field_vector.hpp"
 #include "constants/constants.hpp"
 
 namespace apflight::px4_topics {
@@ -62,8 +63,7 @@ msg::VehicleLocalPosition local_position(const msg::VehicleState& s, const Home&
   p.z_deriv = p.vz;
   // NED acceleration from the specific force in B: a = R f + g.
   const Eigen::Quaterniond q = quat(s.q);
-  const Eigen::Vector3d f_b(s.specific_force_mps2[0], s.specific_force_mps2[1],
-                            s.specific_force_mps2[2]);
+  const Eigen::Vector3d f_b = msg::to_eigen(s.specific_force_mps2);
   const Eigen::Vector3d a = q * f_b + Eigen::Vector3d(0.0, 0.0, kGravity_mps2);
   p.ax = static_cast<float>(a.x());
   p.ay = static_cast<float>(a.y());
@@ -117,8 +117,7 @@ msg::VehicleAngularVelocity angular_velocity(const msg::VehicleState& s) {
   msg::VehicleAngularVelocity w{};
   w.timestamp = s.timestamp;
   w.timestamp_sample = s.timestamp_sample;
-  const Eigen::Vector3d w_b(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
-                            s.angular_velocity_radps[2]);
+  const Eigen::Vector3d w_b = msg::to_eigen(s.angular_velocity_radps);
   store(multicopter_axes(w_b), w.xyz);
   return w;
 }
@@ -127,9 +126,7 @@ msg::VehicleRatesSetpoint rates_setpoint(const msg::RateSetpoint& r, double max_
   msg::VehicleRatesSetpoint v{};
   v.timestamp = r.timestamp;
   const Eigen::Vector3d w_m =
-      multicopter_axes(Eigen::Vector3f(r.angular_velocity_radps[0], r.angular_velocity_radps[1],
-                                       r.angular_velocity_radps[2])
-                           .cast<double>());
+      multicopter_axes(msg::to_eigen(r.angular_velocity_radps).cast<double>());
   v.roll = static_cast<float>(w_m.x());
   v.pitch = static_cast<float>(w_m.y());
   v.yaw = static_cast<float>(w_m.z());

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "apflight/msg/topics.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
 #include "mixer/mixer.hpp"
 #include "module/module.hpp"
@@ -134,8 +135,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
       if (last_mode_ != Mode::kHover) hover_.reset(q.normalized(), s.position_m[2]);
       rate_control::HoverInput hi;
       hi.attitude = q;
-      hi.velocity_ned_mps =
-          Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
+      hi.velocity_ned_mps = msg::to_eigen(s.velocity_mps);
       hi.position_down_m = s.position_m[2];
       if (s.position_valid) hi.position_ne_m = Eigen::Vector2d(s.position_m[0], s.position_m[1]);
       hi.mode = status_.vertical_mode == CommanderStatus::VERTICAL_SPEED
@@ -150,9 +150,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
                            : msg::RateSetpoint::SOURCE_TAKEOFF_LAND;
       if (fallback) ++fallback_cycles_;
     } else if (mode == Mode::kMpc) {
-      sp.rate_sp_rad_s =
-          Eigen::Vector3d(cmd_.angular_velocity_radps[0], cmd_.angular_velocity_radps[1],
-                          cmd_.angular_velocity_radps[2]);
+      sp.rate_sp_rad_s = msg::to_eigen(cmd_.angular_velocity_radps);
       sp.thrust_acc_sp_mps2 = cmd_.thrust_acc_mps2;
       sp.source = msg::RateSetpoint::SOURCE_MPC;
     }
@@ -161,8 +159,7 @@ class RateControlModule final : public module::Module, public wq::WorkItem {
 
   // Hover or MPC: rate and thrust loops, moment observer, mixer.
   Actuation track(const Setpoint& sp, const msg::VehicleState& s) {
-    const Eigen::Vector3d rate(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
-                               s.angular_velocity_radps[2]);
+    const Eigen::Vector3d rate = msg::to_eigen(s.angular_velocity_radps);
     if (last_mode_ != Mode::kHover && last_mode_ != Mode::kMpc) {
       rate_.reset();
       observer_.reset();

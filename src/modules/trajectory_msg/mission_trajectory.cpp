@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "apflight/msg/trajectory_reference.hpp"
+#include "bus/field_vector.hpp"
 #include "trajectory_msg/trajectory_msg.hpp"
 
 namespace apflight::trajectory_msg {
@@ -49,8 +50,7 @@ uint8_t MissionTrajectory::phase_at(double t_s) const {
 
 Eigen::Vector3d hold_point_m(const msg::CommanderStatus& status, const Eigen::Vector3d& current_m) {
   if (status.nav_state != msg::CommanderStatus::NAV_HOLD) return current_m;
-  return Eigen::Vector3d(status.hold_position_m[0], status.hold_position_m[1],
-                         status.hold_position_m[2]);
+  return msg::to_eigen(status.hold_position_m);
 }
 
 }  // namespace apflight::trajectory_msg
