@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's actuator_motors, filled by px4_topics from motor_thrust: each motor's thrust demand
 # normalized by its full-throttle thrust (VEH_MOT_MAX_N), NaN for a disarmed motor and for the
 # unused channels, as PX4 does.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Online estimate of the normal-force coefficient c_z = a_p^B_z / V^2.
 uint64 timestamp            # [us]
 float64 c_z                 # [1/m]

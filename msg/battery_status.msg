@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's battery_status (the fields Flight Review's power plot and QGroundControl read): the
 # power module's reading of the flight battery. In SITL from the simulated pack (sitl/battery).
 uint64 timestamp            # [us]

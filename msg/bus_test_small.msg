@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Test topic for the bus itself: exactly 64 bytes, with a checksum for torn-read detection.
 # QUEUE_LENGTH 4
 uint64 timestamp            # [us]

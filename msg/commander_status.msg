@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Commander state: arming, navigation state, failsafes, and what the control stack should fly.
 # Published on every change and at 5 Hz.
 uint64 timestamp            # [us]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Health of the DDS offboard link (src/modules/dds_bridge): traffic counts and inbound samples
 # rejected by validation, with the reason of the latest one. Published at 2 Hz and on a rejection.
 uint64 timestamp            # [us]

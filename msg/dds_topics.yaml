@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Bus topics carried by the DDS bridge (src/modules/dds_bridge), like PX4's dds_topics.yaml.
 # tools/dds_topics_gen.py turns this file into the bridge's topic table; no bridge code is
 # written per topic. DDS names follow ROS 2: rt/<namespace>/fmu/out/<topic> (vehicle -> ground)

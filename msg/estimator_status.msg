@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # EKF health: innovations, test ratios, fusion counters.
 uint64 timestamp            # [us]
 float32[3] gnss_pos_innov_m

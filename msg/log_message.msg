@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A human-readable event (commander transitions, warnings), logged as ULog 'L' messages.
 # QUEUE_LENGTH 8
 uint64 timestamp            # [us]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The planner module's answer to a mission_request (or to a CMD_GOTO / CMD_RETURN command).
 # QUEUE_LENGTH 4
 uint64 timestamp            # [us]

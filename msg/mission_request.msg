@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A mission for the onboard planner (src/modules/planner): a scenario, a goto or a return.
 # The scenario travels as its YAML text (the sitl/scenarios format), so that the vehicle and
 # apflight-plan parse one format with one parser and new path types need no message change.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Per-motor thrust demands from the allocator.
 uint64 timestamp            # [us]
 float32[4] thrust_n         # [N]

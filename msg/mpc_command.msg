@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The MPC's command to the 400 Hz loop: predicted next-stage body rate and thrust acceleration.
 uint64 timestamp            # [us]
 uint64 timestamp_sample     # time of the state estimate the solution started from [us]

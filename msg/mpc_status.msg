@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Outcome of each MPC cycle (deterministic fields only; wall-clock timing is in mpc_timing).
 uint64 timestamp            # [us]
 float64 cost

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A ground station's parameter request over the offboard link (apflight-gcs param), answered by
 # the param_server module with parameter_value messages carrying the same sequence.
 # QUEUE_LENGTH 8

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Published whenever parameters change; modules re-read theirs.
 # MAX_INSTANCES 2
 # One instance per module that changes parameters at run time (mavlink, param_server).

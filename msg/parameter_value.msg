@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The vehicle's answer to a parameter_request (src/modules/param_server): a parameter's value
 # and definition, or why the request was refused.
 # QUEUE_LENGTH 16

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # What the 400 Hz loop is tracking and what it demanded (for logging and tuning).
 uint64 timestamp            # [us]
 float32[3] angular_velocity_radps   # rate setpoint [rad/s]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Pitot-static airspeed sensor along the thrust axis x_b (SIM_PITOT_EN in SITL).
 uint64 timestamp                 # publication time [us]
 uint64 timestamp_sample          # sample time [us]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Barometer sample.
 uint64 timestamp            # [us]
 uint64 timestamp_sample     # [us]

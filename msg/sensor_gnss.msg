@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # GNSS fix, expressed in the local NED frame about the home origin (the driver converts).
 # QUEUE_LENGTH 2
 uint64 timestamp            # time of publication [us]

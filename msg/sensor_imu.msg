@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # One IMU sample: bias-uncorrected gyro and accelerometer in body frame B.
 # QUEUE_LENGTH 4
 # MAX_INSTANCES 2

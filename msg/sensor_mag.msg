@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Magnetometer sample in body frame B.
 uint64 timestamp            # [us]
 uint64 timestamp_sample     # [us]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # SITL only: the plant's true state, for metrics and the --estimator truth mode.
 uint64 timestamp            # [us]
 float64[3] position_m       # NED [m]

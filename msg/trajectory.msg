@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The active trajectory: up to 64 pieces of 7th-order 3-D polynomials (MINCO, minimum snap).
 # Piece i covers local time s in [0, duration_s[i]]; p(s) = sum_k c[i][k] s^k with
 # coefficients[(i * 8 + k) * 3 + axis], axis in NED.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The reference the MPC tracks at this instant (for logging and metrics).
 uint64 timestamp            # [us]
 float64 time_s              # time along the trajectory [s]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's vehicle_attitude, filled by px4_topics from vehicle_state. As PX4 logs a tail-sitter:
 # the FRD frame is the multicopter one of the hover (x belly, y right wing, z tail), so a hover
 # reads level; Flight Review turns it to the fixed-wing frame in level flight.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's vehicle_attitude_setpoint, filled by px4_topics from mpc_command: the attitude the MPC
 # predicts for its next stage (the stack tracks rates, so this is the attitude it steers to).
 uint64 timestamp            # time since system start [us]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A command to the vehicle (from the ground station over DDS, the CLI or the simulator script).
 # QUEUE_LENGTH 4
 # MAX_INSTANCES 2

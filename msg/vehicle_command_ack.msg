@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The commander's answer to a vehicle_command.
 # QUEUE_LENGTH 8
 uint64 timestamp            # [us]

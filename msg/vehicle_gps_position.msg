@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's vehicle_gps_position (sensor_gps format), filled by px4_topics from sensor_gnss: the
 # local NED fix projected to WGS84 about the home position (PX4_HOME_* parameters).
 uint64 timestamp            # time since system start [us]

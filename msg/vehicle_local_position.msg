@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's vehicle_local_position (the fields Flight Review, pyulog and PlotJuggler read), filled
 # by px4_topics from vehicle_state. Same names, types and units as PX4: NED about the home
 # origin; heading of the multicopter FRD frame, as PX4 logs a tail-sitter.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's vehicle_local_position_setpoint, filled by px4_topics from trajectory_reference: the
 # position, velocity and acceleration the MPC tracks (the trajectory in a mission, the hold
 # point otherwise). Same names, types and units as PX4: NED; NaN where the stack has no such

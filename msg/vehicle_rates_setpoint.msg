@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's vehicle_rates_setpoint, filled by px4_topics from rate_setpoint (what the 400 Hz loop
 # tracks), about the multicopter FRD axes, as PX4 logs a tail-sitter.
 uint64 timestamp            # time since system start [us]

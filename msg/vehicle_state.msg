@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The state estimate used by the controllers (estimator output at the IMU rate).
 uint64 timestamp            # [us]
 uint64 timestamp_sample     # time of the IMU sample the estimate refers to [us]

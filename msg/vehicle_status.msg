@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # PX4's vehicle_status (the fields Flight Review reads), filled by px4_topics from
 # commander_status and trajectory_reference, with PX4's mode numbers and VTOL flags.
 uint64 timestamp            # time since system start [us]

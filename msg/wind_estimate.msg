@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Onboard horizontal wind estimate (estimator, from the lateral specific force and an optional
 # pitot). The air-relative models (c_z estimate, MPC prediction, reference attitude) use
 # model_wind_ned_mps, which is zero until the estimate is in use.

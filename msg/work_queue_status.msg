@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Run-time statistics of one work item since start-up, one message per item every
 # 1/WQ_STATUS_HZ (work_queue_status module). Wall-clock measurements: kept out of lockstep logs.
 # QUEUE_LENGTH 32

@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Lists the project's source files that do not carry the SPDX licence line near their top.
 
-A source file is C++, Python, shell, CMake, JavaScript, YAML, Kconfig or a Makefile under the
-project's own folders (fuzz corpora, package locks and build trees are data, not source). The
-line must be within the first three lines (after a shebang). Exit status 1 if any file lacks it;
+A source file is C++, Python, shell, CMake, JavaScript, YAML, a message definition (.msg), Kconfig
+(and a board's .conf) or a Makefile under the project's own folders (fuzz corpora, package locks
+and build trees are data, not source). The line must be within the first three lines (after a
+shebang). Exit status 1 if any file lacks it;
 --fix inserts it (in the file's comment style) instead.
 """
 import argparse
@@ -13,10 +14,10 @@ import sys
 
 LICENSE = "BSD-3-Clause"
 TAG = f"SPDX-License-Identifier: {LICENSE}"
-ROOTS = ("src", "sitl", "tests", "tools", "cmake", "boards")
+ROOTS = ("src", "sitl", "tests", "tools", "cmake", "boards", "msg")
 TOP_LEVEL_FILES = ("CMakeLists.txt", "Makefile", "Kconfig")
 SLASH_SUFFIXES = (".cpp", ".hpp", ".h", ".c", ".mjs", ".js")
-HASH_SUFFIXES = (".py", ".sh", ".cmake", ".yaml", ".yml", ".sbatch")
+HASH_SUFFIXES = (".py", ".sh", ".cmake", ".yaml", ".yml", ".sbatch", ".msg", ".conf")
 HASH_NAMES = ("CMakeLists.txt", "Makefile", "Kconfig")
 SKIPPED_DIRS = {"corpus", "node_modules", "build", "__pycache__", ".git"}
 HEAD_LINES = 3

@@ -83,6 +83,8 @@ def parse(path: str) -> dict:
                 if m:
                     key = m.group(1).lower()
                     msg[key] = int(m.group(2))
+                elif comment.startswith("SPDX-License-Identifier:"):
+                    pass  # the licence line, not documentation of the message
                 elif comment and not msg["fields"]:
                     msg["doc"].append(comment)
                 continue
