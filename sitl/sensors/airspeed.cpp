@@ -1,15 +1,16 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "sensors/airspeed.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "validation/checks.hpp"
+
 namespace apflight::sitl::sensors {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::positive;
 }  // namespace
 
 const char* airspeed_params_error(const AirspeedParams& p) {

@@ -1,19 +1,20 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "sensors/barometer.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "constants/constants.hpp"
+#include "validation/checks.hpp"
+
 namespace apflight::sitl::sensors {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
-bool non_negative(double x) {
-  return std::isfinite(x) && x >= 0.0;
-}
+using validation::non_negative;
+using validation::positive;
 constexpr double kLapseRateKPerM = 0.0065;
-constexpr double kIsaExponent = 9.80665 * 0.0289644 / (8.3144598 * kLapseRateKPerM);  // 5.2559
+constexpr double kIsaExponent =
+    kGravity_mps2 * 0.0289644 / (8.3144598 * kLapseRateKPerM);  // 5.2559
 }  // namespace
 
 const char* baro_params_error(const BaroParams& p) {

@@ -1,14 +1,15 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "sensors/gnss.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "validation/checks.hpp"
+
 namespace apflight::sitl::sensors {
 
 namespace {
-bool non_negative(double x) {
-  return std::isfinite(x) && x >= 0.0;
-}
+using validation::non_negative;
 constexpr double kNoFixAccuracy = 1.0e4;
 }  // namespace
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Every apflight command line keeps the documented exit status: 0 for --help, 2 for bad input
 // (no or an unknown subcommand, an unknown option, a value out of its range), never CLI11's own
 // codes; --help shows the defaults.
@@ -100,6 +101,24 @@ TEST(CommandLine, FlightFiguresWithoutSimulatorTruth) {
   for (const char* png : {"top_view.png", "position_error.png", "attitude.png", "wind.png"})
     EXPECT_EQ(status(std::string("test -s ") + dir + "/" + png), 0) << png;
   EXPECT_NE(status(std::string("test -e ") + dir + "/sideslip.png"), 0);
+}
+
+// apflight-sitl draws its figures itself (ULog -> CSV -> plot_flight.py, no shell); an
+// interpreter that does not exist is a warning that names it, and the flight still counts.
+TEST(CommandLine, SitlFiguresAndAMissingInterpreter) {
+  std::string out;
+  const std::string dir = "test_runs/cli_figures";
+  const std::string fly = "bin/apflight-sitl --scenario hover --quiet --out " + dir;
+  ASSERT_EQ(status("rm -rf " + dir + " && " + fly, &out), 0) << out;
+  EXPECT_EQ(status("test -s " + dir + "/top_view.png"), 0) << out;
+  ASSERT_EQ(status("rm -rf " + dir + " && APFLIGHT_PYTHON=/nonexistent/python3 " + fly, &out), 0)
+      << out;
+  EXPECT_NE(out.find("plotting failed: figures: cannot run '/nonexistent/python3'"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("set APFLIGHT_PYTHON"), std::string::npos) << out;
+  EXPECT_EQ(status("test -s " + dir + "/csv/vehicle_state.csv"), 0);  // the step before ran
+  EXPECT_NE(status("test -e " + dir + "/top_view.png"), 0);
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The 400 Hz inner loop on the real plant: hovering with rates held at zero, a 0.5 rad/s
 // body-rate step on each axis settles within 0.3 s with less than 20 % overshoot, on each
 // airframe. In-process lockstep: the SITL vehicle (CVODE plant, sensors, DShot decoding) and
@@ -12,6 +13,7 @@
 
 #include "apflight/msg/topics.hpp"
 #include "bus/topic.hpp"
+#include "constants/constants.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
@@ -42,7 +44,7 @@ struct CommandSource final : wq::WorkItem {
     c.timestamp = s.timestamp;
     for (int i = 0; i < 3; ++i)
       c.angular_velocity_radps[i] = s.timestamp >= step_us && i == axis ? 0.5 : 0.0;
-    c.thrust_acc_mps2 = 9.80665;
+    c.thrust_acc_mps2 = kGravity_mps2;
     c.valid = true;
     cmd.publish(c);
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_sitl/faults.hpp"
 
 #include <algorithm>
@@ -6,7 +7,9 @@
 
 #include "apflight/msg/vehicle_command.hpp"
 #include "apflight_sitl/flight_operator.hpp"
+#include "bus/field_vector.hpp"
 #include "commander/commander.hpp"
+#include "constants/constants.hpp"
 #include "ekf/ekf_config.hpp"
 #include "ekf/ekf_models.hpp"
 #include "param/param.hpp"
@@ -20,7 +23,6 @@ constexpr double kRecoveredErrorM = 0.15;
 constexpr double kWatchAfterS = 2.0;
 constexpr double kGustDurationS = 2.0;
 constexpr double kDegToRad = M_PI / 180.0;
-constexpr double kGravityMps2 = 9.80665;
 constexpr double kDriftRampS = 10.0;          // gnss_drift reaches its offset in this time
 constexpr double kRtkFloatStdM = 0.5;         // gnss_degrade position noise and accuracy
 constexpr double kBaroWatchS = 10.0;          // baro_step: the response is watched this long
@@ -305,7 +307,7 @@ void FaultInjector::hold_sensor_faults(const FaultObservation& obs,
         if (active) sf.mag_heading_offset_rad += f.arg * kDegToRad;
         break;
       case FaultKind::kImuClip:
-        if (active) sf.accel_range_mps2 = sf.accel_vibration_mps2 = f.arg * kGravityMps2;
+        if (active) sf.accel_range_mps2 = sf.accel_vibration_mps2 = f.arg * kGravity_mps2;
         break;
       default: break;
     }
@@ -360,10 +362,7 @@ void FaultInjector::track_estimator(Fault& f, const FaultObservation& obs, doubl
 void FaultInjector::step(const FaultObservation& obs, sitl::SitlVehicle* vehicle,
                          FlightOperator* op) {
   const double err = obs.have_estimate
-                         ? (Eigen::Vector3d(obs.estimate.position_m[0], obs.estimate.position_m[1],
-                                            obs.estimate.position_m[2]) -
-                            obs.true_position_m)
-                               .norm()
+                         ? (msg::to_eigen(obs.estimate.position_m) - obs.true_position_m).norm()
                          : 0.0;
   // A new failsafe transition is charged to the most recently injected fault.
   const bool new_transition = obs.status.transition_count != last_transition_count_;

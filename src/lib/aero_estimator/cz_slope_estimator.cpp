@@ -1,15 +1,16 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "aero_estimator/cz_slope_estimator.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "validation/checks.hpp"
+
 namespace apflight::aero_estimator {
 
 namespace {
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::positive;
 }  // namespace
 
 bool valid(const CzSlopeEstimatorParams& p) {

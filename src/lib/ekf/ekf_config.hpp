@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Configuration of the error-state EKF. Plain struct, SI units, documented defaults.
 // Noise defaults are "in-flight effective" values for an ICM-42688-class MEMS IMU on a
@@ -6,11 +7,13 @@
 // aliasing, as is usual for flight EKF tuning.
 #include <Eigen/Core>
 
+#include "constants/constants.hpp"
+
 namespace apflight::ekf {
 
 struct EkfConfig {
   // --- physical constants -----------------------------------------------------------
-  double gravity_mps2 = 9.80665;  // +z (down) in NED
+  double gravity_mps2 = kGravity_mps2;  // +z (down) in NED
 
   // --- IMU noise (continuous-time spectral densities) -------------------------------
   double gyro_noise_radps_rthz = 3.0e-3;     // angle random walk

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Aerodynamic-prior-free MPC of the tail-sitter (paper Sec. IV-B), solved by SQP real-time
 // iterations (one Gauss-Newton QP per control step) on the prediction model of
@@ -142,7 +143,12 @@ class TailsitterMpc {
   using Qp = qp::OcpQp<kNe, kNu, kMaxStages>;
   using QpSolution = qp::OcpQpSolution<kNe, kNu, kMaxStages>;
 
-  explicit TailsitterMpc(const MpcParams& params);
+  explicit TailsitterMpc(const MpcParams& params) : model_(params.model) { configure(params); }
+
+  // Takes new parameters and drops the solution, the references and the warm start: the solver
+  // is then as if constructed with `params`. Returns params_valid(). Not for the control loop's
+  // hot path (it rewrites the whole QP), but allocation-free.
+  bool configure(const MpcParams& params);
 
   bool params_valid() const { return params_ok_; }
   const MpcParams& params() const { return params_; }

@@ -1,15 +1,16 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "wind_estimator/wind_estimator.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "validation/checks.hpp"
+
 namespace apflight::wind_estimator {
 
 namespace {
 
-bool positive(double x) {
-  return std::isfinite(x) && x > 0.0;
-}
+using validation::positive;
 
 // Eigenvalues (smaller, larger) of a symmetric 2x2 matrix.
 Eigen::Vector2d eigenvalues(const Eigen::Matrix2d& m) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // mpc: the aerodynamic-prior-free NMPC on the mpc queue (50 Hz). Samples the active
 // trajectory through the flatness map into per-stage references (p, v, y_b), runs one SQP
 // real-time iteration (feedback now, preparation for the next cycle right after), and
@@ -22,7 +23,9 @@
 #include "aero_estimator/cz_slope_estimator.hpp"
 #include "aero_estimator/low_speed_disturbance.hpp"
 #include "apflight/msg/topics.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
+#include "constants/constants.hpp"
 #include "flatness/flatness.hpp"
 #include "module/module.hpp"
 #include "mpc/tailsitter_mpc.hpp"
@@ -30,6 +33,7 @@
 #include "param/param.hpp"
 #include "time/clock.hpp"
 #include "trajectory_msg/controller_engagement.hpp"
+#include "trajectory_msg/controller_topics.hpp"
 #include "trajectory_msg/mission_trajectory.hpp"
 #include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
@@ -109,8 +113,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       return false;
     }
     // Parameters may have changed since static construction (board file, overrides).
-    new (&mpc_) mpc::TailsitterMpc(params_from_board());
-    if (!mpc_.params_valid()) {
+    if (!mpc_.configure(params_from_board())) {
       std::fprintf(stderr, "mpc: invalid MPC parameters\n");
       return false;
     }
@@ -151,16 +154,15 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       prepared_for_us_ = 0;
       publish_status(now, have_state ? msg::MpcStatus::STATUS_OK : msg::MpcStatus::STATUS_NO_STATE,
                      nullptr);
-      publish_invalid_command(now);
+      topics_.publish_invalid_command(now);
       return;
     }
 
     mpc::MpcState ms;
-    ms.position_m = Eigen::Vector3d(s.position_m[0], s.position_m[1], s.position_m[2]);
-    ms.velocity_mps = Eigen::Vector3d(s.velocity_mps[0], s.velocity_mps[1], s.velocity_mps[2]);
+    ms.position_m = msg::to_eigen(s.position_m);
+    ms.velocity_mps = msg::to_eigen(s.velocity_mps);
     ms.attitude = Eigen::Quaterniond(s.q[0], s.q[1], s.q[2], s.q[3]).normalized();
-    ms.body_rate_radps = Eigen::Vector3d(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
-                                         s.angular_velocity_radps[2]);
+    ms.body_rate_radps = msg::to_eigen(s.angular_velocity_radps);
     msg::AeroEstimate ae{};
     const bool have_aero = aero_sub_.copy(&ae) && ae.valid;
     ms.cz_per_m = have_aero ? ae.c_z : 0.0;
@@ -174,10 +176,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       slope.slope_per_m_rad = ae.cz_alpha_slope_per_m_rad;
       mpc_.set_cz_alpha_gain(aero_estimator::mpc_kappa(slope, kappa_schedule_));
     }
-    mpc_.set_external_acceleration(
-        disturbance_.update(Eigen::Vector3d(s.specific_force_mps2[0], s.specific_force_mps2[1],
-                                            s.specific_force_mps2[2]),
-                            ms.attitude, air_velocity, ms.cz_per_m));
+    mpc_.set_external_acceleration(disturbance_.update(msg::to_eigen(s.specific_force_mps2),
+                                                       ms.attitude, air_velocity, ms.cz_per_m));
 
     // Standby (the commander has another controller fly): the solution only has to be ready
     // for the hand-over, which restarts it from the allocator's thrusts (below), so it is
@@ -198,10 +198,8 @@ class MpcModule final : public module::Module, public wq::WorkItem {
         setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;
     if (!mpc_.initialized() || !mpc_in_control) {
       msg::MotorThrust am{};
-      Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * 9.80665 / 4.0);
-      if (motors_sub_.copy(&am) && am.armed)
-        f = Eigen::Vector4f(am.thrust_n[0], am.thrust_n[1], am.thrust_n[2], am.thrust_n[3])
-                .cast<double>();
+      Eigen::Vector4d f = Eigen::Vector4d::Constant(vehicle::mass_kg() * kGravity_mps2 / 4.0);
+      if (motors_sub_.copy(&am) && am.armed) f = msg::to_eigen(am.thrust_n).cast<double>();
       if (!mpc_.initialized())
         hold_yb_ =
             horizontal_unit(ms.attitude * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY());
@@ -227,7 +225,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     } else {
       publish_command(now, s.timestamp_sample, st, out);
       publish_status(now, st, &out);
-      publish_reference(now, ms);
+      publish_reference(now);
     }
     // Preparation phase for the next cycle, right after the feedback (real-time iteration).
     set_references(now + period_us_, ms);
@@ -239,7 +237,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     tm.prepare_us = static_cast<float>(static_cast<double>((t1 - t0) + (t3 - t2)) * 1e-3);
     tm.feedback_us = static_cast<float>(static_cast<double>(t2 - t1) * 1e-3);
     tm.total_us = static_cast<float>(static_cast<double>(t3 - t0) * 1e-3);
-    timing_pub_.publish(tm);
+    topics_.publish(tm);
   }
 
   void take_failure_injection() {
@@ -260,8 +258,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   Eigen::Vector3d model_wind() {
     msg::WindEstimate w{};
     if (!wind_sub_.copy(&w)) return Eigen::Vector3d::Zero();
-    const Eigen::Vector3d v(w.model_wind_ned_mps[0], w.model_wind_ned_mps[1],
-                            w.model_wind_ned_mps[2]);
+    const Eigen::Vector3d v = msg::to_eigen(w.model_wind_ned_mps);
     if (!v.allFinite() || !(v.norm() <= param::get(param::Id::WND_MAX)))
       return Eigen::Vector3d::Zero();
     return v;
@@ -321,27 +318,15 @@ class MpcModule final : public module::Module, public wq::WorkItem {
 
   void publish_command(uint64_t now, uint64_t sample_us, mpc::MpcStatus st,
                        const mpc::MpcOutput& out) {
-    msg::MpcCommand c{};
-    c.timestamp = now;
-    c.timestamp_sample = sample_us;
-    const bool ok =
-        mpc::usable(st) && out.body_rate_radps.allFinite() && std::isfinite(out.thrust_accel_mps2);
-    for (int i = 0; i < 3; ++i) c.angular_velocity_radps[i] = ok ? out.body_rate_radps[i] : 0.0;
-    c.thrust_acc_mps2 = ok ? out.thrust_accel_mps2 : 0.0;
+    msg::MpcCommand c = trajectory_msg::ControllerTopics::command(
+        now, sample_us, mpc::usable(st), out.body_rate_radps, out.thrust_accel_mps2);
+    const bool ok = c.valid;
     for (int i = 0; i < 4; ++i) c.motor_thrust_n[i] = ok ? out.motor_thrust_n[i] : 0.0;
     const auto q_next = out.predicted_state[1].segment<4>(mpc::sidx::kQuat);
     const bool q_ok = ok && q_next.allFinite();
     for (int i = 0; i < 4; ++i) c.q_predicted[i] = q_ok ? q_next[i] : (i == 0 ? 1.0 : 0.0);
-    c.valid = ok;
     if (!ok) ++failures_;
-    command_pub_.publish(c);
-  }
-
-  void publish_invalid_command(uint64_t now) {
-    msg::MpcCommand c{};
-    c.timestamp = now;
-    c.valid = false;
-    command_pub_.publish(c);
+    topics_.publish(c);
   }
 
   void publish_status(uint64_t now, uint8_t status, const mpc::MpcOutput* out) {
@@ -354,9 +339,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       m.c_z = out->predicted_state[0][mpc::sidx::kCz];
     }
     m.kappa_per_m_rad = mpc_.cz_alpha_gain();
-    consecutive_failures_ = status == msg::MpcStatus::STATUS_FAILED ? consecutive_failures_ + 1 : 0;
-    m.failure_count = consecutive_failures_;
-    status_pub_.publish(m);
+    topics_.publish_status(m);
   }
 
   void publish_status(uint64_t now, mpc::MpcStatus st, const mpc::MpcOutput* out) {
@@ -366,19 +349,9 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     publish_status(now, s, out);
   }
 
-  void publish_reference(uint64_t now, const mpc::MpcState&) {
-    msg::TrajectoryReference r{};
-    r.timestamp = now;
-    r.time_s = ref_t_;
-    for (int i = 0; i < 3; ++i) {
-      r.position_m[i] = ref_p_[i];
-      r.velocity_mps[i] = ref_v_[i];
-      r.acceleration_mps2[i] = ref_a_[i];
-      r.lateral_axis[i] = ref_yb_[i];
-    }
-    r.alpha_rad = ref_alpha_;
-    r.phase = mission_.phase_at(ref_t_);
-    reference_pub_.publish(r);
+  void publish_reference(uint64_t now) {
+    topics_.publish_reference(now, ref_t_, ref_p_, ref_v_, ref_a_, ref_yb_, ref_alpha_,
+                              mission_.phase_at(ref_t_));
   }
 
   mpc::TailsitterMpc mpc_;
@@ -390,7 +363,6 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   uint64_t prepared_for_us_ = 0;
   uint32_t standby_div_ = 1, standby_cycle_ = 0;
   uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;
-  uint32_t consecutive_failures_ = 0;
   uint32_t injected_fail_cycles_ = 0, injected_slow_cycles_ = 0;
   uint64_t overruns_ = 0;
   Eigen::Vector3d hold_yb_ = Eigen::Vector3d::UnitY();
@@ -410,10 +382,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};
   bus::Subscription<msg::Trajectory> trajectory_sub_{0};
   bus::Subscription<msg::VehicleCommand> command_sub_{0};
-  bus::Publication<msg::MpcCommand> command_pub_{0};
-  bus::Publication<msg::MpcStatus> status_pub_{0};
-  bus::Publication<msg::MpcTiming> timing_pub_{0};
-  bus::Publication<msg::TrajectoryReference> reference_pub_{0};
+  trajectory_msg::ControllerTopics topics_;
 };
 
 }  // namespace apflight::mpc_module

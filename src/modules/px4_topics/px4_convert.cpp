@@ -1,14 +1,17 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "px4_topics/px4_convert.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "bus/field_vector.hpp"
+#include "constants/constants.hpp"
+
 namespace apflight::px4_topics {
 
 namespace {
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
-constexpr double kGravityMps2 = 9.80665;
 
 Eigen::Quaterniond quat(const double q[4]) {
   return {q[0], q[1], q[2], q[3]};
@@ -60,9 +63,8 @@ msg::VehicleLocalPosition local_position(const msg::VehicleState& s, const Home&
   p.z_deriv = p.vz;
   // NED acceleration from the specific force in B: a = R f + g.
   const Eigen::Quaterniond q = quat(s.q);
-  const Eigen::Vector3d f_b(s.specific_force_mps2[0], s.specific_force_mps2[1],
-                            s.specific_force_mps2[2]);
-  const Eigen::Vector3d a = q * f_b + Eigen::Vector3d(0.0, 0.0, kGravityMps2);
+  const Eigen::Vector3d f_b = msg::to_eigen(s.specific_force_mps2);
+  const Eigen::Vector3d a = q * f_b + Eigen::Vector3d(0.0, 0.0, kGravity_mps2);
   p.ax = static_cast<float>(a.x());
   p.ay = static_cast<float>(a.y());
   p.az = static_cast<float>(a.z());
@@ -115,8 +117,7 @@ msg::VehicleAngularVelocity angular_velocity(const msg::VehicleState& s) {
   msg::VehicleAngularVelocity w{};
   w.timestamp = s.timestamp;
   w.timestamp_sample = s.timestamp_sample;
-  const Eigen::Vector3d w_b(s.angular_velocity_radps[0], s.angular_velocity_radps[1],
-                            s.angular_velocity_radps[2]);
+  const Eigen::Vector3d w_b = msg::to_eigen(s.angular_velocity_radps);
   store(multicopter_axes(w_b), w.xyz);
   return w;
 }
@@ -125,9 +126,7 @@ msg::VehicleRatesSetpoint rates_setpoint(const msg::RateSetpoint& r, double max_
   msg::VehicleRatesSetpoint v{};
   v.timestamp = r.timestamp;
   const Eigen::Vector3d w_m =
-      multicopter_axes(Eigen::Vector3f(r.angular_velocity_radps[0], r.angular_velocity_radps[1],
-                                       r.angular_velocity_radps[2])
-                           .cast<double>());
+      multicopter_axes(msg::to_eigen(r.angular_velocity_radps).cast<double>());
   v.roll = static_cast<float>(w_m.x());
   v.pitch = static_cast<float>(w_m.y());
   v.yaw = static_cast<float>(w_m.z());
