@@ -73,7 +73,7 @@ parameters:
     unit: m
     description:
       short: "Plant truth. Motor displacement toward the belly d_z."
-      long: "The upper and lower motor pairs are 2 d_z apart. The default stands in for the paper's inclined motor layout, which makes the aerodynamic pitching moment negligible; smaller values leave less pitch-up and x_b authority in level flight (docs/control.md). The firmware's value is VEH_ARM_Z."
+      long: "The upper and lower motor pairs are 2 d_z apart. The default stands in for the paper's inclined motor layout, which makes the aerodynamic pitching moment negligible; smaller values leave less pitch-up and x_b authority in level flight (docs/control_design.md). The firmware's value is VEH_ARM_Z."
   SIM_CM:
     type: float
     default: 0.016

@@ -13,11 +13,9 @@ parameters:
     default: 2
     min: 1
     max: 10
-    description: >-
-      While another controller flies (take-off, landing) the MPC solves every MPC_SBY_DIV-th
-      cycle only, so that a fresh command is ready when the commander hands over (the hand-over
-      restarts from the allocator's thrusts). MPC_SBY_DIV / MPC_RATE_HZ must stay below
-      COM_MPC_TOUT. 1 solves every cycle.
+    description:
+      short: "Standby: the MPC solves every MPC_SBY_DIV-th cycle while another controller flies."
+      long: "In take-off and landing a fresh command is still ready when the commander hands over (the hand-over restarts from the allocator's thrusts). MPC_SBY_DIV / MPC_RATE_HZ must stay below COM_MPC_TOUT; 1 solves every cycle."
   MPC_HORIZON:
     type: float
     default: 1.0
@@ -45,7 +43,7 @@ parameters:
     unit: 1/(m rad)
     description:
       short: "Gain kappa of the c_z model dc_z/dt = kappa * alpha_dot."
-      long: "With MPC_KAPPA_EST on, only the fallback while no slope is learnt around the current alpha (hover, the first transition). Values closer to 0 let the pitch loop oscillate (docs/control.md)."
+      long: "With MPC_KAPPA_EST on, only the fallback while no slope is learnt around the current alpha (hover, the first transition). Values closer to 0 let the pitch loop oscillate (docs/control_design.md)."
   MPC_KAPPA_EST:
     type: bool
     default: true

@@ -100,7 +100,7 @@ parameters:
     unit: Hz
     description:
       short: "Cutoff of the external-moment observer of the rate loop; 0 turns it off."
-      long: "The observer (J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed) is subtracted from the moment demand and held at zero within RC_HOV_GND_H of the ground in take-off and landing. It cancels the airframe's aerodynamic pitch stiffness, so it needs the MPC's kappa to fit the airframe (MPC_KAPPA_EST on): with a constant kappa the angle of attack swings widely in level flight (docs/control.md)."
+      long: "The observer (J dOmega/dt + Omega x J Omega - lagged motor moment, low-passed) is subtracted from the moment demand and held at zero within RC_HOV_GND_H of the ground in take-off and landing. It cancels the airframe's aerodynamic pitch stiffness, so it needs the MPC's kappa to fit the airframe (MPC_KAPPA_EST on): with a constant kappa the angle of attack swings widely in level flight (docs/control_design.md)."
   RC_DOB_LIM:
     type: float
     default: 3.0

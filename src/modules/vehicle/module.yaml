@@ -47,7 +47,7 @@ parameters:
     unit: m
     description:
       short: "Motor displacement toward the belly d_z."
-      long: "The upper and lower motor pairs are 2 d_z apart. The default stands in for the paper's inclined motor layout, which makes the aerodynamic pitching moment negligible; smaller values leave less pitch-up and x_b authority in level flight (docs/control.md). Must match the airframe (SIM_ARM_Z in the SITL)."
+      long: "The upper and lower motor pairs are 2 d_z apart. The default stands in for the paper's inclined motor layout, which makes the aerodynamic pitching moment negligible; smaller values leave less pitch-up and x_b authority in level flight (docs/control_design.md). Must match the airframe (SIM_ARM_Z in the SITL)."
   VEH_CM:
     type: float
     default: 0.016
