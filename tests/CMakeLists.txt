@@ -79,6 +79,12 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
 endif()
 # MAVLink against an independent implementation, node-mavlink (tools/setup.sh installs it).
 find_program(APFLIGHT_NODE node)
+if(APFLIGHT_NODE AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME mavlink_message_table
+    COMMAND ${APFLIGHT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/message_table_test.mjs
+            ${CMAKE_SOURCE_DIR}/src/lib/mavlink/messages.yaml)
+  set_tests_properties(mavlink_message_table PROPERTIES TIMEOUT 30)
+endif()
 if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TARGET apflight_module_mavlink AND APFLIGHT_NODE
    AND NOT CMAKE_CROSSCOMPILING AND NOT APFLIGHT_SANITIZE)
   add_test(NAME mavlink_flight

@@ -293,3 +293,52 @@ MISSION_ITEM_INT:
     - [z, float]
   extensions:
     - [mission_type, uint8_t]
+HIL_ACTUATOR_CONTROLS:
+  id: 93
+  crc_extra: 47
+  fields:
+    - [time_usec, uint64_t]
+    - [controls, float, 16]
+    - [mode, uint8_t]
+    - [flags, uint64_t]
+HIL_SENSOR:
+  id: 107
+  crc_extra: 108
+  fields:
+    - [time_usec, uint64_t]
+    - [xacc, float]
+    - [yacc, float]
+    - [zacc, float]
+    - [xgyro, float]
+    - [ygyro, float]
+    - [zgyro, float]
+    - [xmag, float]
+    - [ymag, float]
+    - [zmag, float]
+    - [abs_pressure, float]
+    - [diff_pressure, float]
+    - [pressure_alt, float]
+    - [temperature, float]
+    - [fields_updated, uint32_t]
+  extensions:
+    - [id, uint8_t]
+HIL_GPS:
+  id: 113
+  crc_extra: 124
+  fields:
+    - [time_usec, uint64_t]
+    - [fix_type, uint8_t]
+    - [lat, int32_t]
+    - [lon, int32_t]
+    - [alt, int32_t]
+    - [eph, uint16_t]
+    - [epv, uint16_t]
+    - [vel, uint16_t]
+    - [vn, int16_t]
+    - [ve, int16_t]
+    - [vd, int16_t]
+    - [cog, uint16_t]
+    - [satellites_visible, uint8_t]
+  extensions:
+    - [id, uint8_t]
+    - [yaw, uint16_t]
