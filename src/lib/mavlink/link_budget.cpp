@@ -7,15 +7,6 @@
 
 namespace apflight::mavlink {
 
-namespace {
-
-template <class... Messages>
-constexpr std::size_t frames_bytes() {
-  return ((kHeaderBytesV2 + Messages::kMaxLength + kChecksumBytes) + ...);
-}
-
-}  // namespace
-
 std::size_t stream_frame_bytes(Stream s) {
   switch (s) {
     case Stream::kHeartbeat: return frames_bytes<Heartbeat>();

@@ -5,9 +5,17 @@
 #include <array>
 #include <cstddef>
 
+#include "apflight/mavlink/messages.hpp"
+#include "mavlink/frame.hpp"
 #include "mavlink/stream_schedule.hpp"
 
 namespace apflight::mavlink {
+
+// The bytes of one frame of each message at its full payload, unsigned, summed.
+template <class... Messages>
+constexpr std::size_t frames_bytes() {
+  return ((kHeaderBytesV2 + Messages::kMaxLength + kChecksumBytes) + ...);
+}
 
 // The frames one emission of a stream sends (the mavlink module's send_telemetry), in bytes.
 std::size_t stream_frame_bytes(Stream s);
