@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -57,6 +58,12 @@ int main(int argc, char** argv) {
   app.add_option("--mavlink-serial", mavlink_serial,
                  "serial device of the MAVLink link (telemetry radio), at MAV_SER_BAUD")
       ->check(CLI::ExistingPath);
+  std::string hitl_device;
+  app.add_option("--hitl", hitl_device,
+                 "sensors and motors over the HITL link: the serial device to apflight-sitl "
+                 "--hitl (at HIL_SER_BAUD) or udp:HOST:PORT (boards with CONFIG_BOARD_IO_HITL)");
+  std::vector<std::string> param_overrides;
+  app.add_option("--param", param_overrides, "NAME=VALUE parameter override (repeatable)");
   app.add_flag("!--no-realtime", realtime, "run the work queues at normal priority");
   app.add_flag("--list-modules", list, "print the modules of this board and exit");
   if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
@@ -66,18 +73,27 @@ int main(int argc, char** argv) {
     for (int i = 0; i < module::kModuleCount; ++i) std::printf("%s\n", module::kModules[i].name);
     return 0;
   }
-  if (!params_file.empty()) {
-    std::string err;
-    if (!param::load_file(params_file, &err)) {
-      std::fprintf(stderr, "apflight: %s\n", err.c_str());
+  std::string err;
+  if (!params_file.empty() && !param::load_file(params_file, &err)) {
+    std::fprintf(stderr, "apflight: %s\n", err.c_str());
+    return 2;
+  }
+  for (const std::string& kv : param_overrides) {
+    if (!param::set_from_assignment(kv, &err)) {
+      std::fprintf(stderr, "apflight: --param %s: %s\n", kv.c_str(), err.c_str());
       return 2;
     }
+  }
+  if (!hitl_device.empty() && module::find("hitl") == nullptr) {
+    std::fprintf(stderr, "apflight: --hitl: this board has no HITL link (CONFIG_BOARD_IO_HITL)\n");
+    return 2;
   }
   module::StartContext ctx;
   ctx.output_dir = log_dir.c_str();
   ctx.lockstep = false;
   ctx.airframe_model_file = airframe_model_file.c_str();
   ctx.mavlink_serial_device = mavlink_serial.c_str();
+  ctx.hitl_device = hitl_device.c_str();
   int failed = 0;
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();
@@ -103,7 +119,9 @@ int main(int argc, char** argv) {
     }
   }
   wq::WorkQueueManager::instance().stop_threads();
-  for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
   print_status();
+  for (int i = 0; i < module::kModuleCount; ++i)
+    module::kModules[i].factory()->print_status(stdout);
+  for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
   return failed ? 1 : 0;
 }

@@ -16,6 +16,9 @@ struct StartContext {
   const char* airframe_model_file = nullptr;
   // Serial device of the MAVLink link (a telemetry radio); nullptr or "": none.
   const char* mavlink_serial_device = nullptr;
+  // The HITL link (a serial device or udp:HOST:PORT) the board's sensors and motors are on
+  // (hitl module); nullptr or "": none.
+  const char* hitl_device = nullptr;
 };
 
 class Module {

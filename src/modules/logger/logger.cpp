@@ -42,6 +42,7 @@ constexpr ProfileEntry kProfile[] = {
     {TopicId::mission_request, 0, false},
     {TopicId::mission_ack, 0, false},
     {TopicId::work_queue_status, 0, true},
+    {TopicId::hitl_status, 0, true},
     {TopicId::wind_estimate, 50000, false},
     {TopicId::sensor_airspeed, 0, false},
     // PX4's topics (px4_topics module), at the rates of PX4's default logger profile, for
