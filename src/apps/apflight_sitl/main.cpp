@@ -9,7 +9,8 @@
 // trajectory, hover, land, disarm. Writes DIR/metrics.json, the ULog, the trajectory and the
 // figures; prints a metrics table. Exit status: 0 flown, 1 crashed or failed, 2 bad input.
 // With --offboard there is no script: the DDS bridge and the MAVLink link run and a ground
-// station flies it.
+// station flies it. With --hitl only the plant and the sensors run here, paced by the wall
+// clock; the board (apflight --hitl) flies them over the HITL link (docs/hitl.md).
 #include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
@@ -34,6 +35,7 @@
 #include "apflight_sitl/faults.hpp"
 #include "apflight_sitl/flight_metrics.hpp"
 #include "apflight_sitl/flight_operator.hpp"
+#include "apflight_sitl/hitl_flight.hpp"
 #include "apflight_sitl/invariants.hpp"
 #include "apflight_sitl/offboard_flight.hpp"
 #include "apflight_sitl/replan_script.hpp"
@@ -87,6 +89,9 @@ struct Options {
   bool quiet = false;
   bool offboard = false;
   std::string mavlink_serial;  // serial device of the MAVLink link
+  std::string hitl;            // HITL link: plant and sensors only, the board flies them
+  std::vector<std::string> hitl_gaps;
+  int hitl_board_port = 0;  // the board's MAV_UDP_PORT (0: this side's MAV_UDP_PORT)
   sitl_app::OffboardOptions offboard_options;
   double replan_every_s = 0.0;
   int replan_count = 1;
@@ -171,13 +176,7 @@ uint64_t deadline_misses(wq::QueueId q) {
   return n;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options o;
-  CLI::App app{"apflight SITL: fly the whole stack against the simulated tail-sitter"};
-  app.footer("Exit status: 0 flown, 1 crashed or failed, 2 bad input.");
-  apflight::cli::show_defaults(app);
+void add_flight_options(CLI::App& app, Options& o) {
   app.add_option("--scenario", o.scenario, "scenario name (sitl/scenarios) or YAML path");
   app.add_option("--scenario-dir", o.scenario_dir, "directory of scenario files");
   app.add_option("--speed", o.speed_mps, "cruise speed [m/s]")->check(CLI::Range(0.5, 40.0));
@@ -215,6 +214,9 @@ int main(int argc, char** argv) {
       ->take_all();
   app.add_flag("!--no-plots", o.plots, "skip the figures");
   app.add_flag("--quiet", o.quiet, "no progress line");
+}
+
+void add_link_options(CLI::App& app, Options& o) {
   app.add_flag("--offboard", o.offboard,
                "no scripted operator: run the DDS bridge and the MAVLink link (UDP, MAV_UDP_PORT) "
                "and wait to be flown over DDS or MAVLink");
@@ -222,6 +224,19 @@ int main(int argc, char** argv) {
                  "also run the MAVLink link on this serial device (telemetry radio), at "
                  "MAV_SER_BAUD")
       ->check(CLI::ExistingPath);
+  app.add_option("--hitl", o.hitl,
+                 "hardware in the loop: only the plant and the sensors, paced by the wall clock, "
+                 "on this link to a board running apflight --hitl: a serial device (at "
+                 "HIL_SER_BAUD), udp:HOST:PORT (listens on PORT) or pty (a new pseudo-terminal; "
+                 "its device is printed and written to DIR/hitl_device). Flies the scenario's "
+                 "hover over the board's MAVLink UDP link, or with --offboard leaves it to a "
+                 "ground station");
+  app.add_option("--hitl-gap", o.hitl_gaps,
+                 "--hitl: T:S, no sensor samples for S s from T s after the vehicle holds its "
+                 "take-off height (repeatable)");
+  app.add_option("--hitl-board-port", o.hitl_board_port,
+                 "--hitl: the board's MAV_UDP_PORT, where the operator sends (0: MAV_UDP_PORT)")
+      ->check(CLI::Range(0, 65535));
   app.add_option("--time-factor", o.offboard_options.time_factor,
                  "--offboard: simulated seconds per wall-clock second")
       ->check(CLI::Range(0.1, 20.0));
@@ -237,10 +252,17 @@ int main(int argc, char** argv) {
   app.add_option("--replan-mission", o.replan_mission,
                  "scenario name or YAML path uploaded by --replan-every, sent as it is (its own "
                  "speed_mps) (default: the flight's scenario file)");
-  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
-    return rc;
+}
 
-  // ---- parameters
+// What the options make of the world: faults, wind, turbulence.
+struct Setup {
+  std::vector<sitl_app::Fault> faults;
+  Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();
+  double turbulence_w20_mps = 0.0;
+};
+
+// Parameters, faults, wind. Returns 0, or the exit status of bad input (said on stderr).
+int apply_options(const Options& o, Setup* s) {
   std::string err;
   // MAVLink: on with --offboard or --mavlink-serial; a scripted flight runs it otherwise only when
   // for a ground station to watch (commands stay the script's).
@@ -254,279 +276,364 @@ int main(int argc, char** argv) {
              static_cast<double>(std::find(kControllers.begin(), kControllers.end(), o.controller) -
                                  kControllers.begin()));
   // The offboard link runs only when something outside is to fly the vehicle: scripted
-  // flights stay deterministic and off the network.
-  param::set(param::Id::DDS_EN, o.offboard ? 1.0 : 0.0);
-  if (o.offboard || !o.mavlink_serial.empty()) param::set(param::Id::MAV_EN, 1.0);
+  // flights stay deterministic and off the network. With --hitl the board has the links.
+  const bool offboard_here = o.offboard && o.hitl.empty();
+  param::set(param::Id::DDS_EN, offboard_here ? 1.0 : 0.0);
+  if (offboard_here || !o.mavlink_serial.empty()) param::set(param::Id::MAV_EN, 1.0);
   // SITL stays on loopback unless told otherwise (CYCLONEDDS_URI).
-  if (o.offboard && std::getenv("CYCLONEDDS_URI") == nullptr) {
+  if (offboard_here && std::getenv("CYCLONEDDS_URI") == nullptr) {
     const std::string uri =
         std::string("file://") + APFLIGHT_SOURCE_DIR + "/config/dds/cyclonedds_loopback.xml";
     setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   }
-  std::vector<sitl_app::Fault> faults;
+  if (!o.hitl.empty() && !o.faults.empty())
+    return fail_input(
+        "--fault is not available with --hitl (the board's side is not here); "
+        "--hitl-gap injects sensor gaps");
   for (const std::string& spec : o.faults) {
     sitl_app::Fault f;
     if (!sitl_app::parse_fault(spec, &f, &err)) return fail_input(err);
     // Firmware-side faults use the failure-injection command, which needs SYS_FAILURE_EN.
     if (sitl_app::needs_failure_injection(f.kind)) param::set(param::Id::SYS_FAILURE_EN, 1.0);
-    faults.push_back(f);
+    s->faults.push_back(f);
   }
-  sitl_app::FaultInjector injector(faults);
-  Eigen::Vector3d wind_ned;
-  if (!parse_vec3(o.wind, &wind_ned)) {
+  if (!parse_vec3(o.wind, &s->wind_ned)) {
     return fail_input("bad --wind '" + o.wind +
                       "': expected N,E,D, three numbers in m/s separated by commas (e.g. 0,4,0)");
   }
-  double turbulence_w20_mps = 0.0;
-  if (!parse_turbulence(o.turbulence, &turbulence_w20_mps)) {
+  if (!parse_turbulence(o.turbulence, &s->turbulence_w20_mps)) {
     return fail_input("bad --turbulence '" + o.turbulence + "': expected none | light | moderate");
   }
-
   // A bad airframe file is refused before the planning (SitlVehicle::init loads it to fly).
   if (!o.airframe_file.empty() && !aero::load_airframe_file(o.airframe_file, &err)) {
     return fail_input(err);
   }
+  return 0;
+}
 
-  // ---- scenario and trajectory
+// The scenario and the trajectory flown (planned, loaded, or none for --offboard).
+struct Flight {
+  planner::Scenario scenario;
+  sitl_app::ReplanOptions replan_options;
+  trajectory::PolyTrajectory traj;
+  double plan_ms = 0.0;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  trajectory::FlightPhaseTimes phase_times;
+};
+
+// ---- scenario and trajectory
+int prepare_flight(const Options& o, Flight* f) {
+  std::string err;
   planner::ScenarioOverrides ov;
   ov.speed_mps = o.speed_mps;
   if (o.radius_m > 0.0) ov.radius_m = o.radius_m;
   const planner::ScenarioLoadResult sc =
       planner::load_scenario_file(planner::scenario_path(o.scenario_dir, o.scenario), ov);
   if (!sc.ok) return fail_input(sc.error);
-  sitl_app::ReplanOptions replan_options;
-  replan_options.every_s = o.replan_every_s;
-  replan_options.count = o.replan_count;
+  f->scenario = sc.scenario;
+  f->replan_options.every_s = o.replan_every_s;
+  f->replan_options.count = o.replan_count;
   if (o.replan_every_s > 0.0) {
     const std::string path = planner::scenario_path(
         o.scenario_dir, o.replan_mission.empty() ? o.scenario : o.replan_mission);
-    if (!trajectory_msg::read_mission_text(path, &replan_options.mission_yaml, &err))
+    if (!trajectory_msg::read_mission_text(path, &f->replan_options.mission_yaml, &err))
       return fail_input("--replan-mission: " + err);
   }
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) return fail_input("cannot create " + o.out + ": " + ec.message());
-  trajectory::PolyTrajectory traj;
-  double plan_ms = 0.0;
-  if (o.offboard) {
+  const bool ground_station_brings_it = o.offboard && o.hitl.empty();
+  if (ground_station_brings_it) {
     // The ground station brings the trajectory; the vehicle starts at the origin.
   } else if (!o.trajectory_file.empty()) {
     const auto r = trajectory::read_trajectory_file(o.trajectory_file);
     if (!r.ok) return fail_input(r.error);
-    traj = r.file.trajectory;
+    f->traj = r.file.trajectory;
   } else {
     const planner::PlanResult pr = planner::plan_scenario(sc.scenario);
     if (!pr.ok)
       return fail_input(std::string("plan refused (") + planner::to_string(pr.refusal) +
                         "): " + pr.error);
-    traj = pr.trajectory;
-    plan_ms = pr.plan_ms;
+    f->traj = pr.trajectory;
+    f->plan_ms = pr.plan_ms;
   }
-  if (!o.offboard) {
+  if (!ground_station_brings_it) {
     const std::string path = o.out + "/trajectory.json";
     const nlohmann::json planner_params = {{"scenario", sc.scenario.name},
                                            {"speed_mps", o.speed_mps}};
-    if (!trajectory::write_trajectory_file(path, traj, planner_params, &err))
+    if (!trajectory::write_trajectory_file(path, f->traj, planner_params, &err))
       return fail_input(err);
   }
-  const Eigen::Vector3d start =
-      traj.num_pieces() > 0 ? traj.position(0.0) : Eigen::Vector3d::Zero();
-  const trajectory::FlightPhaseTimes phase_times = trajectory::flight_phase_times(traj);
+  f->start = f->traj.num_pieces() > 0 ? f->traj.position(0.0) : Eigen::Vector3d::Zero();
+  f->phase_times = trajectory::flight_phase_times(f->traj);
+  return 0;
+}
 
-  // ---- vehicle
+// ---- vehicle
+sitl::SitlVehicleConfig vehicle_config(Options& o, const Setup& s, const Flight& f) {
   sitl::SitlVehicleConfig vc = sitl::SitlVehicleConfig::from_params();
   vc.airframe = o.airframe;
   vc.airframe_file = o.airframe_file;
   if (!o.airframe_file.empty()) o.airframe = fs::path(o.airframe_file).stem().string();
   vc.seed = o.seed;
-  vc.wind.constant_ned_mps = wind_ned;
-  vc.wind.turbulence.enabled = turbulence_w20_mps > 0.0;
-  vc.wind.turbulence.wind_speed_at_6m_mps = turbulence_w20_mps;
+  vc.wind.constant_ned_mps = s.wind_ned;
+  vc.wind.turbulence.enabled = s.turbulence_w20_mps > 0.0;
+  vc.wind.turbulence.wind_speed_at_6m_mps = s.turbulence_w20_mps;
   vc.wind.turbulence.seed = o.seed * 1000 + 5;  // its own stream, as each sensor's (SitlVehicle)
   if (o.sensors == "ideal") vc.noise = sitl::sensors::SensorNoise::ideal();
-  vc.start_position_ned_m = Eigen::Vector3d(start.x(), start.y(), 0.0);
-  sitl::SitlVehicle vehicle;
-  if (!vehicle.init(vc, &err)) return fail_input(err);
+  vc.start_position_ned_m = Eigen::Vector3d(f.start.x(), f.start.y(), 0.0);
+  return vc;
+}
 
-  // ---- firmware
+// ---- firmware: the modules in this process (not with --hitl: the board runs them).
+int start_firmware(const Options& o, const std::string& airframe_model_file) {
   if (!o.realtime) time::enable_lockstep(0);
-  sitl_app::InvariantMonitor invariants(vehicle::motor_curve().max_thrust_n);
   module::StartContext ctx;
   ctx.output_dir = o.out.c_str();
   ctx.lockstep = !o.realtime;
-  // The prior-based baselines may know the true airframe: the plant's own model file.
-  const std::string airframe_model_file =
-      !o.airframe_file.empty()
-          ? o.airframe_file
-          : (aero::default_airframe_dir() / aero::airframe_file_name(o.airframe)).string();
   ctx.airframe_model_file = airframe_model_file.c_str();
   ctx.mavlink_serial_device = o.mavlink_serial.c_str();
   for (int i = 0; i < module::kModuleCount; ++i) {
     module::Module* m = module::kModules[i].factory();
     if (!m->start(ctx)) return fail_input(std::string("module ") + m->name() + " failed to start");
   }
+  return 0;
+}
 
-  if (o.offboard) {
-    o.offboard_options.out = o.out;
-    o.offboard_options.quiet = o.quiet;
-    const int rc = sitl_app::run_offboard(o.offboard_options, vehicle);
-    for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
-    return rc;
+void stop_firmware() {
+  for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
+}
+
+// --hitl: the scenario's hover, flown by the board.
+int run_hitl_flight(const Options& o, const Flight& f, sitl::SitlVehicle& vehicle) {
+  sitl_app::HitlFlightOptions h;
+  std::string err;
+  for (const std::string& g : o.hitl_gaps) {
+    sitl_app::SensorGap gap;
+    if (!sitl_app::parse_sensor_gap(g, &gap, &err)) return fail_input(err);
+    h.gaps.push_back(gap);
   }
+  if (!o.offboard && f.scenario.path.type != planner::PathType::kHover)
+    return fail_input(
+        "--hitl flies the hover scenarios (the operator's take-off, hold and "
+        "land); another path needs a ground station: --hitl ... --offboard");
+  h.link = o.hitl;
+  h.baud = param::get_int(param::Id::HIL_SER_BAUD);
+  h.board_udp_port = static_cast<uint16_t>(
+      o.hitl_board_port > 0 ? o.hitl_board_port : param::get_int(param::Id::MAV_UDP_PORT));
+  h.scripted = !o.offboard;
+  h.hover_point_ned_m = f.start;
+  h.hold_s = f.traj.total_duration_s();
+  h.max_s = o.offboard ? o.offboard_options.max_sim_s : h.hold_s + 150.0;
+  h.out = o.out;
+  h.quiet = o.quiet;
+  return sitl_app::run_hitl(h, vehicle);
+}
 
-  // ---- fly
-  sitl_app::FlightOperator op(traj, -start.z());
+struct ScriptedRun {
   sitl_app::FlightMetrics metrics;
-  metrics.set_phases(phase_times, traj.total_duration_s());
+  sitl_app::InvariantMonitor invariants;
+  wq::MicrosHistogram sim_wake_late;
+  uint64_t t_start_us = 0;
+  uint64_t t_us = 0;
+  double wall_s = 0.0;
+  explicit ScriptedRun(double max_thrust_n) : invariants(max_thrust_n) {}
+};
+
+bool airborne_phase(const sitl_app::FlightOperator& op) {
+  return op.phase() == sitl_app::OperatorPhase::kSettleBeforeMission ||
+         op.phase() == sitl_app::OperatorPhase::kMission ||
+         op.phase() == sitl_app::OperatorPhase::kSettleAfterMission;
+}
+
+// The firmware's side each step: MPC timing and status, tracking, estimator, faults.
+class FirmwareObserver {
+ public:
+  FirmwareObserver(const Options& o, const Setup& s, sitl_app::FaultInjector& injector)
+      : o_(o), s_(s), injector_(injector) {}
+
+  void step(ScriptedRun& run, sitl_app::FlightOperator& op, sitl_app::ActiveReference& reference,
+            sitl_app::ReplanScript& replans, sitl::SitlVehicle& vehicle);
+
+ private:
+  int take_mpc(ScriptedRun& run, const sitl_app::FlightOperator& op);
+  void track(ScriptedRun& run, const sitl_app::FlightOperator& op,
+             sitl_app::ActiveReference& reference, sitl_app::ReplanScript& replans,
+             sitl::SitlVehicle& vehicle);
+  void inject_faults(ScriptedRun& run, sitl_app::FlightOperator& op, sitl::SitlVehicle& vehicle,
+                     int mpc_failed_now);
+
+  const Options& o_;
+  const Setup& s_;
+  sitl_app::FaultInjector& injector_;
+  bus::Subscription<msg::MpcTiming> timing_sub_{0};
+  bus::Subscription<msg::MpcStatus> mpc_status_sub_{0};
+  bus::Subscription<msg::VehicleState> state_sub_{0};
+  bus::Subscription<msg::CommanderStatus> status_sub_{0};
+  bus::Subscription<msg::EstimatorStatus> estimator_status_sub_{0};
+  bus::Subscription<msg::MpcCommand> mpc_command_sub_{0};
+  bus::Subscription<msg::WindEstimate> wind_sub_{0};
+};
+
+int FirmwareObserver::take_mpc(ScriptedRun& run, const sitl_app::FlightOperator& op) {
+  msg::MpcTiming mt{};
+  while (timing_sub_.update(&mt)) run.metrics.add_mpc_timing(static_cast<double>(mt.total_us));
+  msg::MpcStatus ms{};
+  int mpc_failed_now = 0;
+  while (mpc_status_sub_.update(&ms)) {
+    if (op.in_mission()) run.metrics.add_mpc_status(ms.status);
+    if (ms.status == msg::MpcStatus::STATUS_FAILED) ++mpc_failed_now;
+  }
+  return mpc_failed_now;
+}
+
+void FirmwareObserver::track(ScriptedRun& run, const sitl_app::FlightOperator& op,
+                             sitl_app::ActiveReference& reference, sitl_app::ReplanScript& replans,
+                             sitl::SitlVehicle& vehicle) {
+  const sitl::PlantState& ps = vehicle.plant().state();
+  const sitl::PlantOutputs& po = vehicle.outputs();
+  const uint64_t t_us = run.t_us;
+  if (op.in_mission() && t_us >= op.mission_start_us() &&
+      (t_us - (o_.realtime ? run.t_start_us : op.mission_start_us())) % 10000 == 0) {
+    const double tt = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
+    Eigen::Vector3d p_ref;
+    if (reference.position_at(t_us, &p_ref)) {
+      run.metrics.add_tracking(tt, ps.position_ned_m, p_ref, po.air.beta_rad, po.air.alpha_rad,
+                               po.air.airspeed_mps, ps.velocity_ned_mps.norm());
+      replans.add_tracking(t_us, (ps.position_ned_m - p_ref).norm());
+      msg::WindEstimate we{};
+      if (wind_sub_.copy(&we)) {
+        run.metrics.add_wind_estimate(
+            tt, Eigen::Vector3d(we.wind_ned_mps[0], we.wind_ned_mps[1], we.wind_ned_mps[2]),
+            we.valid, s_.wind_ned, ps.velocity_ned_mps);
+      }
+    }
+  }
+  msg::VehicleState vs{};
+  if (airborne_phase(op) && t_us % 10000 == 0 && state_sub_.copy(&vs)) {
+    run.metrics.add_estimator(
+        Eigen::Vector3d(vs.position_m[0], vs.position_m[1], vs.position_m[2]), ps.position_ned_m,
+        Eigen::Vector3d(vs.velocity_mps[0], vs.velocity_mps[1], vs.velocity_mps[2]),
+        ps.velocity_ned_mps, Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
+        ps.attitude_b_to_ned);
+  }
+}
+
+void FirmwareObserver::inject_faults(ScriptedRun& run, sitl_app::FlightOperator& op,
+                                     sitl::SitlVehicle& vehicle, int mpc_failed_now) {
+  if (injector_.empty() || op.mission_start_us() == 0 || run.t_us < op.mission_start_us()) return;
+  const sitl::PlantState& ps = vehicle.plant().state();
+  sitl_app::FaultObservation fo;
+  fo.mission_s = static_cast<double>(run.t_us - op.mission_start_us()) * 1e-6;
+  fo.have_estimate = state_sub_.copy(&fo.estimate);
+  status_sub_.copy(&fo.status);
+  fo.true_position_m = ps.position_ned_m;
+  fo.true_velocity_mps = ps.velocity_ned_mps;
+  fo.true_attitude = ps.attitude_b_to_ned;
+  fo.have_estimator = estimator_status_sub_.copy(&fo.estimator);
+  fo.new_mpc_failed_statuses = mpc_failed_now;
+  msg::MpcCommand mc{};
+  if (mpc_command_sub_.copy(&mc))
+    fo.mpc_command_age_s = static_cast<double>(run.t_us - mc.timestamp) * 1e-6;
+  injector_.step(fo, &vehicle, &op);
+}
+
+void FirmwareObserver::step(ScriptedRun& run, sitl_app::FlightOperator& op,
+                            sitl_app::ActiveReference& reference, sitl_app::ReplanScript& replans,
+                            sitl::SitlVehicle& vehicle) {
+  const int mpc_failed_now = take_mpc(run, op);
+  if (const char* crash =
+          sitl_app::crash_reason(vehicle.plant().state(), vehicle.outputs(), airborne_phase(op))) {
+    run.metrics.mark_crash(crash);
+  }
+  track(run, op, reference, replans, vehicle);
+  inject_faults(run, op, vehicle, mpc_failed_now);
+}
+
+// ---- fly: arm, take off, hover, the trajectory, hover, land, disarm.
+void fly_scripted(const Options& o, const Flight& f, FirmwareObserver& observer,
+                  sitl_app::FlightOperator& op, sitl_app::ReplanScript& replans,
+                  sitl::SitlVehicle& vehicle, ScriptedRun& run) {
+  run.metrics.set_phases(f.phase_times, f.traj.total_duration_s());
   sitl_app::ActiveReference reference;
-  sitl_app::ReplanScript replans(replan_options);
-  bus::Subscription<msg::MpcTiming> timing_sub{0};
-  bus::Subscription<msg::MpcStatus> mpc_status_sub{0};
-  bus::Subscription<msg::VehicleState> state_sub{0};
-  bus::Subscription<msg::CommanderStatus> status_sub{0};
-  bus::Subscription<msg::EstimatorStatus> estimator_status_sub{0};
-  bus::Subscription<msg::MpcCommand> mpc_command_sub{0};
-  bus::Subscription<msg::WindEstimate> wind_sub{0};
   auto& mgr = wq::WorkQueueManager::instance();
   const uint64_t dt_us = vehicle.step_us();
   // Real-time: the plant's time is the stack's clock, started on a 10 ms grid so the 100 Hz
   // metric samples fall on plant steps (the mission's start, stamped by the commander's
   // thread, is not on that grid: tracking is sampled on the plant's grid instead).
-  const uint64_t t_start_us = o.realtime ? (time::now_us() / 10000 + 2) * 10000 : 0;
+  run.t_start_us = o.realtime ? (time::now_us() / 10000 + 2) * 10000 : 0;
   // Each replan may restart a mission as long as the first.
   const double replan_allowance_s =
-      replans.enabled() ? o.replan_count * (o.replan_every_s + traj.total_duration_s() + 30.0)
+      replans.enabled() ? o.replan_count * (o.replan_every_s + f.traj.total_duration_s() + 30.0)
                         : 0.0;
   const uint64_t max_us =
-      t_start_us +
-      static_cast<uint64_t>((traj.total_duration_s() + 150.0 + replan_allowance_s) * 1e6);
+      run.t_start_us +
+      static_cast<uint64_t>((f.traj.total_duration_s() + 150.0 + replan_allowance_s) * 1e6);
   if (o.realtime) {
     mgr.start_threads(work_queue_status::thread_options_from_params(true));
     raise_simulator_priority();
   }
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
   const auto wall0 = std::chrono::steady_clock::now();
-  uint64_t t_us = t_start_us;
   uint64_t next_progress_us = 0;
-  // Real-time: how late the simulator (the sensor "driver", highest priority) wakes for each
-  // step. The stack's jitter cannot be smaller: it is the OS's share of the figures.
-  wq::MicrosHistogram sim_wake_late;
-  for (; t_us <= max_us && !op.finished() && !metrics.crashed(); t_us += dt_us) {
+  for (run.t_us = run.t_start_us; run.t_us <= max_us && !op.finished() && !run.metrics.crashed();
+       run.t_us += dt_us) {
     if (o.realtime) {
-      time::sleep_until_us(t_us);  // the firmware threads run meanwhile
-      sim_wake_late.add(time::age_us(t_us, time::now_us()));
-      vehicle.publish_sensors(t_us);
+      time::sleep_until_us(run.t_us);  // the firmware threads run meanwhile
+      // How late the simulator (the sensor "driver", highest priority) wakes for each step.
+      // The stack's jitter cannot be smaller: it is the OS's share of the figures.
+      run.sim_wake_late.add(time::age_us(run.t_us, time::now_us()));
+      vehicle.publish_sensors(run.t_us);
     } else {
-      vehicle.publish_sensors(t_us);
-      mgr.advance_to(t_us);
+      vehicle.publish_sensors(run.t_us);
+      mgr.advance_to(run.t_us);
     }
-    vehicle.apply_actuators(t_us);
-    invariants.step(t_us);
-    op.step(t_us);
+    vehicle.apply_actuators(run.t_us);
+    run.invariants.step(run.t_us);
+    op.step(run.t_us);
     reference.update();
-    replans.step(t_us, op.mission_start_us(), reference);
-
-    msg::MpcTiming mt{};
-    while (timing_sub.update(&mt)) metrics.add_mpc_timing(static_cast<double>(mt.total_us));
-    msg::MpcStatus ms{};
-    int mpc_failed_now = 0;
-    while (mpc_status_sub.update(&ms)) {
-      if (op.in_mission()) metrics.add_mpc_status(ms.status);
-      if (ms.status == msg::MpcStatus::STATUS_FAILED) ++mpc_failed_now;
-    }
-
-    const sitl::PlantState& ps = vehicle.plant().state();
-    const sitl::PlantOutputs& po = vehicle.outputs();
-    const bool airborne_phase = op.phase() == sitl_app::OperatorPhase::kSettleBeforeMission ||
-                                op.phase() == sitl_app::OperatorPhase::kMission ||
-                                op.phase() == sitl_app::OperatorPhase::kSettleAfterMission;
-    if (const char* crash = sitl_app::crash_reason(ps, po, airborne_phase)) {
-      metrics.mark_crash(crash);
-    }
-
-    if (op.in_mission() && t_us >= op.mission_start_us() &&
-        (t_us - (o.realtime ? t_start_us : op.mission_start_us())) % 10000 == 0) {
-      const double tt = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
-      Eigen::Vector3d p_ref;
-      if (reference.position_at(t_us, &p_ref)) {
-        metrics.add_tracking(tt, ps.position_ned_m, p_ref, po.air.beta_rad, po.air.alpha_rad,
-                             po.air.airspeed_mps, ps.velocity_ned_mps.norm());
-        replans.add_tracking(t_us, (ps.position_ned_m - p_ref).norm());
-        msg::WindEstimate we{};
-        if (wind_sub.copy(&we)) {
-          metrics.add_wind_estimate(
-              tt, Eigen::Vector3d(we.wind_ned_mps[0], we.wind_ned_mps[1], we.wind_ned_mps[2]),
-              we.valid, wind_ned, ps.velocity_ned_mps);
-        }
-      }
-    }
-    msg::VehicleState vs{};
-    if (airborne_phase && t_us % 10000 == 0 && state_sub.copy(&vs)) {
-      metrics.add_estimator(
-          Eigen::Vector3d(vs.position_m[0], vs.position_m[1], vs.position_m[2]), ps.position_ned_m,
-          Eigen::Vector3d(vs.velocity_mps[0], vs.velocity_mps[1], vs.velocity_mps[2]),
-          ps.velocity_ned_mps, Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
-          ps.attitude_b_to_ned);
-    }
-    if (!injector.empty() && op.mission_start_us() != 0 && t_us >= op.mission_start_us()) {
-      sitl_app::FaultObservation fo;
-      fo.mission_s = static_cast<double>(t_us - op.mission_start_us()) * 1e-6;
-      fo.have_estimate = state_sub.copy(&fo.estimate);
-      status_sub.copy(&fo.status);
-      fo.true_position_m = ps.position_ned_m;
-      fo.true_velocity_mps = ps.velocity_ned_mps;
-      fo.true_attitude = ps.attitude_b_to_ned;
-      fo.have_estimator = estimator_status_sub.copy(&fo.estimator);
-      fo.new_mpc_failed_statuses = mpc_failed_now;
-      msg::MpcCommand mc{};
-      if (mpc_command_sub.copy(&mc))
-        fo.mpc_command_age_s = static_cast<double>(t_us - mc.timestamp) * 1e-6;
-      injector.step(fo, &vehicle, &op);
-    }
+    replans.step(run.t_us, op.mission_start_us(), reference);
+    observer.step(run, op, reference, replans, vehicle);
     if (!vehicle.step()) {
-      metrics.mark_crash(std::string("plant integration failed: ") + vehicle.plant().error());
+      run.metrics.mark_crash(std::string("plant integration failed: ") + vehicle.plant().error());
     }
-    if (tty && t_us >= next_progress_us) {
-      next_progress_us = t_us + 250000;
+    if (tty && run.t_us >= next_progress_us) {
+      const sitl::PlantState& ps = vehicle.plant().state();
+      next_progress_us = run.t_us + 250000;
       std::fprintf(stderr, "\r  t %6.1f s  %-8s  speed %5.1f m/s  alt %5.1f m  err %5.2f m   ",
-                   static_cast<double>(t_us - t_start_us) * 1e-6, sitl_app::to_string(op.phase()),
-                   ps.velocity_ned_mps.norm(), -ps.position_ned_m.z(),
-                   op.in_mission() ? metrics.last_error_m() : 0.0);
+                   static_cast<double>(run.t_us - run.t_start_us) * 1e-6,
+                   sitl_app::to_string(op.phase()), ps.velocity_ned_mps.norm(),
+                   -ps.position_ned_m.z(), op.in_mission() ? run.metrics.last_error_m() : 0.0);
     }
   }
   if (tty) std::fprintf(stderr, "\n");
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (o.realtime) mgr.stop_threads();
-  for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
+  stop_firmware();
+}
 
-  if (!metrics.crashed() && !op.finished()) metrics.mark_crash("flight did not finish in time");
-  invariants.set_queue_deadline_misses(deadline_misses(wq::QueueId::kRateCtrl),
-                                       deadline_misses(wq::QueueId::kEstimator));
-  // With faults, failsafes that end the mission early are the expected outcome: the flight is
-  // good if it ended on the ground, disarmed, and every fault was handled as expected.
-  const bool flight_safe = !metrics.crashed() && op.landed_and_disarmed();
-  bool ok = invariants.ok() &&
-            (injector.empty() ? !metrics.crashed() && op.phase() == sitl_app::OperatorPhase::kDone
-                              : flight_safe && injector.all_as_expected(flight_safe));
-
-  // ---- report
-  nlohmann::json j = metrics.to_json();
-  if (!ok && !metrics.crashed() && !op.failure().empty()) j["failure"] = op.failure();
-  j["scenario"] = sc.scenario.name;
+// ---- report
+nlohmann::json report_json(const Options& o, const Setup& s, const Flight& f,
+                           const sitl_app::FlightOperator& op,
+                           const sitl_app::ReplanScript& replans,
+                           const sitl_app::FaultInjector& injector, sitl::SitlVehicle& vehicle,
+                           const ScriptedRun& run, bool flight_safe, bool ok) {
+  nlohmann::json j = run.metrics.to_json();
+  if (!ok && !run.metrics.crashed() && !op.failure().empty()) j["failure"] = op.failure();
+  j["scenario"] = f.scenario.name;
   j["speed_mps"] = o.speed_mps;
   j["airframe"] = o.airframe;
   if (!o.airframe_file.empty()) j["airframe_file"] = o.airframe_file;
   j["estimator"]["source"] = o.estimator;
   j["controller"] = o.controller;
   j["seed"] = o.seed;
-  j["wind_mps"] = {wind_ned.x(), wind_ned.y(), wind_ned.z()};
+  j["wind_mps"] = {s.wind_ned.x(), s.wind_ned.y(), s.wind_ned.z()};
   j["turbulence"] = o.turbulence;
-  j["turbulence_w20_mps"] = turbulence_w20_mps;
-  j["trajectory_s"] = traj.total_duration_s();
+  j["turbulence_w20_mps"] = s.turbulence_w20_mps;
+  j["trajectory_s"] = f.traj.total_duration_s();
   // Mission time flown against the active reference (tracking samples every 10 ms): longer
   // than trajectory_s when a replan extended the mission.
-  j["tracking_s"] = static_cast<double>(metrics.whole().n) * 0.01;
+  j["tracking_s"] = static_cast<double>(run.metrics.whole().n) * 0.01;
   j["deadline_misses"] = {{"rate_ctrl", deadline_misses(wq::QueueId::kRateCtrl)},
                           {"estimator", deadline_misses(wq::QueueId::kEstimator)},
                           {"mpc", deadline_misses(wq::QueueId::kMpc)},
@@ -535,31 +642,31 @@ int main(int argc, char** argv) {
                           {"lp_planner", deadline_misses(wq::QueueId::kPlanner)}};
   j["dshot"] = {{"frames", vehicle.stats().dshot_frames},
                 {"bad_crc", vehicle.stats().dshot_bad_crc}};
-  const double sim_s = static_cast<double>(t_us - t_start_us) * 1e-6;
+  const double sim_s = static_cast<double>(run.t_us - run.t_start_us) * 1e-6;
   j["sim_s"] = sim_s;
-  j["wall_s"] = wall_s;
-  j["realtime_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  j["wall_s"] = run.wall_s;
+  j["realtime_factor"] = run.wall_s > 0 ? sim_s / run.wall_s : 0.0;
   if (o.realtime) {
     j["work_queues"] = work_queue_status_json();
-    j["simulator_wake_late_us"] = {{"p50", sim_wake_late.quantile_us(0.5)},
-                                   {"p99", sim_wake_late.quantile_us(0.99)},
-                                   {"max", sim_wake_late.max_us()}};
+    j["simulator_wake_late_us"] = {{"p50", run.sim_wake_late.quantile_us(0.5)},
+                                   {"p99", run.sim_wake_late.quantile_us(0.99)},
+                                   {"max", run.sim_wake_late.max_us()}};
   }
-  j["plan_ms"] = plan_ms;
+  j["plan_ms"] = f.plan_ms;
   if (replans.enabled()) j["replans"] = replans.to_json();
-  j["invariants"] = invariants.to_json();
+  j["invariants"] = run.invariants.to_json();
   if (!injector.empty()) {
     j["faults"] = injector.to_json(flight_safe);
     j["faults_as_expected"] = injector.all_as_expected(flight_safe);
     j["landed_and_disarmed"] = op.landed_and_disarmed();
   }
-  {
-    std::ofstream f(o.out + "/metrics.json");
-    f << j.dump(2) << "\n";
-  }
+  return j;
+}
+
+void print_tracking(const Options& o, const nlohmann::json& j) {
   std::printf("\napflight-sitl: %s at %.1f m/s on %s (%s estimator, seed %llu)\n",
-              sc.scenario.name.c_str(), o.speed_mps, o.airframe.c_str(), o.estimator.c_str(),
-              static_cast<unsigned long long>(o.seed));
+              j["scenario"].get<std::string>().c_str(), o.speed_mps, o.airframe.c_str(),
+              o.estimator.c_str(), static_cast<unsigned long long>(o.seed));
   std::printf("  %-22s %10s %10s\n", "phase", "RMSE [m]", "MaxAE [m]");
   std::printf("  %-22s %10.3f %10.3f\n", "whole trajectory", j["rmse_m"].get<double>(),
               j["maxae_m"].get<double>());
@@ -578,6 +685,12 @@ int main(int argc, char** argv) {
               we["rms_error_mps"].get<double>(),
               we["after_full_turn"].get<bool>() ? "after the first full turn" : "level flight",
               we["valid_s"].get<double>(), we["converged_s"].get<double>());
+}
+
+void print_report(const Options& o, const nlohmann::json& j, const ScriptedRun& run,
+                  const sitl_app::FlightOperator& op, const sitl_app::ReplanScript& replans,
+                  const sitl_app::FaultInjector& injector) {
+  print_tracking(o, j);
   std::printf("  MPC solve: median %.0f us, p99 %.0f us, max %.0f us; failures %ld\n",
               j["mpc_solve_us"]["median"].get<double>(), j["mpc_solve_us"]["p99"].get<double>(),
               j["mpc_solve_us"]["max"].get<double>(), j["mpc_failures"].get<long>());
@@ -585,50 +698,113 @@ int main(int argc, char** argv) {
               j["estimator"]["pos_rms_m"].get<double>(),
               j["estimator"]["vel_rms_mps"].get<double>(),
               j["estimator"]["att_rms_deg"].get<double>());
-  std::printf("  sim %.1f s in %.1f s wall (%.0fx real time)\n", j["sim_s"].get<double>(), wall_s,
-              j["realtime_factor"].get<double>());
+  std::printf("  sim %.1f s in %.1f s wall (%.0fx real time)\n", j["sim_s"].get<double>(),
+              run.wall_s, j["realtime_factor"].get<double>());
   if (o.realtime) {
     static char status[8192];
-    mgr.format_status(status, sizeof(status));
+    wq::WorkQueueManager::instance().format_status(status, sizeof(status));
     std::printf("  simulator (sensor) wake-up late: p50 %.0f us, p99 %.0f us, max %.0f us\n",
-                sim_wake_late.quantile_us(0.5), sim_wake_late.quantile_us(0.99),
-                static_cast<double>(sim_wake_late.max_us()));
+                run.sim_wake_late.quantile_us(0.5), run.sim_wake_late.quantile_us(0.99),
+                static_cast<double>(run.sim_wake_late.max_us()));
     std::printf("  work queues (real-time mode):\n%s", status);
   }
   replans.print(stdout);
-  if (metrics.crashed()) std::printf("  CRASHED: %s\n", metrics.crash_reason().c_str());
+  if (run.metrics.crashed()) std::printf("  CRASHED: %s\n", run.metrics.crash_reason().c_str());
   if (!op.failure().empty()) std::printf("  operator: %s\n", op.failure().c_str());
-  if (!invariants.ok()) {
+  if (!run.invariants.ok()) {
     std::printf("  INVARIANT VIOLATED:\n");
     for (const auto& v : j["invariants"]["first_violations"])
       std::printf("    %s\n", v.get<std::string>().c_str());
   }
-  if (!injector.empty()) {
-    for (const auto& f : j["faults"]) {
-      std::printf("  fault %s@%g:%g: expected %s, observed %s -> %s\n",
-                  f["kind"].get<std::string>().c_str(), f["at_s"].get<double>(),
-                  f["arg"].get<double>(), f["expected"].get<std::string>().c_str(),
-                  f["observed"].get<std::string>().c_str(),
-                  f["as_expected"].get<bool>() ? "as expected" : "NOT AS EXPECTED");
-    }
+  if (injector.empty()) return;
+  for (const auto& f : j["faults"]) {
+    std::printf("  fault %s@%g:%g: expected %s, observed %s -> %s\n",
+                f["kind"].get<std::string>().c_str(), f["at_s"].get<double>(),
+                f["arg"].get<double>(), f["expected"].get<std::string>().c_str(),
+                f["observed"].get<std::string>().c_str(),
+                f["as_expected"].get<bool>() ? "as expected" : "NOT AS EXPECTED");
   }
+}
 
-  if (o.plots) {
-    // ULog -> CSV (our reader) -> matplotlib figures.
-    const std::string csv = o.out + "/csv";
-    fs::create_directories(csv, ec);
-    std::string ulog;
-    for (const auto& e : fs::directory_iterator(o.out)) {
-      if (e.path().extension() == ".ulg") ulog = e.path().string();
-    }
-    if (!ulog.empty()) {
-      const std::string cmd = std::string(APFLIGHT_BIN_DIR) + "/apflight-ulog csv " + ulog + " " +
-                              csv + " && /usr/bin/python3 " + APFLIGHT_SOURCE_DIR +
-                              "/tools/plot_flight.py " + o.out;
-      if (std::system(cmd.c_str()) != 0)
-        std::fprintf(stderr, "apflight-sitl: warning: plotting failed\n");
-    }
+// ULog -> CSV (our reader) -> matplotlib figures.
+void make_plots(const Options& o) {
+  std::error_code ec;
+  const std::string csv = o.out + "/csv";
+  fs::create_directories(csv, ec);
+  std::string ulog;
+  for (const auto& e : fs::directory_iterator(o.out)) {
+    if (e.path().extension() == ".ulg") ulog = e.path().string();
   }
+  if (ulog.empty()) return;
+  const std::string cmd = std::string(APFLIGHT_BIN_DIR) + "/apflight-ulog csv " + ulog + " " + csv +
+                          " && /usr/bin/python3 " + APFLIGHT_SOURCE_DIR + "/tools/plot_flight.py " +
+                          o.out;
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "apflight-sitl: warning: plotting failed\n");
+}
+
+// The scripted flight, its checks and its report. Returns the exit status.
+int run_scripted(const Options& o, const Setup& s, const Flight& f, sitl::SitlVehicle& vehicle) {
+  sitl_app::FaultInjector injector(s.faults);
+  sitl_app::FlightOperator op(f.traj, -f.start.z());
+  sitl_app::ReplanScript replans(f.replan_options);
+  ScriptedRun run(vehicle::motor_curve().max_thrust_n);
+  FirmwareObserver observer(o, s, injector);
+  fly_scripted(o, f, observer, op, replans, vehicle, run);
+  if (!run.metrics.crashed() && !op.finished())
+    run.metrics.mark_crash("flight did not finish in time");
+  run.invariants.set_queue_deadline_misses(deadline_misses(wq::QueueId::kRateCtrl),
+                                           deadline_misses(wq::QueueId::kEstimator));
+  // With faults, failsafes that end the mission early are the expected outcome: the flight is
+  // good if it ended on the ground, disarmed, and every fault was handled as expected.
+  const bool flight_safe = !run.metrics.crashed() && op.landed_and_disarmed();
+  const bool ok =
+      run.invariants.ok() &&
+      (injector.empty() ? !run.metrics.crashed() && op.phase() == sitl_app::OperatorPhase::kDone
+                        : flight_safe && injector.all_as_expected(flight_safe));
+  const nlohmann::json j =
+      report_json(o, s, f, op, replans, injector, vehicle, run, flight_safe, ok);
+  {
+    std::ofstream out(o.out + "/metrics.json");
+    out << j.dump(2) << "\n";
+  }
+  print_report(o, j, run, op, replans, injector);
+  if (o.plots) make_plots(o);
   std::printf("  results in %s\n", o.out.c_str());
   return ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"apflight SITL: fly the whole stack against the simulated tail-sitter"};
+  app.footer("Exit status: 0 flown, 1 crashed or failed, 2 bad input.");
+  apflight::cli::show_defaults(app);
+  add_flight_options(app, o);
+  add_link_options(app, o);
+  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
+    return rc;
+  Setup s;
+  if (const int rc = apply_options(o, &s); rc != 0) return rc;
+  Flight f;
+  if (const int rc = prepare_flight(o, &f); rc != 0) return rc;
+  std::string err;
+  sitl::SitlVehicle vehicle;
+  if (!vehicle.init(vehicle_config(o, s, f), &err)) return fail_input(err);
+  if (!o.hitl.empty()) return run_hitl_flight(o, f, vehicle);
+  // The prior-based baselines may know the true airframe: the plant's own model file.
+  const std::string airframe_model_file =
+      !o.airframe_file.empty()
+          ? o.airframe_file
+          : (aero::default_airframe_dir() / aero::airframe_file_name(o.airframe)).string();
+  if (const int rc = start_firmware(o, airframe_model_file); rc != 0) return rc;
+  if (o.offboard) {
+    o.offboard_options.out = o.out;
+    o.offboard_options.quiet = o.quiet;
+    const int rc = sitl_app::run_offboard(o.offboard_options, vehicle);
+    stop_firmware();
+    return rc;
+  }
+  return run_scripted(o, s, f, vehicle);
 }

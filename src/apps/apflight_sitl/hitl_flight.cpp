@@ -1,0 +1,199 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "apflight_sitl/hitl_flight.hpp"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "apflight_sitl/crash_check.hpp"
+#include "apflight_sitl/flight_metrics.hpp"
+#include "apflight_sitl/hitl_operator.hpp"
+#include "param/param.hpp"
+#include "time/clock.hpp"
+#include "work_queue/run_stats.hpp"
+
+namespace apflight::sitl_app {
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) {
+  g_stop = 1;
+}
+
+// The injected gaps, timed from the first hold.
+class GapSchedule {
+ public:
+  explicit GapSchedule(const std::vector<SensorGap>& gaps) : gaps_(gaps) {}
+  bool in_gap(uint64_t hold_start_us, uint64_t now_us) const {
+    if (hold_start_us == 0) return false;
+    const double t = static_cast<double>(now_us - hold_start_us) * 1e-6;
+    for (const SensorGap& g : gaps_) {
+      if (t >= g.at_s && t < g.at_s + g.duration_s) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::vector<SensorGap> gaps_;
+};
+
+struct HitlRun {
+  FlightMetrics metrics;
+  wq::MicrosHistogram wake_late;
+  uint64_t t_start_us = 0;
+  uint64_t t_us = 0;
+  uint64_t first_hold_us = 0;
+  std::string failure;
+};
+
+// Tracking during the hold (every 10 ms), the crash check all along.
+void observe(const HitlFlightOptions& o, const HitlOperator& op, sitl::SitlVehicle& vehicle,
+             HitlRun& run) {
+  const sitl::PlantState& ps = vehicle.plant().state();
+  const sitl::PlantOutputs& po = vehicle.outputs();
+  const bool airborne = op.phase() == HitlPhase::kHold;
+  if (const char* crash = crash_reason(ps, po, airborne)) run.metrics.mark_crash(crash);
+  if (op.holding() && (run.t_us - run.t_start_us) % 10000 == 0) {
+    const double tt = static_cast<double>(run.t_us - op.hold_start_us()) * 1e-6;
+    if (tt <= o.hold_s)
+      run.metrics.add_tracking(tt, ps.position_ned_m, o.hover_point_ned_m, po.air.beta_rad,
+                               po.air.alpha_rad, po.air.airspeed_mps, ps.velocity_ned_mps.norm());
+  }
+}
+
+void fly(const HitlFlightOptions& o, PlantLink& link, HitlOperator* op, sitl::SitlVehicle& vehicle,
+         HitlRun& run) {
+  const GapSchedule gaps(o.gaps);
+  const uint64_t dt_us = vehicle.step_us();
+  run.t_start_us = (time::now_us() / 10000 + 2) * 10000;  // a 10 ms grid (tracking samples)
+  const uint64_t board_deadline_us = run.t_start_us + static_cast<uint64_t>(o.board_wait_s * 1e6);
+  const uint64_t max_us = run.t_start_us + static_cast<uint64_t>(o.max_s * 1e6);
+  const bool tty = !o.quiet && isatty(STDERR_FILENO);
+  uint64_t next_progress_us = 0;
+  for (run.t_us = run.t_start_us; run.t_us <= max_us && !g_stop; run.t_us += dt_us) {
+    time::sleep_until_us(run.t_us);
+    run.wake_late.add(time::age_us(run.t_us, time::now_us()));
+    vehicle.publish_sensors(run.t_us);
+    const uint64_t hold_us = op != nullptr ? op->hold_start_us() : 0;
+    link.send_samples(run.t_us, gaps.in_gap(hold_us, run.t_us));
+    link.receive(run.t_us);
+    vehicle.apply_actuators(run.t_us);
+    if (!link.board_heard() && run.t_us > board_deadline_us) {
+      run.failure = "no frame from the board within the wait";
+      break;
+    }
+    if (op != nullptr) {
+      op->step(run.t_us);
+      observe(o, *op, vehicle, run);
+      if (op->finished()) break;
+    }
+    if (!vehicle.step()) {
+      run.metrics.mark_crash(std::string("plant integration failed: ") + vehicle.plant().error());
+    }
+    if (run.metrics.crashed()) break;
+    if (tty && run.t_us >= next_progress_us) {
+      next_progress_us = run.t_us + 250000;
+      std::fprintf(stderr, "\r  t %6.1f s  %-10s  alt %5.1f m  err %5.2f m   ",
+                   static_cast<double>(run.t_us - run.t_start_us) * 1e-6,
+                   op ? to_string(op->phase()) : "offboard",
+                   -vehicle.plant().state().position_ned_m.z(), run.metrics.last_error_m());
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+}
+
+bool flight_ok(const HitlRun& run, const HitlOperator* op, const PlantLinkStats& s) {
+  const bool flown = op == nullptr || op->phase() == HitlPhase::kDone;
+  return run.failure.empty() && flown && !run.metrics.crashed() && s.commands > 0 &&
+         s.commands_rejected == 0 && s.commands_stale == 0;
+}
+
+void print_report(const nlohmann::json& j) {
+  const auto& l = j["link"];
+  std::printf("\napflight-sitl --hitl: hover %s\n", j["ok"].get<bool>() ? "flown" : "FAILED");
+  std::printf("  hover tracking: RMSE %.3f m, MaxAE %.3f m over %.1f s\n",
+              j["rmse_m"].get<double>(), j["maxae_m"].get<double>(), j["tracking_s"].get<double>());
+  std::printf("  to the board: %llu HIL_SENSOR, %llu HIL_GPS, %.0f bytes/s, %llu send failures\n",
+              l["to_board"]["hil_sensor"].get<unsigned long long>(),
+              l["to_board"]["hil_gps"].get<unsigned long long>(),
+              l["to_board"]["bytes_per_s"].get<double>(),
+              l["to_board"]["send_failures"].get<unsigned long long>());
+  std::printf(
+      "  from the board: %llu HIL_ACTUATOR_CONTROLS, %.0f bytes/s, %llu bad checksum, "
+      "%llu rejected, %llu from stale samples\n",
+      l["from_board"]["hil_actuator_controls"].get<unsigned long long>(),
+      l["from_board"]["bytes_per_s"].get<double>(),
+      l["from_board"]["bad_checksum"].get<unsigned long long>(),
+      l["from_board"]["rejected"].get<unsigned long long>(),
+      l["from_board"]["stale"].get<unsigned long long>());
+  if (l.contains("load"))
+    std::printf("  link load: %.1f %% of %d baud (busier direction)\n",
+                100.0 * l["load"].get<double>(), l["baud"].get<int>());
+  std::printf("  sample -> command round trip: p50 %.0f us, p99 %.0f us, max %llu us\n",
+              l["round_trip_us"]["p50"].get<double>(), l["round_trip_us"]["p99"].get<double>(),
+              l["round_trip_us"]["max"].get<unsigned long long>());
+  if (j.contains("failure"))
+    std::printf("  FAILURE: %s\n", j["failure"].get<std::string>().c_str());
+}
+
+}  // namespace
+
+int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  PlantLink link;
+  std::string err;
+  const uint64_t stale_after_us = static_cast<uint64_t>(param::get(param::Id::HIL_GAP_MS) * 1e3);
+  if (!link.open(o.link, o.baud, stale_after_us, &err)) {
+    std::fprintf(stderr, "apflight-sitl: --hitl: %s\n", err.c_str());
+    return 2;
+  }
+  if (!link.link().pty_slave().empty()) {
+    // The board's end: written where a script finds it, then announced.
+    std::ofstream(o.out + "/hitl_device") << link.link().pty_slave() << "\n";
+    std::printf("apflight-sitl: HITL pty %s (apflight --hitl %s)\n",
+                link.link().pty_slave().c_str(), link.link().pty_slave().c_str());
+    std::fflush(stdout);
+  }
+  HitlOperator op;
+  HitlOperatorOptions oo;
+  oo.board_udp_port = o.board_udp_port;
+  oo.home_altitude_m = param::get(param::Id::MAV_HOME_ALT);
+  oo.takeoff_height_m = -o.hover_point_ned_m.z();
+  oo.hold_s = o.hold_s;
+  if (o.scripted && !op.open(oo, &err)) {
+    std::fprintf(stderr, "apflight-sitl: --hitl operator: %s\n", err.c_str());
+    return 2;
+  }
+  HitlRun run;
+  fly(o, link, o.scripted ? &op : nullptr, vehicle, run);
+  if (run.failure.empty() && o.scripted && !op.failure().empty()) run.failure = op.failure();
+  const double elapsed_s = static_cast<double>(run.t_us - run.t_start_us) * 1e-6;
+  const bool ok = flight_ok(run, o.scripted ? &op : nullptr, link.stats());
+  nlohmann::json j = run.metrics.to_json();
+  j["ok"] = ok;
+  j["mode"] = "hitl";
+  j["link"] = link.to_json(elapsed_s);
+  j["sim_s"] = elapsed_s;
+  j["tracking_s"] = static_cast<double>(run.metrics.whole().n) * 0.01;
+  j["simulator_wake_late_us"] = {{"p50", run.wake_late.quantile_us(0.5)},
+                                 {"p99", run.wake_late.quantile_us(0.99)},
+                                 {"max", run.wake_late.max_us()}};
+  nlohmann::json gaps = nlohmann::json::array();
+  for (const SensorGap& g : o.gaps)
+    gaps.push_back({{"at_s", g.at_s}, {"duration_s", g.duration_s}});
+  j["sensor_gaps"] = gaps;
+  if (o.scripted) j["operator"] = op.to_json();
+  if (!run.failure.empty()) j["failure"] = run.failure;
+  if (run.metrics.crashed()) j["failure"] = "crashed: " + run.metrics.crash_reason();
+  std::ofstream(o.out + "/metrics.json") << j.dump(2) << "\n";
+  print_report(j);
+  std::printf("  results in %s\n", o.out.c_str());
+  return ok ? 0 : 1;
+}
+
+}  // namespace apflight::sitl_app

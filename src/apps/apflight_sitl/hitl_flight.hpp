@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// apflight-sitl --hitl: the plant and the sensor models only, paced by the wall clock, against
+// a board running apflight --hitl: sensors out and motor commands in over the HITL link
+// (PlantLink), the operator over the board's MAVLink link (HitlOperator) or, with --offboard,
+// whoever flies it. Sensor gaps are injected on the link. Writes DIR/metrics.json: the hover's
+// tracking error (plant truth against the held take-off point), the link statistics (frames,
+// bytes, load of the baud rate, checksum errors, round trip, commands from stale samples) and
+// the operator's log.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "apflight_sitl/hitl_plant_link.hpp"
+#include "vehicle/sitl_vehicle.hpp"
+
+namespace apflight::sitl_app {
+
+struct HitlFlightOptions {
+  std::string link;                 // DEVICE | udp:HOST:PORT | pty
+  int baud = 921600;                // HIL_SER_BAUD
+  uint16_t board_udp_port = 18570;  // the board's MAV_UDP_PORT (the operator's link)
+  bool scripted = true;             // false: a ground station flies it (--offboard)
+  Eigen::Vector3d hover_point_ned_m = Eigen::Vector3d(0, 0, -5);
+  double hold_s = 20.0;
+  std::vector<SensorGap> gaps;
+  double board_wait_s = 30.0;  // for the board's first frame
+  double max_s = 600.0;
+  std::string out = "out/sitl";
+  bool quiet = false;
+};
+
+// Flies until the operator is done (or the time runs out); returns the exit status (0: flown
+// and landed, every command a DShot value, none computed from stale samples, no crash).
+int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle);
+
+}  // namespace apflight::sitl_app

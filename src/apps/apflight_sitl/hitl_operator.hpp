@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// apflight-sitl --hitl: the scripted operator, a MAVLink ground station on the board's MAVLink
+// link (UDP, the board's MAV_UDP_PORT): arm, take off to the hover height, hold, land, wait for
+// the disarm; heartbeats at 1 Hz. Refused commands are repeated (arming waits for the board's
+// estimator) until a phase's time runs out. The board's nav state is read from its HEARTBEAT
+// (custom_mode); a LAND the board chose itself (a failsafe) is recorded and not fought.
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hitl/hil_link.hpp"
+
+namespace apflight::sitl_app {
+
+enum class HitlPhase { kWaitVehicle, kArm, kTakeoff, kHold, kLand, kDone, kFailed };
+const char* to_string(HitlPhase p);
+
+struct HitlOperatorOptions {
+  uint16_t board_udp_port = 18570;  // the board's MAV_UDP_PORT
+  double home_altitude_m = 488.0;   // MAV_HOME_ALT: take-off altitudes are above sea level
+  double takeoff_height_m = 5.0;
+  double hold_s = 20.0;
+  double phase_timeout_s = 90.0;
+};
+
+class HitlOperator {
+ public:
+  bool open(const HitlOperatorOptions& o, std::string* error);
+  void step(uint64_t now_us);
+  HitlPhase phase() const { return phase_; }
+  bool finished() const { return phase_ == HitlPhase::kDone || phase_ == HitlPhase::kFailed; }
+  const std::string& failure() const { return failure_; }
+  uint64_t hold_start_us() const { return hold_start_us_; }
+  bool holding() const { return phase_ == HitlPhase::kHold; }
+  // The board switched to LAND by itself (not commanded) while holding.
+  bool board_landed_itself() const { return board_land_us_ != 0; }
+  uint64_t board_land_us() const { return board_land_us_; }
+  nlohmann::json to_json() const;
+
+ private:
+  void receive(uint64_t now_us);
+  void command(uint16_t id, float param1, float param7, uint64_t now_us);
+  void enter(HitlPhase p, uint64_t now_us);
+  bool expired(uint64_t now_us) const;
+
+  HitlOperatorOptions o_;
+  hitl::HilLink link_;
+  HitlPhase phase_ = HitlPhase::kWaitVehicle;
+  uint64_t phase_since_us_ = 0;
+  uint64_t next_heartbeat_us_ = 0;
+  uint64_t next_send_us_ = 0;  // the pending command's next repetition
+  uint16_t pending_ = 0;       // command waiting for its ACK (0: none)
+  bool accepted_ = false;      // the pending command's ACK said accepted
+  std::string last_refusal_;
+  int vehicle_heartbeats_ = 0;
+  uint8_t nav_state_ = 0;
+  bool armed_ = false;
+  uint64_t hold_start_us_ = 0;
+  uint64_t board_land_us_ = 0;
+  std::string failure_;
+  std::vector<std::pair<double, std::string>> events_;  // [s since open, what]
+  uint64_t t0_us_ = 0;
+};
+
+}  // namespace apflight::sitl_app
