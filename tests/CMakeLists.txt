@@ -97,6 +97,21 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TAR
             $<TARGET_FILE:apflight_sitl> ${CMAKE_BINARY_DIR}/test_runs/mavlink_mission)
   set_tests_properties(mavlink_mission PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 endif()
+# Hardware in the loop on one machine: apflight-sitl --hitl on a pty, the native apflight board
+# on its other end (tools/hitl_flight.py). Wall-clock flights: run alone.
+if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME hitl_hover
+    COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_hover --timeout 150 -- --scenario hover)
+  set_tests_properties(hitl_hover PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)
+  # A 50 ms gap is flagged and ridden through; a 300 ms one is a loss and the vehicle lands.
+  add_test(NAME hitl_sensor_gaps
+    COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_sensor_gaps --timeout 150
+            --expect-gaps 2 --expect-losses 1 --expect-board-land-after 8 10
+            -- --scenario hover --hitl-gap 3:0.05 --hitl-gap 8:0.3)
+  set_tests_properties(hitl_sensor_gaps PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)
+endif()
 if(TARGET apflight_sitl AND TARGET apflight_module_mavlink AND NOT CMAKE_CROSSCOMPILING)
   apflight_test(NAME mavlink_serial SOURCES mavlink/serial_link_test.cpp
     DEPENDS apflight::mavlink apflight_test_support TIMEOUT 180 LABELS integration)

@@ -10,12 +10,14 @@
 
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "work_queue/work_queue.hpp"
+#include "work_queue_status/status_json.hpp"
 #include "work_queue_status/thread_options.hpp"
 
 #ifndef APFLIGHT_DEFAULT_PARAMS
@@ -62,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--hitl", hitl_device,
                  "sensors and motors over the HITL link: the serial device to apflight-sitl "
                  "--hitl (at HIL_SER_BAUD) or udp:HOST:PORT (boards with CONFIG_BOARD_IO_HITL)");
+  std::string status_json_file;
+  app.add_option("--status-json", status_json_file,
+                 "at exit, also write the work-queue status table to this file as JSON");
   std::vector<std::string> param_overrides;
   app.add_option("--param", param_overrides, "NAME=VALUE parameter override (repeatable)");
   app.add_flag("!--no-realtime", realtime, "run the work queues at normal priority");
@@ -120,6 +125,11 @@ int main(int argc, char** argv) {
   }
   wq::WorkQueueManager::instance().stop_threads();
   print_status();
+  if (!status_json_file.empty()) {
+    std::ofstream f(status_json_file);
+    f << work_queue_status::status_json().dump(2) << "\n";
+    if (!f) std::fprintf(stderr, "apflight: cannot write %s\n", status_json_file.c_str());
+  }
   for (int i = 0; i < module::kModuleCount; ++i)
     module::kModules[i].factory()->print_status(stdout);
   for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();

@@ -52,6 +52,7 @@
 #include "vehicle/sitl_vehicle.hpp"
 #include "vehicle/vehicle_params.hpp"
 #include "work_queue/work_queue.hpp"
+#include "work_queue_status/status_json.hpp"
 #include "work_queue_status/thread_options.hpp"
 
 #ifndef APFLIGHT_SOURCE_DIR
@@ -145,28 +146,6 @@ void raise_simulator_priority() {
   if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
     std::fprintf(stderr, "apflight-sitl: warning: SCHED_FIFO refused for the simulator thread\n");
   }
-}
-
-nlohmann::json work_queue_status_json() {
-  wq::StatusRow rows[64];
-  const int n = wq::WorkQueueManager::instance().collect_status(rows, 64);
-  nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < n; ++i) {
-    const wq::StatusRow& r = rows[i];
-    a.push_back({{"queue", r.queue},
-                 {"item", r.item},
-                 {"nominal_rate_hz", r.nominal_rate_hz},
-                 {"rate_hz", r.measured_rate_hz},
-                 {"runs", r.runs},
-                 {"run_mean_us", r.run_mean_us},
-                 {"run_max_us", r.run_max_us},
-                 {"latency_p99_us", r.latency_p99_us},
-                 {"jitter_p99_us", r.jitter_p99_us},
-                 {"jitter_max_us", r.jitter_max_us},
-                 {"deadline_misses", r.deadline_misses},
-                 {"coalesced", r.coalesced}});
-  }
-  return a;
 }
 
 uint64_t deadline_misses(wq::QueueId q) {
@@ -647,7 +626,7 @@ nlohmann::json report_json(const Options& o, const Setup& s, const Flight& f,
   j["wall_s"] = run.wall_s;
   j["realtime_factor"] = run.wall_s > 0 ? sim_s / run.wall_s : 0.0;
   if (o.realtime) {
-    j["work_queues"] = work_queue_status_json();
+    j["work_queues"] = work_queue_status::status_json();
     j["simulator_wake_late_us"] = {{"p50", run.sim_wake_late.quantile_us(0.5)},
                                    {"p99", run.sim_wake_late.quantile_us(0.99)},
                                    {"max", run.sim_wake_late.max_us()}};

@@ -1,0 +1,201 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
+"""A HITL flight on one machine: apflight-sitl --hitl on a pty it creates, the board
+(apflight --hitl) on the pty's other end, the operator on the board's MAVLink UDP link.
+
+  tools/hitl_flight.py --bin build/sitl_default/bin --out out/hitl -- --scenario hover
+
+Writes OUT/metrics.json (the simulator's: tracking, link statistics), OUT/board.log (the board's
+output, its module status lines), OUT/board_work_queues.json (its work-queue table) and
+OUT/hitl_summary.json (the targets' figures); prints them. The --expect-* options turn it into a
+test: exit status 1 if an expectation fails. Bounded: every wait has a time limit.
+"""
+import argparse
+import json
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+HITL_LINE = re.compile(
+    r"hitl: (\d+) frames in, (\d+) out, (\d+) bad checksum, (\d+) samples rejected; IMU stream "
+    r"(.+?), (\d+) gaps > [\d.]+ ms \(longest ([\d.]+) ms\), (\d+) losses > [\d.]+ ms; (\d+) motor "
+    r"commands withheld, (\d+) send failures")
+
+
+def free_udp_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_for_file(path, proc, timeout_s):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if os.path.exists(path) and os.path.getsize(path) > 0:
+            return open(path).read().strip()
+        if proc.poll() is not None:
+            return None
+        time.sleep(0.05)
+    return None
+
+
+def stop(proc, timeout_s=15):
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGTERM)
+    try:
+        return proc.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        return proc.wait()
+
+
+def board_status(log_text):
+    m = HITL_LINE.search(log_text)
+    if not m:
+        return None
+    keys = ["frames_in", "frames_out", "bad_checksum", "samples_rejected", "stream_state", "gaps",
+            "longest_gap_ms", "losses", "commands_withheld", "send_failures"]
+    values = list(m.groups())
+    out = {}
+    for k, v in zip(keys, values):
+        out[k] = v if k == "stream_state" else float(v) if k == "longest_gap_ms" else int(v)
+    return out
+
+
+def queue_row(rows, item):
+    return next((r for r in rows if r["item"] == item), None)
+
+
+def summarize(out, sim_rc, board_rc):
+    metrics = json.load(open(os.path.join(out, "metrics.json")))
+    board_log = open(os.path.join(out, "board.log")).read()
+    rows_path = os.path.join(out, "board_work_queues.json")
+    rows = json.load(open(rows_path)) if os.path.exists(rows_path) else []
+    rate = queue_row(rows, "rate_control") or {}
+    runs = rate.get("runs", 0)
+    summary = {
+        "sim_exit": sim_rc,
+        "board_exit": board_rc,
+        "flown": metrics.get("ok", False),
+        "rmse_m": metrics.get("rmse_m"),
+        "maxae_m": metrics.get("maxae_m"),
+        "link_load": metrics["link"].get("load"),
+        "baud": metrics["link"].get("baud"),
+        "round_trip_us": metrics["link"]["round_trip_us"],
+        "commands_stale": metrics["link"]["from_board"]["stale"],
+        "commands_rejected": metrics["link"]["from_board"]["rejected"],
+        "bad_checksum_sim": metrics["link"]["from_board"]["bad_checksum"],
+        "rate_ctrl_runs": runs,
+        "rate_ctrl_deadline_misses": rate.get("deadline_misses"),
+        "rate_ctrl_miss_fraction": rate.get("deadline_misses", 0) / runs if runs else None,
+        "board": board_status(board_log),
+        "operator": metrics.get("operator", {}),
+        "failure": metrics.get("failure"),
+    }
+    json.dump(summary, open(os.path.join(out, "hitl_summary.json"), "w"), indent=2)
+    return summary
+
+
+def hold_time_s(operator):
+    return next((e["t_s"] for e in operator.get("events", []) if e["event"] == "hold"), None)
+
+
+def board_land_time_s(operator):
+    return next((e["t_s"] for e in operator.get("events", []) if e["event"] == "land"), None)
+
+
+def check(summary, args):
+    failures = []
+
+    def expect(cond, what):
+        print(f"{'ok  ' if cond else 'FAIL'} {what}")
+        if not cond:
+            failures.append(what)
+
+    board = summary["board"] or {}
+    expect(summary["sim_exit"] == 0 and summary["flown"], "flown, landed and disarmed")
+    expect(summary["board_exit"] == 0, "the board stopped cleanly")
+    expect(summary["board"] is not None, "the board reported its HITL link")
+    expect(summary["commands_rejected"] == 0, "every motor command a DShot value (no NaN)")
+    expect(summary["commands_stale"] == 0, "no motor command computed from stale samples")
+    if args.expect_gaps is not None:
+        expect(board.get("gaps", 0) >= args.expect_gaps,
+               f"the board flagged >= {args.expect_gaps} gaps ({board.get('gaps')})")
+    if args.expect_losses is not None:
+        expect(board.get("losses", 0) >= args.expect_losses,
+               f"the board declared >= {args.expect_losses} stream losses ({board.get('losses')})")
+    if args.expect_board_land_after is not None:
+        op = summary["operator"]
+        hold, land = hold_time_s(op), board_land_time_s(op)
+        after = land - hold if hold is not None and land is not None else None
+        lo, hi = args.expect_board_land_after
+        expect(op.get("board_landed_itself") and after is not None and lo <= after <= hi,
+               f"the board landed by itself {lo}-{hi} s after the hold began ({after})")
+    return failures
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--bin", required=True, help="directory of apflight and apflight-sitl")
+    p.add_argument("--out", required=True)
+    p.add_argument("--realtime", action="store_true", help="the board's work queues SCHED_FIFO")
+    p.add_argument("--board-param", action="append", default=[], help="NAME=VALUE for the board")
+    p.add_argument("--timeout", type=float, default=300.0, help="the whole flight [s]")
+    p.add_argument("--expect-gaps", type=int)
+    p.add_argument("--expect-losses", type=int)
+    p.add_argument("--expect-board-land-after", type=float, nargs=2, metavar=("LO_S", "HI_S"))
+    p.add_argument("sitl_args", nargs=argparse.REMAINDER, help="-- then apflight-sitl options")
+    args = p.parse_args()
+    sitl_args = [a for a in args.sitl_args if a != "--"]
+    os.makedirs(args.out, exist_ok=True)
+    for f in ("hitl_device", "metrics.json", "board_work_queues.json"):
+        if os.path.exists(os.path.join(args.out, f)):
+            os.remove(os.path.join(args.out, f))
+    port = free_udp_port()
+    sim_cmd = [os.path.join(args.bin, "apflight-sitl"), "--hitl", "pty", "--out", args.out,
+               "--hitl-board-port", str(port), "--quiet", "--no-plots"] + sitl_args
+    sim_log = open(os.path.join(args.out, "sim.log"), "w")
+    sim = subprocess.Popen(sim_cmd, stdout=sim_log, stderr=subprocess.STDOUT)
+    device = wait_for_file(os.path.join(args.out, "hitl_device"), sim, 20.0)
+    if device is None:
+        stop(sim)
+        print(open(os.path.join(args.out, "sim.log")).read())
+        sys.exit("hitl_flight: the simulator made no pty")
+    board_cmd = [os.path.join(args.bin, "apflight"), "--hitl", device,
+                 "--log-dir", os.path.join(args.out, "board"), "--param", f"MAV_UDP_PORT={port}",
+                 "--param", "DDS_EN=0", "--status-json", os.path.join(args.out, "board_work_queues.json")]
+    for kv in args.board_param:
+        board_cmd += ["--param", kv]
+    if not args.realtime:
+        board_cmd.append("--no-realtime")
+    os.makedirs(os.path.join(args.out, "board"), exist_ok=True)
+    board_log = open(os.path.join(args.out, "board.log"), "w")
+    board = subprocess.Popen(board_cmd, stdout=board_log, stderr=subprocess.STDOUT)
+    try:
+        sim_rc = sim.wait(timeout=args.timeout)
+    except subprocess.TimeoutExpired:
+        sim_rc = stop(sim)
+    board_rc = stop(board)
+    sim_log.close()
+    board_log.close()
+    print(open(os.path.join(args.out, "sim.log")).read(), end="")
+    if not os.path.exists(os.path.join(args.out, "metrics.json")):
+        print(open(os.path.join(args.out, "board.log")).read())
+        sys.exit("hitl_flight: the simulator wrote no metrics.json")
+    summary = summarize(args.out, sim_rc, board_rc)
+    print(f"board: {json.dumps(summary['board'])}")
+    frac = summary["rate_ctrl_miss_fraction"]
+    print(f"board rate_ctrl: {summary['rate_ctrl_deadline_misses']} deadline misses in "
+          f"{summary['rate_ctrl_runs']} runs ({100.0 * frac:.3f} %)" if frac is not None else
+          "board rate_ctrl: no work-queue table")
+    print(f"summary in {os.path.join(args.out, 'hitl_summary.json')}")
+    failures = check(summary, args)
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
