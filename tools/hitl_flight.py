@@ -7,8 +7,14 @@
 
 Writes OUT/metrics.json (the simulator's: tracking, link statistics), OUT/board.log (the board's
 output, its module status lines), OUT/board_work_queues.json (its work-queue table) and
-OUT/hitl_summary.json (the targets' figures); prints them. The --expect-* options turn it into a
-test: exit status 1 if an expectation fails. Bounded: every wait has a time limit.
+OUT/hitl_summary.json (the targets' figures); prints them. --compare-lockstep also flies the
+same flight in lockstep (OUT/lockstep) and prints the targets: tracking RMSE within 1.5x of
+lockstep's, the board's 400 Hz rate_ctrl deadline misses <= 0.1 %, link load <= 70 % of the baud
+rate. The --expect-* options turn it into a test of behaviour: exit status 1 if an expectation
+fails (the targets are printed, never asserted). Bounded: every wait has a time limit.
+
+  tools/hitl_flight.py --bin build/sitl_default/bin --out out/hitl_circle --dds-domain 57 \
+      --compare-lockstep -- --scenario circle --speed 10
 """
 import argparse
 import json
@@ -78,11 +84,13 @@ def summarize(out, sim_rc, board_rc):
     rate = queue_row(rows, "rate_control") or {}
     runs = rate.get("runs", 0)
     summary = {
+        "flight": metrics.get("flight"),
         "sim_exit": sim_rc,
         "board_exit": board_rc,
         "flown": metrics.get("ok", False),
         "rmse_m": metrics.get("rmse_m"),
         "maxae_m": metrics.get("maxae_m"),
+        "phases": {k: v.get("rmse_m") for k, v in metrics.get("phases", {}).items()},
         "link_load": metrics["link"].get("load"),
         "baud": metrics["link"].get("baud"),
         "round_trip_us": metrics["link"]["round_trip_us"],
@@ -138,12 +146,51 @@ def check(summary, args):
     return failures
 
 
+def print_targets(args, sitl_args, summary):
+    lock_out = os.path.join(args.out, "lockstep")
+    lock_args = []
+    skip = False
+    for a in sitl_args:  # the HITL-only options stay out of the lockstep flight
+        if skip:
+            skip = False
+            continue
+        if a in ("--hitl-gap", "--hitl-board-port"):
+            skip = True
+            continue
+        lock_args.append(a)
+    subprocess.run([os.path.join(args.bin, "apflight-sitl"), "--out", lock_out, "--quiet",
+                    "--no-plots"] + lock_args, stdout=subprocess.DEVNULL, timeout=args.timeout)
+    lock = json.load(open(os.path.join(lock_out, "metrics.json")))
+    ratio = summary["rmse_m"] / lock["rmse_m"] if lock.get("rmse_m") else None
+    frac = summary["rate_ctrl_miss_fraction"]
+    load = summary["link_load"]
+    rows = [("tracking RMSE / lockstep's", ratio, 1.5, f"{summary['rmse_m']:.3f} m / {lock['rmse_m']:.3f} m"),
+            ("rate_ctrl deadline misses [%]", 100.0 * frac if frac is not None else None, 0.1,
+             f"{summary['rate_ctrl_deadline_misses']} of {summary['rate_ctrl_runs']}"),
+            ("link load [% of baud]", 100.0 * load if load is not None else None, 70.0,
+             f"{summary['baud']} baud")]
+    print(f"{'target':32s} {'measured':>10s} {'bound':>7s}  verdict")
+    for name, value, bound, detail in rows:
+        met = value is not None and value <= bound
+        shown = f"{value:10.3f}" if value is not None else f"{'n/a':>10s}"
+        print(f"{name:32s} {shown} {bound:7.2f}  {'met' if met else 'NOT MET'} ({detail})")
+    summary["targets"] = {"rmse_ratio": ratio, "lockstep_rmse_m": lock.get("rmse_m"),
+                          "rate_ctrl_miss_percent": 100.0 * frac if frac is not None else None,
+                          "link_load_percent": 100.0 * load if load is not None else None}
+    json.dump(summary, open(os.path.join(args.out, "hitl_summary.json"), "w"), indent=2)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--bin", required=True, help="directory of apflight and apflight-sitl")
     p.add_argument("--out", required=True)
     p.add_argument("--realtime", action="store_true", help="the board's work queues SCHED_FIFO")
     p.add_argument("--board-param", action="append", default=[], help="NAME=VALUE for the board")
+    p.add_argument("--dds-domain", type=int,
+                   help="a trajectory flight: the board's DDS link on this domain (the simulator's "
+                        "ground station flies it)")
+    p.add_argument("--compare-lockstep", action="store_true",
+                   help="also fly it in lockstep and print the targets")
     p.add_argument("--timeout", type=float, default=300.0, help="the whole flight [s]")
     p.add_argument("--expect-gaps", type=int)
     p.add_argument("--expect-losses", type=int)
@@ -151,6 +198,9 @@ def main():
     p.add_argument("sitl_args", nargs=argparse.REMAINDER, help="-- then apflight-sitl options")
     args = p.parse_args()
     sitl_args = [a for a in args.sitl_args if a != "--"]
+    dds = ["DDS_EN=0"] if args.dds_domain is None else ["DDS_EN=1", f"DDS_DOMAIN={args.dds_domain}"]
+    if args.dds_domain is not None:
+        sitl_args += ["--param", f"DDS_DOMAIN={args.dds_domain}"]
     os.makedirs(args.out, exist_ok=True)
     for f in ("hitl_device", "metrics.json", "board_work_queues.json"):
         if os.path.exists(os.path.join(args.out, f)):
@@ -167,8 +217,8 @@ def main():
         sys.exit("hitl_flight: the simulator made no pty")
     board_cmd = [os.path.join(args.bin, "apflight"), "--hitl", device,
                  "--log-dir", os.path.join(args.out, "board"), "--param", f"MAV_UDP_PORT={port}",
-                 "--param", "DDS_EN=0", "--status-json", os.path.join(args.out, "board_work_queues.json")]
-    for kv in args.board_param:
+                 "--status-json", os.path.join(args.out, "board_work_queues.json")]
+    for kv in dds + args.board_param:
         board_cmd += ["--param", kv]
     if not args.realtime:
         board_cmd.append("--no-realtime")
@@ -193,6 +243,8 @@ def main():
           f"{summary['rate_ctrl_runs']} runs ({100.0 * frac:.3f} %)" if frac is not None else
           "board rate_ctrl: no work-queue table")
     print(f"summary in {os.path.join(args.out, 'hitl_summary.json')}")
+    if args.compare_lockstep:
+        print_targets(args, sitl_args, summary)
     failures = check(summary, args)
     sys.exit(1 if failures else 0)
 

@@ -117,6 +117,7 @@ class Flight {
   }
 
   void on_sample(const Received& r) {
+    if (o_.on_sample) o_.on_sample(r);
     if (r.entry->id == msg::TopicId::log_message) {
       const auto* m = static_cast<const msg::LogMessage*>(r.data);
       const std::string text(m->text, strnlen(m->text, sizeof(m->text)));

@@ -10,9 +10,11 @@
 
 #include "apflight_sitl/crash_check.hpp"
 #include "apflight_sitl/flight_metrics.hpp"
+#include "apflight_sitl/hitl_ground_station.hpp"
 #include "apflight_sitl/hitl_operator.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
+#include "trajectory/flight_phases.hpp"
 #include "work_queue/run_stats.hpp"
 
 namespace apflight::sitl_app {
@@ -41,8 +43,16 @@ class GapSchedule {
   std::vector<SensorGap> gaps_;
 };
 
+// The plant's truth every 10 ms, for the tracking error once the mission's timing is known.
+struct TruthSample {
+  uint64_t t_us;
+  Eigen::Vector3d position_ned_m;
+  double beta_rad, alpha_rad, airspeed_mps, speed_mps;
+};
+
 struct HitlRun {
   FlightMetrics metrics;
+  std::vector<TruthSample> truth;
   wq::MicrosHistogram wake_late;
   uint64_t t_start_us = 0;
   uint64_t t_us = 0;
@@ -65,8 +75,37 @@ void observe(const HitlFlightOptions& o, const HitlOperator& op, sitl::SitlVehic
   }
 }
 
-void fly(const HitlFlightOptions& o, PlantLink& link, HitlOperator* op, sitl::SitlVehicle& vehicle,
-         HitlRun& run) {
+void record_truth(sitl::SitlVehicle& vehicle, HitlRun& run) {
+  if ((run.t_us - run.t_start_us) % 10000 != 0) return;
+  const sitl::PlantState& ps = vehicle.plant().state();
+  const sitl::PlantOutputs& po = vehicle.outputs();
+  if (const char* crash = crash_reason(ps, po, false)) run.metrics.mark_crash(crash);
+  run.truth.push_back({run.t_us, ps.position_ned_m, po.air.beta_rad, po.air.alpha_rad,
+                       po.air.airspeed_mps, ps.velocity_ned_mps.norm()});
+}
+
+// The truth against the trajectory the board flew, from its mission start.
+void track_mission(const HitlGroundStation& gs, HitlRun& run) {
+  uint64_t start_mono_us = 0;
+  trajectory::PolyTrajectory flown;
+  if (!gs.mission(&start_mono_us, &flown)) return;
+  // This process's clock (the plant's time) against the monotonic one.
+  const int64_t mono_minus_sim_us =
+      static_cast<int64_t>(gcs::monotonic_us()) - static_cast<int64_t>(time::now_us());
+  const uint64_t start_us =
+      static_cast<uint64_t>(static_cast<int64_t>(start_mono_us) - mono_minus_sim_us);
+  run.metrics.set_phases(trajectory::flight_phase_times(flown), flown.total_duration_s());
+  for (const TruthSample& s : run.truth) {
+    if (s.t_us < start_us) continue;
+    const double tt = static_cast<double>(s.t_us - start_us) * 1e-6;
+    if (tt > flown.total_duration_s()) break;
+    run.metrics.add_tracking(tt, s.position_ned_m, flown.position(tt), s.beta_rad, s.alpha_rad,
+                             s.airspeed_mps, s.speed_mps);
+  }
+}
+
+void fly(const HitlFlightOptions& o, PlantLink& link, HitlOperator* op, const HitlGroundStation* gs,
+         sitl::SitlVehicle& vehicle, HitlRun& run) {
   const GapSchedule gaps(o.gaps);
   const uint64_t dt_us = vehicle.step_us();
   run.t_start_us = (time::now_us() / 10000 + 2) * 10000;  // a 10 ms grid (tracking samples)
@@ -90,6 +129,9 @@ void fly(const HitlFlightOptions& o, PlantLink& link, HitlOperator* op, sitl::Si
       op->step(run.t_us);
       observe(o, *op, vehicle, run);
       if (op->finished()) break;
+    } else if (gs != nullptr) {
+      record_truth(vehicle, run);
+      if (gs->finished()) break;
     }
     if (!vehicle.step()) {
       run.metrics.mark_crash(std::string("plant integration failed: ") + vehicle.plant().error());
@@ -106,17 +148,26 @@ void fly(const HitlFlightOptions& o, PlantLink& link, HitlOperator* op, sitl::Si
   if (tty) std::fprintf(stderr, "\n");
 }
 
-bool flight_ok(const HitlRun& run, const HitlOperator* op, const PlantLinkStats& s) {
-  const bool flown = op == nullptr || op->phase() == HitlPhase::kDone;
+bool flight_ok(const HitlRun& run, const HitlOperator* op, const HitlGroundStation* gs,
+               const PlantLinkStats& s) {
+  const bool flown = op != nullptr   ? op->phase() == HitlPhase::kDone
+                     : gs != nullptr ? gs->summary().value("ok", false)
+                                     : true;
   return run.failure.empty() && flown && !run.metrics.crashed() && s.commands > 0 &&
          s.commands_rejected == 0 && s.commands_stale == 0;
 }
 
 void print_report(const nlohmann::json& j) {
   const auto& l = j["link"];
-  std::printf("\napflight-sitl --hitl: hover %s\n", j["ok"].get<bool>() ? "flown" : "FAILED");
-  std::printf("  hover tracking: RMSE %.3f m, MaxAE %.3f m over %.1f s\n",
-              j["rmse_m"].get<double>(), j["maxae_m"].get<double>(), j["tracking_s"].get<double>());
+  std::printf("\napflight-sitl --hitl: %s %s\n", j["flight"].get<std::string>().c_str(),
+              j["ok"].get<bool>() ? "flown" : "FAILED");
+  std::printf("  tracking: RMSE %.3f m, MaxAE %.3f m over %.1f s\n", j["rmse_m"].get<double>(),
+              j["maxae_m"].get<double>(), j["tracking_s"].get<double>());
+  for (const char* p : {"forward_transition", "level", "backward_transition"}) {
+    if (j["phases"][p]["rmse_m"].get<double>() > 0.0)
+      std::printf("    %-20s RMSE %.3f m, MaxAE %.3f m\n", p,
+                  j["phases"][p]["rmse_m"].get<double>(), j["phases"][p]["maxae_m"].get<double>());
+  }
   std::printf("  to the board: %llu HIL_SENSOR, %llu HIL_GPS, %.0f bytes/s, %llu send failures\n",
               l["to_board"]["hil_sensor"].get<unsigned long long>(),
               l["to_board"]["hil_gps"].get<unsigned long long>(),
@@ -159,24 +210,39 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
                 link.link().pty_slave().c_str(), link.link().pty_slave().c_str());
     std::fflush(stdout);
   }
+  const bool ground_station = o.scripted && o.dds_domain >= 0;
+  const bool operator_flies = o.scripted && !ground_station;
   HitlOperator op;
+  HitlGroundStation gs;
   HitlOperatorOptions oo;
   oo.board_udp_port = o.board_udp_port;
   oo.home_altitude_m = param::get(param::Id::MAV_HOME_ALT);
   oo.takeoff_height_m = -o.hover_point_ned_m.z();
   oo.hold_s = o.hold_s;
-  if (o.scripted && !op.open(oo, &err)) {
+  if (operator_flies && !op.open(oo, &err)) {
     std::fprintf(stderr, "apflight-sitl: --hitl operator: %s\n", err.c_str());
     return 2;
   }
+  if (ground_station && !gs.start(o.dds_domain, o.trajectory, o.board_wait_s, &err)) {
+    std::fprintf(stderr, "apflight-sitl: --hitl ground station: %s\n", err.c_str());
+    return 2;
+  }
   HitlRun run;
-  fly(o, link, o.scripted ? &op : nullptr, vehicle, run);
-  if (run.failure.empty() && o.scripted && !op.failure().empty()) run.failure = op.failure();
+  run.truth.reserve(static_cast<std::size_t>(o.max_s * 100.0) + 1);
+  fly(o, link, operator_flies ? &op : nullptr, ground_station ? &gs : nullptr, vehicle, run);
+  gs.join();
+  if (ground_station) track_mission(gs, run);
+  if (run.failure.empty() && operator_flies && !op.failure().empty()) run.failure = op.failure();
+  if (run.failure.empty() && ground_station && !gs.summary().value("ok", false))
+    run.failure = "ground station: " + gs.summary().value("failure", std::string("failed"));
   const double elapsed_s = static_cast<double>(run.t_us - run.t_start_us) * 1e-6;
-  const bool ok = flight_ok(run, o.scripted ? &op : nullptr, link.stats());
+  const bool ok =
+      flight_ok(run, operator_flies ? &op : nullptr, ground_station ? &gs : nullptr, link.stats());
   nlohmann::json j = run.metrics.to_json();
   j["ok"] = ok;
   j["mode"] = "hitl";
+  j["flight"] = ground_station ? "trajectory" : operator_flies ? "hover" : "offboard";
+  if (ground_station) j["ground_station"] = gs.summary();
   j["link"] = link.to_json(elapsed_s);
   j["sim_s"] = elapsed_s;
   j["tracking_s"] = static_cast<double>(run.metrics.whole().n) * 0.01;
@@ -187,7 +253,7 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
   for (const SensorGap& g : o.gaps)
     gaps.push_back({{"at_s", g.at_s}, {"duration_s", g.duration_s}});
   j["sensor_gaps"] = gaps;
-  if (o.scripted) j["operator"] = op.to_json();
+  if (operator_flies) j["operator"] = op.to_json();
   if (!run.failure.empty()) j["failure"] = run.failure;
   if (run.metrics.crashed()) j["failure"] = "crashed: " + run.metrics.crash_reason();
   std::ofstream(o.out + "/metrics.json") << j.dump(2) << "\n";

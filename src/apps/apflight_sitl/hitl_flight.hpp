@@ -2,16 +2,19 @@
 #pragma once
 // apflight-sitl --hitl: the plant and the sensor models only, paced by the wall clock, against
 // a board running apflight --hitl: sensors out and motor commands in over the HITL link
-// (PlantLink), the operator over the board's MAVLink link (HitlOperator) or, with --offboard,
-// whoever flies it. Sensor gaps are injected on the link. Writes DIR/metrics.json: the hover's
-// tracking error (plant truth against the held take-off point), the link statistics (frames,
-// bytes, load of the baud rate, checksum errors, round trip, commands from stale samples) and
-// the operator's log.
+// (PlantLink). A hover is flown by the operator on the board's MAVLink link (HitlOperator), a
+// trajectory by the ground station on its DDS link (HitlGroundStation); with --offboard by
+// whoever is on those links. Sensor gaps are injected on the link. Writes DIR/metrics.json: the
+// hover's tracking error (plant truth against the held take-off point), the link statistics
+// (frames, bytes, load of the baud rate, checksum errors, round trip, commands from stale samples)
+// and the operator's log. A trajectory's tracking error is the plant's truth against the trajectory
+// the board flew, from the mission start it reports, as in a lockstep flight.
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "apflight_sitl/hitl_plant_link.hpp"
+#include "trajectory/poly_trajectory.hpp"
 #include "vehicle/sitl_vehicle.hpp"
 
 namespace apflight::sitl_app {
@@ -21,6 +24,9 @@ struct HitlFlightOptions {
   int baud = 921600;                // HIL_SER_BAUD
   uint16_t board_udp_port = 18570;  // the board's MAV_UDP_PORT (the operator's link)
   bool scripted = true;             // false: a ground station flies it (--offboard)
+  // >= 0: fly this trajectory with the ground station on the board's DDS domain
+  int dds_domain = -1;
+  trajectory::PolyTrajectory trajectory;
   Eigen::Vector3d hover_point_ned_m = Eigen::Vector3d(0, 0, -5);
   double hold_s = 20.0;
   std::vector<SensorGap> gaps;

@@ -207,9 +207,9 @@ void add_link_options(CLI::App& app, Options& o) {
                  "hardware in the loop: only the plant and the sensors, paced by the wall clock, "
                  "on this link to a board running apflight --hitl: a serial device (at "
                  "HIL_SER_BAUD), udp:HOST:PORT (listens on PORT) or pty (a new pseudo-terminal; "
-                 "its device is printed and written to DIR/hitl_device). Flies the scenario's "
-                 "hover over the board's MAVLink UDP link, or with --offboard leaves it to a "
-                 "ground station");
+                 "its device is printed and written to DIR/hitl_device). A hover scenario is "
+                 "flown over the board's MAVLink UDP link, a trajectory over its DDS link "
+                 "(DDS_DOMAIN); --offboard leaves it to a ground station");
   app.add_option("--hitl-gap", o.hitl_gaps,
                  "--hitl: T:S, no sensor samples for S s from T s after the vehicle holds its "
                  "take-off height (repeatable)");
@@ -260,7 +260,7 @@ int apply_options(const Options& o, Setup* s) {
   param::set(param::Id::DDS_EN, offboard_here ? 1.0 : 0.0);
   if (offboard_here || !o.mavlink_serial.empty()) param::set(param::Id::MAV_EN, 1.0);
   // SITL stays on loopback unless told otherwise (CYCLONEDDS_URI).
-  if (offboard_here && std::getenv("CYCLONEDDS_URI") == nullptr) {
+  if ((offboard_here || !o.hitl.empty()) && std::getenv("CYCLONEDDS_URI") == nullptr) {
     const std::string uri =
         std::string("file://") + APFLIGHT_SOURCE_DIR + "/config/dds/cyclonedds_loopback.xml";
     setenv("CYCLONEDDS_URI", uri.c_str(), 1);
@@ -392,10 +392,12 @@ int run_hitl_flight(const Options& o, const Flight& f, sitl::SitlVehicle& vehicl
     if (!sitl_app::parse_sensor_gap(g, &gap, &err)) return fail_input(err);
     h.gaps.push_back(gap);
   }
-  if (!o.offboard && f.scenario.path.type != planner::PathType::kHover)
-    return fail_input(
-        "--hitl flies the hover scenarios (the operator's take-off, hold and "
-        "land); another path needs a ground station: --hitl ... --offboard");
+  // A hover is the MAVLink operator's (take-off, hold, land); a trajectory the DDS ground
+  // station's, on the board's DDS_DOMAIN.
+  if (f.scenario.path.type != planner::PathType::kHover) {
+    h.dds_domain = param::get_int(param::Id::DDS_DOMAIN);
+    h.trajectory = f.traj;
+  }
   h.link = o.hitl;
   h.baud = param::get_int(param::Id::HIL_SER_BAUD);
   h.board_udp_port = static_cast<uint16_t>(
@@ -403,7 +405,7 @@ int run_hitl_flight(const Options& o, const Flight& f, sitl::SitlVehicle& vehicl
   h.scripted = !o.offboard;
   h.hover_point_ned_m = f.start;
   h.hold_s = f.traj.total_duration_s();
-  h.max_s = o.offboard ? o.offboard_options.max_sim_s : h.hold_s + 150.0;
+  h.max_s = o.offboard ? o.offboard_options.max_sim_s : f.traj.total_duration_s() + 150.0;
   h.out = o.out;
   h.quiet = o.quiet;
   return sitl_app::run_hitl(h, vehicle);
