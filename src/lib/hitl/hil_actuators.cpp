@@ -14,7 +14,7 @@ mavlink::HilActuatorControls encode_actuators(const std::array<uint16_t, kNumMot
   mavlink::HilActuatorControls m{};
   m.time_usec = sample_time_us;
   for (int i = 0; i < kNumMotors; ++i) m.controls[i] = static_cast<float>(dshot_values[i]);
-  m.mode = armed ? kModeFlagSafetyArmed : 0;
+  m.mode = armed ? mavlink::kModeFlagSafetyArmed : 0;
   return m;
 }
 
@@ -26,7 +26,7 @@ DecodedActuators decode_actuators(const mavlink::HilActuatorControls& m) {
     if (!std::isfinite(c) || c < 0.0f || c > kDshotValueMax || c != std::floor(c)) return d;
     d.dshot_values[i] = static_cast<uint16_t>(c);
   }
-  d.armed = (m.mode & kModeFlagSafetyArmed) != 0;
+  d.armed = (m.mode & mavlink::kModeFlagSafetyArmed) != 0;
   d.sample_time_us = m.time_usec;
   d.ok = true;
   return d;

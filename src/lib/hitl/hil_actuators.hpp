@@ -10,11 +10,11 @@
 #include <cstdint>
 
 #include "apflight/mavlink/messages.hpp"
+#include "mavlink/mav_enums.hpp"
 
 namespace apflight::hitl {
 
 inline constexpr int kNumMotors = 4;
-inline constexpr uint8_t kModeFlagSafetyArmed = 128;  // MAV_MODE_FLAG_SAFETY_ARMED
 
 mavlink::HilActuatorControls encode_actuators(const std::array<uint16_t, kNumMotors>& dshot_values,
                                               bool armed, uint64_t sample_time_us);

@@ -30,6 +30,7 @@
 #include "hitl/hil_sensors.hpp"
 #include "hitl/sample_gap_monitor.hpp"
 #include "hitl/sensor_topics.hpp"
+#include "mavlink/mav_enums.hpp"
 #include "mavlink/wait_readable.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -44,8 +45,6 @@ constexpr uint64_t kMaxWaitUs = 1000;
 constexpr std::size_t kMaxReadBytes = 4096;  // per wake-up
 constexpr uint64_t kHeartbeatPeriodUs = 1'000'000;
 constexpr uint64_t kStatusPeriodUs = 200'000;
-constexpr uint8_t kMavTypeVtolTailsitterQuadrotor = 20;
-constexpr uint8_t kMavAutopilotGeneric = 0;
 }  // namespace
 
 class HitlModule final : public module::Module, public wq::WorkItem {
@@ -187,9 +186,9 @@ void HitlModule::reader_main() {
     if (now >= next_heartbeat_us_) {
       next_heartbeat_us_ = now + kHeartbeatPeriodUs;
       mavlink::Heartbeat hb{};
-      hb.type = kMavTypeVtolTailsitterQuadrotor;
-      hb.autopilot = kMavAutopilotGeneric;
-      hb.mavlink_version = 3;
+      hb.type = mavlink::kMavTypeVtolTailsitterQuadrotor;
+      hb.autopilot = mavlink::kMavAutopilotGeneric;
+      hb.mavlink_version = mavlink::kMavVersion;
       send(hb);  // also tells a UDP simulator where the board is
     }
     if (now >= next_status_us_) publish_status(now);
