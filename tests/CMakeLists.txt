@@ -102,19 +102,19 @@ endif()
 if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME hitl_hover
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
-            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_hover --timeout 150 -- --scenario hover)
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_hover --timeout 150 --realtime -- --scenario hover)
   set_tests_properties(hitl_hover PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)
   # A 50 ms gap is flagged and ridden through; a 300 ms one is a loss and the vehicle lands.
   add_test(NAME hitl_sensor_gaps
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
-            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_sensor_gaps --timeout 150
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_sensor_gaps --timeout 150 --realtime
             --expect-gaps 2 --expect-losses 1 --expect-board-land-after 8 10
             -- --scenario hover --hitl-gap 3:0.05 --hitl-gap 8:0.3)
   set_tests_properties(hitl_sensor_gaps PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)
   # The 10 m/s circle, flown by the ground station over the board's DDS link.
   add_test(NAME hitl_circle
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
-            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_circle --timeout 200 --dds-domain 61
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_circle --timeout 200 --dds-domain 61 --realtime
             -- --scenario circle --speed 10)
   set_tests_properties(hitl_circle PROPERTIES TIMEOUT 250 LABELS integration RUN_SERIAL TRUE
     ENVIRONMENT CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_loopback.xml)

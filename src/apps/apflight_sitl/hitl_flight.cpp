@@ -16,6 +16,7 @@
 #include "time/clock.hpp"
 #include "trajectory/flight_phases.hpp"
 #include "work_queue/run_stats.hpp"
+#include "work_queue_status/thread_options.hpp"
 
 namespace apflight::sitl_app {
 
@@ -198,7 +199,11 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
   std::signal(SIGTERM, on_signal);
   PlantLink link;
   std::string err;
-  const uint64_t stale_after_us = static_cast<uint64_t>(param::get(param::Id::HIL_GAP_MS) * 1e3);
+  // The board sends nothing computed from a sample older than HIL_GAP_MS; its command's way
+  // back and this side's 0.5 ms step add at most kReturnAllowanceUs before it is seen here.
+  constexpr uint64_t kReturnAllowanceUs = 5000;
+  const uint64_t stale_after_us =
+      static_cast<uint64_t>(param::get(param::Id::HIL_GAP_MS) * 1e3) + kReturnAllowanceUs;
   if (!link.open(o.link, o.baud, stale_after_us, &err)) {
     std::fprintf(stderr, "apflight-sitl: --hitl: %s\n", err.c_str());
     return 2;
@@ -227,6 +232,9 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
     std::fprintf(stderr, "apflight-sitl: --hitl ground station: %s\n", err.c_str());
     return 2;
   }
+  // The simulator is the board's hardware: its sensors run above the board's work queues.
+  if (!work_queue_status::raise_to_driver_priority())
+    std::fprintf(stderr, "apflight-sitl: warning: SCHED_FIFO refused for the simulator thread\n");
   HitlRun run;
   run.truth.reserve(static_cast<std::size_t>(o.max_s * 100.0) + 1);
   fly(o, link, operator_flies ? &op : nullptr, ground_station ? &gs : nullptr, vehicle, run);

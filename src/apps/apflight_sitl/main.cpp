@@ -11,8 +11,6 @@
 // With --offboard there is no script: the DDS bridge and the MAVLink link run and a ground
 // station flies it. With --hitl only the plant and the sensors run here, paced by the wall
 // clock; the board (apflight --hitl) flies them over the HITL link (docs/hitl.md).
-#include <pthread.h>
-#include <sched.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -141,11 +139,8 @@ int fail_input(const std::string& what) {
 
 // The simulator stands in for the sensor drivers: above every work queue when permitted.
 void raise_simulator_priority() {
-  sched_param sp{};
-  sp.sched_priority = wq::kQueueConfigs[0].rt_priority + 5;
-  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
+  if (!work_queue_status::raise_to_driver_priority())
     std::fprintf(stderr, "apflight-sitl: warning: SCHED_FIFO refused for the simulator thread\n");
-  }
 }
 
 uint64_t deadline_misses(wq::QueueId q) {

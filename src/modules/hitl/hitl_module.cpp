@@ -6,14 +6,11 @@
 // on the rate_ctrl queue sends each dshot_frames as HIL_ACTUATOR_CONTROLS.
 //
 // Gaps: the IMU stream's pauses longer than HIL_GAP_MS are flagged (hitl_status, stderr) and
-// while the newest sample is older than that no motor command leaves the board (a command is
-// computed from the samples before the gap and would be stale): the ESCs' signal-loss timeout
-// stops the motors. Past HIL_LOST_MS the stream is lost; the commander has by then switched to
-// LAND (its estimate is older than 100 ms: "failsafe: estimator invalid") and lands and
-// disarms once samples come back. docs/hitl.md.
-#include <pthread.h>
-#include <sched.h>
-
+// while the newest sample is older than that (by its time of sampling, delivery included) no
+// motor command leaves the board (it would be computed from stale samples): the ESCs' signal-loss
+// timeout stops the motors. Past HIL_LOST_MS the stream is lost; the commander has by then switched
+// to LAND (its estimate is older than 100 ms: "failsafe: estimator invalid") and lands and disarms
+// once samples come back. docs/hitl.md.
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -117,7 +114,9 @@ class HitlModule final : public module::Module, public wq::WorkItem {
   uint64_t next_heartbeat_us_ = 0, next_status_us_ = 0;
   hitl::StreamState reported_state_ = hitl::StreamState::kNoData;
   // Shared with the work item and print_status.
-  std::atomic<uint64_t> last_imu_rx_us_{0};   // board time the newest IMU sample arrived
+  // The newest IMU sample's time on the board's clock: its age includes the delivery, so a
+  // sample that came late (a stalled link or simulator) is as stale as it is.
+  std::atomic<uint64_t> last_imu_sample_us_{0};
   std::atomic<uint64_t> last_imu_sim_us_{0};  // its simulator time (echoed in the commands)
   std::atomic<uint8_t> state_{0};
   std::atomic<uint64_t> frames_in_{0}, frames_out_{0}, send_failures_{0};
@@ -171,9 +170,7 @@ bool HitlModule::configure(const char* device) {
 
 // The sensor "driver": above every work queue when the system permits it.
 void HitlModule::reader_main() {
-  sched_param sp{};
-  sp.sched_priority = wq::kQueueConfigs[0].rt_priority + 5;
-  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+  if (!work_queue_status::raise_to_driver_priority())
     std::fprintf(stderr, "hitl: SCHED_FIFO refused for the link reader; normal priority\n");
   while (running_.load(std::memory_order_relaxed)) {
     const int fds[] = {link_.fd()};
@@ -220,7 +217,7 @@ void HitlModule::handle_sensor(const mavlink::HilSensor& m, uint64_t now_us) {
     last_sim_imu_us_ = r.time_us;
     gaps_.on_sample(now_us);
     last_imu_sim_us_.store(r.time_us, std::memory_order_relaxed);
-    last_imu_rx_us_.store(now_us, std::memory_order_release);
+    last_imu_sample_us_.store(sample_us, std::memory_order_release);
     imu_pub_.publish(imu_topic(r, sample_us, now_us, dt_us));
   }
   if (r.has_mag) mag_pub_.publish(mag_topic(r, sample_us, now_us));
@@ -288,8 +285,8 @@ hitl::GapStats HitlModule::gap_stats_snapshot() const {
 void HitlModule::Run() {
   msg::DshotFrames f{};
   if (!frames_sub_.update(&f)) return;
-  const uint64_t rx_us = last_imu_rx_us_.load(std::memory_order_acquire);
-  if (rx_us == 0 || time::age_us(rx_us, time::now_us()) > gap_us_) {
+  const uint64_t sample_us = last_imu_sample_us_.load(std::memory_order_acquire);
+  if (sample_us == 0 || time::age_us(sample_us, time::now_us()) > gap_us_) {
     withheld_.fetch_add(1, std::memory_order_relaxed);
     return;
   }

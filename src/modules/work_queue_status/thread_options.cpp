@@ -1,5 +1,8 @@
 #include "work_queue_status/thread_options.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <cmath>
 
 #include "param/param.hpp"
@@ -20,6 +23,12 @@ wq::ThreadOptions thread_options_from_params(bool realtime) {
 
 uint64_t inner_loop_period_us() {
   return static_cast<uint64_t>(std::lround(1e6 / param::get(param::Id::WQ_INNER_HZ)));
+}
+
+bool raise_to_driver_priority() {
+  sched_param sp{};
+  sp.sched_priority = wq::kQueueConfigs[0].rt_priority + 5;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
 }
 
 }  // namespace apflight::work_queue_status
