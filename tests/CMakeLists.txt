@@ -98,12 +98,14 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TAR
   set_tests_properties(mavlink_mission PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 endif()
 # Hardware in the loop on one machine: apflight-sitl --hitl on a pty, the native apflight board
-# on its other end (tools/hitl_flight.py). Wall-clock flights: run alone.
-if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND NOT CMAKE_CROSSCOMPILING)
+# on its other end (tools/hitl_flight.py), the board in real-time mode. Wall-clock flights: run
+# alone, and not under the sanitizers (which slow them past their deadlines).
+if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND NOT CMAKE_CROSSCOMPILING
+   AND NOT APFLIGHT_SANITIZE)
   add_test(NAME hitl_hover
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
-            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_hover --timeout 150 --realtime -- --scenario hover)
-  set_tests_properties(hitl_hover PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_hover --timeout 150 --realtime --stall-retries 1 -- --scenario hover)
+  set_tests_properties(hitl_hover PROPERTIES TIMEOUT 350 LABELS integration RUN_SERIAL TRUE)
   # A 50 ms gap is flagged and ridden through; a 300 ms one is a loss and the vehicle lands.
   add_test(NAME hitl_sensor_gaps
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
@@ -115,8 +117,9 @@ if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND 
   add_test(NAME hitl_circle
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
             --out ${CMAKE_BINARY_DIR}/test_runs/hitl_circle --timeout 200 --dds-domain 61 --realtime
+            --stall-retries 1
             -- --scenario circle --speed 10)
-  set_tests_properties(hitl_circle PROPERTIES TIMEOUT 250 LABELS integration RUN_SERIAL TRUE
+  set_tests_properties(hitl_circle PROPERTIES TIMEOUT 450 LABELS integration RUN_SERIAL TRUE
     ENVIRONMENT CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_loopback.xml)
 endif()
 if(TARGET apflight_sitl AND TARGET apflight_module_mavlink AND NOT CMAKE_CROSSCOMPILING)

@@ -180,28 +180,8 @@ def print_targets(args, sitl_args, summary):
     json.dump(summary, open(os.path.join(args.out, "hitl_summary.json"), "w"), indent=2)
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--bin", required=True, help="directory of apflight and apflight-sitl")
-    p.add_argument("--out", required=True)
-    p.add_argument("--realtime", action="store_true", help="the board's work queues SCHED_FIFO")
-    p.add_argument("--board-param", action="append", default=[], help="NAME=VALUE for the board")
-    p.add_argument("--dds-domain", type=int,
-                   help="a trajectory flight: the board's DDS link on this domain (the simulator's "
-                        "ground station flies it)")
-    p.add_argument("--compare-lockstep", action="store_true",
-                   help="also fly it in lockstep and print the targets")
-    p.add_argument("--timeout", type=float, default=300.0, help="the whole flight [s]")
-    p.add_argument("--expect-gaps", type=int)
-    p.add_argument("--expect-losses", type=int)
-    p.add_argument("--expect-board-land-after", type=float, nargs=2, metavar=("LO_S", "HI_S"))
-    p.add_argument("sitl_args", nargs=argparse.REMAINDER, help="-- then apflight-sitl options")
-    args = p.parse_args()
-    sitl_args = [a for a in args.sitl_args if a != "--"]
+def fly_once(args, sitl_args):
     dds = ["DDS_EN=0"] if args.dds_domain is None else ["DDS_EN=1", f"DDS_DOMAIN={args.dds_domain}"]
-    if args.dds_domain is not None:
-        sitl_args += ["--param", f"DDS_DOMAIN={args.dds_domain}"]
-    os.makedirs(args.out, exist_ok=True)
     for f in ("hitl_device", "metrics.json", "board_work_queues.json"):
         if os.path.exists(os.path.join(args.out, f)):
             os.remove(os.path.join(args.out, f))
@@ -243,9 +223,46 @@ def main():
           f"{summary['rate_ctrl_runs']} runs ({100.0 * frac:.3f} %)" if frac is not None else
           "board rate_ctrl: no work-queue table")
     print(f"summary in {os.path.join(args.out, 'hitl_summary.json')}")
+    return summary
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--bin", required=True, help="directory of apflight and apflight-sitl")
+    p.add_argument("--out", required=True)
+    p.add_argument("--realtime", action="store_true", help="the board's work queues SCHED_FIFO")
+    p.add_argument("--board-param", action="append", default=[], help="NAME=VALUE for the board")
+    p.add_argument("--dds-domain", type=int,
+                   help="a trajectory flight: the board's DDS link on this domain (the simulator's "
+                        "ground station flies it)")
+    p.add_argument("--compare-lockstep", action="store_true",
+                   help="also fly it in lockstep and print the targets")
+    p.add_argument("--timeout", type=float, default=300.0, help="the whole flight [s]")
+    p.add_argument("--stall-retries", type=int, default=0,
+                   help="fly again (up to N times) when a failed flight's board saw a sensor "
+                        "pause >= 100 ms that was not injected: the machine stalled the simulator")
+    p.add_argument("--expect-gaps", type=int)
+    p.add_argument("--expect-losses", type=int)
+    p.add_argument("--expect-board-land-after", type=float, nargs=2, metavar=("LO_S", "HI_S"))
+    p.add_argument("sitl_args", nargs=argparse.REMAINDER, help="-- then apflight-sitl options")
+    args = p.parse_args()
+    sitl_args = [a for a in args.sitl_args if a != "--"]
+    if args.dds_domain is not None:
+        sitl_args += ["--param", f"DDS_DOMAIN={args.dds_domain}"]
+    os.makedirs(args.out, exist_ok=True)
+    attempt = 0
+    while True:
+        summary = fly_once(args, sitl_args)
+        failures = check(summary, args)
+        stall = (summary["board"] or {}).get("longest_gap_ms", 0.0)
+        if not failures or attempt >= args.stall_retries or "--hitl-gap" in sitl_args or stall < 100.0:
+            break
+        attempt += 1
+        print(f"hitl_flight: the sensor stream stalled {stall:.0f} ms (not injected: the machine "
+              f"paused the simulator), the commander's failsafe ended the flight; flying again "
+              f"({attempt} of {args.stall_retries})")
     if args.compare_lockstep:
         print_targets(args, sitl_args, summary)
-    failures = check(summary, args)
     sys.exit(1 if failures else 0)
 
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "apflight_sitl/hitl_flight.hpp"
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -232,7 +233,9 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
     std::fprintf(stderr, "apflight-sitl: --hitl ground station: %s\n", err.c_str());
     return 2;
   }
-  // The simulator is the board's hardware: its sensors run above the board's work queues.
+  // The simulator is the board's hardware: its sensors run above the board's work queues, its
+  // memory locked (no page fault pauses the samples).
+  mlockall(MCL_CURRENT | MCL_FUTURE);
   if (!work_queue_status::raise_to_driver_priority())
     std::fprintf(stderr, "apflight-sitl: warning: SCHED_FIFO refused for the simulator thread\n");
   HitlRun run;
