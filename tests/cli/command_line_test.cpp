@@ -35,6 +35,19 @@ TEST(CommandLine, BadInputExitsWith2OnEveryProgram) {
   }
 }
 
+// A HITL link that cannot work is refused before the simulator waits for a board.
+TEST(CommandLine, BadHitlLinksExitWith2) {
+  const std::string base =
+      "bin/apflight-sitl --scenario hover --quiet --no-plots --out test_runs/cli_hitl ";
+  for (const char* args : {"--hitl udp:nohost:14560", "--hitl udp:127.0.0.1:0",
+                           "--hitl pty --param HIL_SER_BAUD=57600", "--hitl pty --hitl-gap 3",
+                           "--hitl pty --hitl-gap 3:20", "--hitl pty --fault gust@1:3"}) {
+    std::string out;
+    EXPECT_EQ(status(base + args, &out), 2) << args << ": " << out;
+    EXPECT_NE(out.find("hitl"), std::string::npos) << args << ": " << out;
+  }
+}
+
 TEST(CommandLine, HelpExitsWith0AndShowsTheDefaults) {
   std::string out;
   EXPECT_EQ(status("bin/apflight-sitl --help", &out), 0) << out;

@@ -13,6 +13,7 @@
 #include "apflight_sitl/flight_metrics.hpp"
 #include "apflight_sitl/hitl_ground_station.hpp"
 #include "apflight_sitl/hitl_operator.hpp"
+#include "hitl/hil_budget.hpp"
 #include "param/param.hpp"
 #include "time/clock.hpp"
 #include "trajectory/flight_phases.hpp"
@@ -208,6 +209,23 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
   if (!link.open(o.link, o.baud, stale_after_us, &err)) {
     std::fprintf(stderr, "apflight-sitl: --hitl: %s\n", err.c_str());
     return 2;
+  }
+  if (!link.link().is_udp()) {
+    // A serial line too slow for the sensor stream cannot fly: refused before anything starts.
+    const double rate_hz = 1e6 / static_cast<double>(work_queue_status::inner_loop_period_us());
+    const hitl::HilBudget b = hitl::hil_budget({rate_hz, 10.0, rate_hz}, o.baud);
+    std::printf(
+        "apflight-sitl: HITL link at %d baud: to the board %.0f, to the simulator %.0f of "
+        "%.0f bytes/s (%.0f %%)\n",
+        o.baud, b.to_board.needed_bytes_per_s, b.to_simulator.needed_bytes_per_s,
+        b.to_board.capacity_bytes_per_s, 100.0 * b.worst_load());
+    if (!b.fits()) {
+      std::fprintf(stderr,
+                   "apflight-sitl: --hitl: %d baud cannot carry the HIL stream (%.0f %% of it); "
+                   "raise HIL_SER_BAUD on both ends\n",
+                   o.baud, 100.0 * b.worst_load());
+      return 2;
+    }
   }
   if (!link.link().pty_slave().empty()) {
     // The board's end: written where a script finds it, then announced.
