@@ -93,6 +93,12 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
 endif()
 # MAVLink against an independent implementation, node-mavlink (tools/setup.sh installs it).
 find_program(APFLIGHT_NODE node)
+if(APFLIGHT_NODE AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME mavlink_message_table
+    COMMAND ${APFLIGHT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/message_table_test.mjs
+            ${CMAKE_SOURCE_DIR}/src/lib/mavlink/messages.yaml)
+  set_tests_properties(mavlink_message_table PROPERTIES TIMEOUT 30)
+endif()
 if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TARGET apflight_module_mavlink AND APFLIGHT_NODE
    AND NOT CMAKE_CROSSCOMPILING AND NOT APFLIGHT_SANITIZE)
   add_test(NAME mavlink_flight
@@ -104,6 +110,31 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TAR
     COMMAND ${APFLIGHT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/mavlink_mission_test.mjs
             $<TARGET_FILE:apflight_sitl> ${CMAKE_BINARY_DIR}/test_runs/mavlink_mission)
   set_tests_properties(mavlink_mission PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
+endif()
+# Hardware in the loop on one machine: apflight-sitl --hitl on a pty, the native apflight board
+# on its other end (tools/hitl_flight.py), the board in real-time mode. Wall-clock flights: run
+# alone, and not under the sanitizers (which slow them past their deadlines).
+if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND NOT CMAKE_CROSSCOMPILING
+   AND NOT APFLIGHT_SANITIZE)
+  add_test(NAME hitl_hover
+    COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_hover --timeout 150 --realtime --stall-retries 1 -- --scenario hover)
+  set_tests_properties(hitl_hover PROPERTIES TIMEOUT 350 LABELS integration RUN_SERIAL TRUE)
+  # A 50 ms gap is flagged and ridden through; a 300 ms one is a loss and the vehicle lands.
+  add_test(NAME hitl_sensor_gaps
+    COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_sensor_gaps --timeout 150 --realtime
+            --expect-gaps 2 --expect-losses 1 --expect-board-land-after 8 10
+            -- --scenario hover --hitl-gap 3:0.05 --hitl-gap 8:0.3)
+  set_tests_properties(hitl_sensor_gaps PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)
+  # The 10 m/s circle, flown by the ground station over the board's DDS link.
+  add_test(NAME hitl_circle
+    COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_circle --timeout 200 --dds-domain 61 --realtime
+            --stall-retries 1
+            -- --scenario circle --speed 10)
+  set_tests_properties(hitl_circle PROPERTIES TIMEOUT 450 LABELS integration RUN_SERIAL TRUE
+    ENVIRONMENT CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_loopback.xml)
 endif()
 if(TARGET apflight_sitl AND TARGET apflight_module_mavlink AND NOT CMAKE_CROSSCOMPILING)
   apflight_test(NAME mavlink_serial SOURCES mavlink/serial_link_test.cpp
