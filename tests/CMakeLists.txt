@@ -155,11 +155,11 @@ elseif(APFLIGHT_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
   message(WARNING "Fast DDS or fastddsgen missing (run tools/setup.sh): no DDS interoperability test")
 endif()
 
-# README.md describes the product as built: its options, make targets and links exist
-# (tools/check_readme.py), and the checker catches what it claims to.
+# README.md describes the product as built: its options, make targets and links exist and its
+# commands run as written (tools/check_readme.py --run), and the checker catches what it claims to.
 if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME docs_readme COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/check_readme.py
-    --bin ${CMAKE_BINARY_DIR}/bin --root ${CMAKE_SOURCE_DIR})
+    --bin ${CMAKE_BINARY_DIR}/bin --root ${CMAKE_SOURCE_DIR} --run)
   add_test(NAME docs_readme_checker COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tree/check_readme_test.sh
     ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/check_readme.py ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
   set_tests_properties(docs_readme docs_readme_checker PROPERTIES LABELS docs TIMEOUT 120)

@@ -3,8 +3,13 @@
 """Checks that README.md describes the product as built: every `--option` it names is an
 option of one of the apps (their --help, subcommands included), every make target it names
 exists in the Makefile, every file it links exists, and .ci/run runs the README's test command.
+With --run it also runs the README's commands as written, in a scratch directory with the apps
+on PATH: each `apflight-...` command without placeholders (an app named alone runs with
+--help), and `make sitl SITL_ARGS="..."` as the flight make sitl flies (tools/run_sitl.sh, after
+its build). Commands with placeholders (FILE, N E D, a|b choices) or that wait for a peer
+(--offboard, --hitl, a ground station command) are listed as not run.
 
-usage: check_readme.py --bin BUILD/bin [--root SRC] [--readme FILE]
+usage: check_readme.py --bin BUILD/bin [--root SRC] [--readme FILE] [--run]
 Exit status 0: the README holds; 1: it names something that does not exist (listed); 2: bad
 input (no README, no apps).
 """
@@ -59,12 +64,67 @@ def app_options(bin_dir):
     return options, found
 
 
+PLACEHOLDER_RE = re.compile(r"^[A-Z][A-Z0-9_]*(?:[.=@:][A-Z0-9_.=@:]*)?$")
+NEEDS_PEER = ("--offboard", "--hitl", "apflight-gcs mission", "apflight-gcs goto")
+
+
+def readme_commands(text):
+    apps = "|".join(re.escape(a) for a in sorted(APPS, key=len, reverse=True))
+    spans = re.findall(r"`([^`\n]+)`", text)
+    return [c for c in dict.fromkeys(spans) if re.match(rf"^(?:{apps})(?:\s|$)|^make sitl\b", c)]
+
+
+def run_commands(text, bin_dir, root):
+    """Runs the README's runnable commands; returns the problems."""
+    import shlex
+    import tempfile
+    problems, ran, skipped = [], [], []
+    env = dict(os.environ, PATH=os.path.abspath(bin_dir) + os.pathsep + os.environ.get("PATH", ""))
+    with tempfile.TemporaryDirectory() as scratch:
+        for cmd in readme_commands(text):
+            words = shlex.split(cmd)
+            if any(p in cmd for p in NEEDS_PEER):
+                skipped.append((cmd, "needs a vehicle or a link peer"))
+                continue
+            if any(PLACEHOLDER_RE.match(w) or "|" in w for w in words[1:]):
+                skipped.append((cmd, "has placeholders"))
+                continue
+            if words[:2] == ["make", "sitl"]:
+                extra = []
+                for w in words[2:]:
+                    if w.startswith("SITL_ARGS="):
+                        extra = shlex.split(w[len("SITL_ARGS="):])
+                argv = ["bash", os.path.join(root, "tools", "run_sitl.sh"),
+                        os.path.dirname(os.path.abspath(bin_dir))] + extra
+                env_run = dict(env, APFLIGHT_SITL_OUT=os.path.join(scratch, "sitl"))
+            else:
+                argv = words if len(words) > 1 else words + ["--help"]
+                env_run = env
+            try:
+                r = subprocess.run(argv, cwd=scratch, env=env_run, capture_output=True, text=True,
+                                   timeout=300)
+                rc, out = r.returncode, r.stdout + r.stderr
+            except (OSError, subprocess.TimeoutExpired) as e:
+                rc, out = -1, str(e)
+            ran.append(cmd)
+            if rc != 0:
+                problems.append(f"command `{cmd}` exited {rc}: {out.strip()[-300:]}")
+    for cmd in ran:
+        print(f"ran: {cmd}")
+    for cmd, why in skipped:
+        print(f"not run ({why}): {cmd}")
+    if not ran:
+        problems.append("no README command could be run")
+    return problems
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", required=True, help="directory of the built apps")
     ap.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     ap.add_argument("--readme", help="README to check (default ROOT/README.md)")
+    ap.add_argument("--run", action="store_true", help="also run the README's commands")
     a = ap.parse_args()
     readme = a.readme or os.path.join(a.root, "README.md")
     try:
@@ -92,6 +152,8 @@ def main():
             problems.append(f"link {link} names no file")
     if not re.search(r"^\s*make test\s*$", ci, re.M):
         problems.append(".ci/run does not run the README's test command (make test)")
+    if a.run:
+        problems += run_commands(text, a.bin, a.root)
     for p in problems:
         print(f"{readme}: {p}")
     if not problems:

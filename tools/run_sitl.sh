@@ -7,4 +7,11 @@ set -euo pipefail
 build_dir="${1:?build dir}"
 shift
 out="${APFLIGHT_SITL_OUT:-out/sitl}"
-exec "$build_dir/bin/apflight-sitl" --scenario circle --speed 12 --airframe lyu_global --out "$out" "$@"
+# The defaults, each unless the extra arguments set it (apflight-sitl takes an option once).
+defaults=()
+has() { local o; for o in "${@:2}"; do [[ "$o" == "$1" || "$o" == "$1="* ]] && return 0; done; return 1; }
+has --scenario "$@" || has --trajectory "$@" || defaults+=(--scenario circle)
+has --speed "$@" || defaults+=(--speed 12)
+has --airframe "$@" || has --airframe-file "$@" || defaults+=(--airframe lyu_global)
+has --out "$@" || defaults+=(--out "$out")
+exec "$build_dir/bin/apflight-sitl" "${defaults[@]}" "$@"
