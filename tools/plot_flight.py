@@ -104,21 +104,8 @@ def save(fig, run, name):
     plt.close(fig)
 
 
-def main():
-    if len(sys.argv) != 2:
-        print(__doc__)
-        return 2
-    run = sys.argv[1]
-    truth = load(run, "sim_ground_truth")
-    ref = load(run, "trajectory_reference")
-    # A real flight has no simulator truth: the state estimate stands in (same field names);
-    # the figures that need the truth (sideslip, the plant's wind) are left out.
-    gt = truth if truth is not None else load(run, "vehicle_state")
-    handovers = handover_times(run)
-    if gt is None:
-        print(f"plot_flight: neither sim_ground_truth nor vehicle_state in {run}/csv", file=sys.stderr)
-        return 1
-
+def plot_top_view(run, gt, ref):
+    """top_view.png: reference and flown path, north-east."""
     fig, ax = plt.subplots(figsize=(6, 6))
     if ref is not None:
         ax.plot(ref["position_m[1]"], ref["position_m[0]"], "k--", lw=1.2, label="reference")
@@ -130,27 +117,34 @@ def main():
     ax.set_title("Top view")
     save(fig, run, "top_view.png")
 
-    if ref is not None:
-        # the mission only (trajectory time >= 0): outside it the MPC holds a point
-        keep = [i for i, ts in enumerate(ref["time_s"]) if ts >= 0.0]
-        t = [ref["t_s"][i] for i in keep]
-        err = []
-        for k in range(3):
-            pr = [ref[f"position_m[{k}]"][i] for i in keep]
-            err.append([a - b for a, b in zip(interp(gt["t_s"], gt[f"position_m[{k}]"], t), pr)])
-        norm = [math.sqrt(ex * ex + ey * ey + ez * ez) for ex, ey, ez in zip(*err)]
-        fig, ax = plt.subplots(figsize=(9, 4))
-        shade_phases(ax, ref)
-        mark_handovers(ax, handovers)
-        ax.plot(t, norm, "C3", lw=1.0, label="|p - p_ref|")
-        for k, name in enumerate("NED"):
-            ax.plot(t, err[k], lw=0.7, alpha=0.7, label=f"error {name}")
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("position error [m]")
-        ax.legend(loc="upper right", fontsize=8)
-        ax.set_title("Position error")
-        save(fig, run, "position_error.png")
 
+def plot_position_error(run, gt, ref, handovers):
+    """position_error.png: |p - p_ref| over the mission, phases shaded."""
+    if ref is None:
+        return
+    # the mission only (trajectory time >= 0): outside it the MPC holds a point
+    keep = [i for i, ts in enumerate(ref["time_s"]) if ts >= 0.0]
+    t = [ref["t_s"][i] for i in keep]
+    err = []
+    for k in range(3):
+        pr = [ref[f"position_m[{k}]"][i] for i in keep]
+        err.append([a - b for a, b in zip(interp(gt["t_s"], gt[f"position_m[{k}]"], t), pr)])
+    norm = [math.sqrt(ex * ex + ey * ey + ez * ez) for ex, ey, ez in zip(*err)]
+    fig, ax = plt.subplots(figsize=(9, 4))
+    shade_phases(ax, ref)
+    mark_handovers(ax, handovers)
+    ax.plot(t, norm, "C3", lw=1.0, label="|p - p_ref|")
+    for k, name in enumerate("NED"):
+        ax.plot(t, err[k], lw=0.7, alpha=0.7, label=f"error {name}")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("position error [m]")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title("Position error")
+    save(fig, run, "position_error.png")
+
+
+def plot_speed(run, gt, ref, handovers):
+    """speed.png: flown and reference speed."""
     speed = [math.sqrt(a * a + b * b + c * c) for a, b, c in
              zip(gt["velocity_mps[0]"], gt["velocity_mps[1]"], gt["velocity_mps[2]"])]
     fig, ax = plt.subplots(figsize=(9, 4))
@@ -167,6 +161,9 @@ def main():
     ax.set_title("Speed")
     save(fig, run, "speed.png")
 
+
+def plot_attitude(run, gt, ref):
+    """attitude.png: thrust-axis pitch and lateral-axis tilt."""
     pitch, tilt = [], []
     for w, x, y, z in zip(gt["q[0]"], gt["q[1]"], gt["q[2]"], gt["q[3]"]):
         xb, yb = quat_to_axes(w, x, y, z)
@@ -185,6 +182,9 @@ def main():
     ax.set_title("Attitude")
     save(fig, run, "attitude.png")
 
+
+def plot_sideslip(run, truth, ref):
+    """sideslip.png: the plant's sideslip (needs the simulator's truth)."""
     if truth is not None:
         fig, ax = plt.subplots(figsize=(9, 4))
         shade_phases(ax, ref)
@@ -196,6 +196,9 @@ def main():
         ax.set_title("Sideslip")
         save(fig, run, "sideslip.png")
 
+
+def plot_body_rates(run, gt, ref):
+    """body_rates.png: flown body rates and the MPC's command."""
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     cmd = load(run, "mpc_command")
     for k, name in enumerate("xyz"):
@@ -209,6 +212,9 @@ def main():
     axes[0].set_title("Body rates")
     save(fig, run, "body_rates.png")
 
+
+def plot_cz(run, ref):
+    """cz.png: the c_z estimate, the learnt slope and the MPC's kappa."""
     cz = load(run, "aero_estimate")
     if cz is not None:
         ms = load(run, "mpc_status")
@@ -234,6 +240,9 @@ def main():
         axes[-1][0].set_xlabel("time [s]")
         save(fig, run, "cz.png")
 
+
+def plot_wind(run, truth, ref):
+    """wind.png: the onboard wind estimate against the plant's wind."""
     we = load(run, "wind_estimate")
     if we is not None:
         fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
@@ -255,6 +264,9 @@ def main():
         axes[1].set_xlabel("time [s]")
         save(fig, run, "wind.png")
 
+
+def plot_external_moment(run, ref):
+    """external_moment.png: the rate loop's external-moment estimate."""
     rs = load(run, "rate_setpoint")
     if rs is not None and "external_moment_nm[0]" in rs:
         fig, ax = plt.subplots(figsize=(9, 4))
@@ -266,8 +278,33 @@ def main():
         ax.set_title("External-moment estimate of the rate loop (held at 0 near the ground)")
         ax.legend(fontsize=8)
         save(fig, run, "external_moment.png")
-    return 0
 
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        return 2
+    run = sys.argv[1]
+    truth = load(run, "sim_ground_truth")
+    ref = load(run, "trajectory_reference")
+    # A real flight has no simulator truth: the state estimate stands in (same field names);
+    # the figures that need the truth (sideslip, the plant's wind) are left out.
+    gt = truth if truth is not None else load(run, "vehicle_state")
+    handovers = handover_times(run)
+    if gt is None:
+        print(f"plot_flight: neither sim_ground_truth nor vehicle_state in {run}/csv", file=sys.stderr)
+        return 1
+
+    plot_top_view(run, gt, ref)
+    plot_position_error(run, gt, ref, handovers)
+    plot_speed(run, gt, ref, handovers)
+    plot_attitude(run, gt, ref)
+    plot_sideslip(run, truth, ref)
+    plot_body_rates(run, gt, ref)
+    plot_cz(run, ref)
+    plot_wind(run, truth, ref)
+    plot_external_moment(run, ref)
+    return 0
 
 if __name__ == "__main__":
     sys.exit(main())
