@@ -110,171 +110,117 @@ int send_mission(gcs::GcsLink& link, uint8_t kind, const std::string& yaml,
   return ok ? 0 : 1;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"apflight ground station: telemetry and commands over DDS"};
-  app.footer("Exit status: 0 accepted / done, 1 refused or failed, 2 bad input, 3 no vehicle.");
-  apflight::cli::show_defaults(app);
-  app.require_subcommand(1);
+// Everything the command line sets.
+struct GcsOptions {
   int domain = 0;
   std::string vehicle;
   std::string dds_config;
   double timeout_s = 10.0;
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--vehicle", vehicle, "vehicle namespace (e.g. vehicle1); default: discover");
-  app.add_option("--dds-config", dds_config,
-                 "Cyclone DDS configuration file (sets CYCLONEDDS_URI)");
-  app.add_option("--timeout", timeout_s, "seconds to wait for a vehicle or an answer");
-
   double duration_s = 0.0;
   double refresh_hz = 4.0;
-  auto* watch = app.add_subcommand("watch", "print live telemetry");
-  watch->add_option("--duration", duration_s, "seconds (0: until Ctrl-C)");
-  watch->add_option("--rate", refresh_hz, "refreshes per second")->check(CLI::Range(0.5, 20.0));
-  app.add_subcommand("list", "list the vehicles on the domain");
-  app.add_subcommand("arm", "arm");
   bool force_disarm = false;
-  app.add_subcommand("disarm", "disarm (refused in flight unless --force)")
-      ->add_flag("--force", force_disarm,
-                 "disarm even in flight: the kill switch, the motors stop at once");
   double height_m = 0.0;
-  app.add_subcommand("takeoff", "take off")
-      ->add_option("--height", height_m, "height above the take-off point [m] (0: default)");
-  app.add_subcommand("land", "land");
-  app.add_subcommand("hold", "hold position");
-  app.add_subcommand("start", "start the mission (fly the uploaded trajectory)");
   std::string traj_file;
-  app.add_subcommand("upload", "upload a trajectory JSON file")
-      ->add_option("file", traj_file, "trajectory JSON")
-      ->required();
   std::string mission_file;
-  auto* mission = app.add_subcommand("mission", "onboard planning");
-  mission->require_subcommand(1);
-  mission
-      ->add_subcommand("upload",
-                       "upload a scenario YAML: the vehicle plans it (in flight: replans)")
-      ->add_option("file", mission_file, "scenario YAML (sitl/scenarios format)")
-      ->required();
   std::vector<double> goto_ned;
-  app.add_subcommand("goto", "replan to a point (NED, m) and hold there")
-      ->add_option("ned", goto_ned, "N E D [m]")
-      ->expected(3)
-      ->required();
-  app.add_subcommand("return", "replan back to the start point of the flight's first mission");
   std::string record_file;
-  auto* rec = app.add_subcommand("record", "record telemetry as JSON lines");
-  rec->add_option("file", record_file, "output file")->required();
-  rec->add_option("--duration", duration_s, "seconds (0: until Ctrl-C)");
   std::string scenario = "circle";
   std::string scenario_dir = std::string(APFLIGHT_SOURCE_DIR) + "/sitl/scenarios";
   double speed_mps = 12.0;
   double radius_m = 0.0;
   std::string summary_file;
   gcs::FlyOptions fly_opts;
+  gcs::ParamCli param_cli;
+};
+
+void add_link_and_command_options(CLI::App& app, GcsOptions* o) {
+  app.add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--vehicle", o->vehicle, "vehicle namespace (e.g. vehicle1); default: discover");
+  app.add_option("--dds-config", o->dds_config,
+                 "Cyclone DDS configuration file (sets CYCLONEDDS_URI)");
+  app.add_option("--timeout", o->timeout_s, "seconds to wait for a vehicle or an answer");
+  auto* watch = app.add_subcommand("watch", "print live telemetry");
+  watch->add_option("--duration", o->duration_s, "seconds (0: until Ctrl-C)");
+  watch->add_option("--rate", o->refresh_hz, "refreshes per second")->check(CLI::Range(0.5, 20.0));
+  app.add_subcommand("list", "list the vehicles on the domain");
+  app.add_subcommand("arm", "arm");
+  app.add_subcommand("disarm", "disarm (refused in flight unless --force)")
+      ->add_flag("--force", o->force_disarm,
+                 "disarm even in flight: the kill switch, the motors stop at once");
+  app.add_subcommand("takeoff", "take off")
+      ->add_option("--height", o->height_m, "height above the take-off point [m] (0: default)");
+  app.add_subcommand("land", "land");
+  app.add_subcommand("hold", "hold position");
+  app.add_subcommand("start", "start the mission (fly the uploaded trajectory)");
+  app.add_subcommand("upload", "upload a trajectory JSON file")
+      ->add_option("file", o->traj_file, "trajectory JSON")
+      ->required();
+  auto* rec = app.add_subcommand("record", "record telemetry as JSON lines");
+  rec->add_option("file", o->record_file, "output file")->required();
+  rec->add_option("--duration", o->duration_s, "seconds (0: until Ctrl-C)");
+  gcs::add_param_subcommand(app, &o->param_cli);
+}
+
+void add_planning_options(CLI::App& app, GcsOptions* o) {
+  auto* mission = app.add_subcommand("mission", "onboard planning");
+  mission->require_subcommand(1);
+  mission
+      ->add_subcommand("upload",
+                       "upload a scenario YAML: the vehicle plans it (in flight: replans)")
+      ->add_option("file", o->mission_file, "scenario YAML (sitl/scenarios format)")
+      ->required();
+  app.add_subcommand("goto", "replan to a point (NED, m) and hold there")
+      ->add_option("ned", o->goto_ned, "N E D [m]")
+      ->expected(3)
+      ->required();
+  app.add_subcommand("return", "replan back to the start point of the flight's first mission");
   auto* paf =
       app.add_subcommand("plan-and-fly", "plan a scenario on the ground, upload it and fly it");
-  paf->add_option("--scenario", scenario, "scenario name or YAML path");
-  paf->add_option("--scenario-dir", scenario_dir, "directory of scenario files");
-  paf->add_option("--speed", speed_mps, "cruise speed [m/s]")->check(CLI::Range(0.5, 40.0));
-  paf->add_option("--radius", radius_m, "radius [m] (0: scenario's)");
-  paf->add_option("--trajectory", traj_file, "fly this trajectory JSON instead of planning");
-  paf->add_option("--summary", summary_file, "write the flight summary JSON here");
-  paf->add_option("--max-wall", fly_opts.max_wall_s, "give up after this many seconds");
-  gcs::ParamCli param_cli;
-  gcs::add_param_subcommand(app, &param_cli);
-  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
-    return rc;
+  paf->add_option("--scenario", o->scenario, "scenario name or YAML path");
+  paf->add_option("--scenario-dir", o->scenario_dir, "directory of scenario files");
+  paf->add_option("--speed", o->speed_mps, "cruise speed [m/s]")->check(CLI::Range(0.5, 40.0));
+  paf->add_option("--radius", o->radius_m, "radius [m] (0: scenario's)");
+  paf->add_option("--trajectory", o->traj_file, "fly this trajectory JSON instead of planning");
+  paf->add_option("--summary", o->summary_file, "write the flight summary JSON here");
+  paf->add_option("--max-wall", o->fly_opts.max_wall_s, "give up after this many seconds");
+}
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  dds::use_config_file(dds_config.c_str());
-  CLI::App* sub = app.get_subcommands().front();
-  const std::string cmd = sub->get_name();
-
-  // Plan before joining the domain: planning errors are input errors.
-  trajectory::PolyTrajectory traj;
-  std::string mission_yaml;
+// The inputs read before joining the domain (planning errors are input errors): the
+// trajectory of upload / plan-and-fly, the text of a mission upload. 0, or the exit status.
+int read_inputs(const GcsOptions& o, const std::string& cmd, trajectory::PolyTrajectory* traj,
+                std::string* mission_yaml) {
   if (cmd == "mission") {
     std::string err;
-    if (!trajectory_msg::read_mission_text(mission_file, &mission_yaml, &err))
+    if (!trajectory_msg::read_mission_text(o.mission_file, mission_yaml, &err))
       return bad_input(err);
   }
-  if (cmd == "upload" || (cmd == "plan-and-fly" && !traj_file.empty())) {
-    const auto r = trajectory::read_trajectory_file(traj_file);
+  if (cmd == "upload" || (cmd == "plan-and-fly" && !o.traj_file.empty())) {
+    const auto r = trajectory::read_trajectory_file(o.traj_file);
     if (!r.ok) return bad_input(r.error);
-    traj = r.file.trajectory;
+    *traj = r.file.trajectory;
   } else if (cmd == "plan-and-fly") {
     planner::ScenarioOverrides ov;
-    ov.speed_mps = speed_mps;
-    if (radius_m > 0.0) ov.radius_m = radius_m;
-    const auto sc = planner::load_scenario_file(planner::scenario_path(scenario_dir, scenario), ov);
+    ov.speed_mps = o.speed_mps;
+    if (o.radius_m > 0.0) ov.radius_m = o.radius_m;
+    const auto sc =
+        planner::load_scenario_file(planner::scenario_path(o.scenario_dir, o.scenario), ov);
     if (!sc.ok) return bad_input(sc.error);
     const planner::PlanResult pr = planner::plan_scenario(sc.scenario);
     if (!pr.ok)
       return bad_input(std::string("plan refused (") + planner::to_string(pr.refusal) +
                        "): " + pr.error);
-    traj = pr.trajectory;
+    *traj = pr.trajectory;
     std::printf("apflight-gcs: planned %s at %.1f m/s: %d pieces, %.1f s, %.1f ms\n",
-                sc.scenario.name.c_str(), speed_mps, traj.num_pieces(), traj.total_duration_s(),
+                sc.scenario.name.c_str(), o.speed_mps, traj->num_pieces(), traj->total_duration_s(),
                 pr.plan_ms);
   }
+  return 0;
+}
 
-  gcs::GcsLink link;
-  std::string err;
-  if (cmd == "list") {
-    if (!link.open(domain, "vehicle0", 0.0, &err)) return bad_input(err);
-    const auto found = link.discover(timeout_s);
-    for (const std::string& v : found) std::printf("%s\n", v.c_str());
-    return found.empty() ? 3 : 0;
-  }
-  if (!link.open(domain, vehicle, timeout_s, &err)) {
-    std::fprintf(stderr, "apflight-gcs: %s\n", err.c_str());
-    return 3;
-  }
-  // Let the reliable endpoints match before the first write (after the DDS Security handshake
-  // when the domain is secured); telemetry alone needs no match.
-  if (cmd != "watch" && cmd != "record" && !link.wait_command_matched(timeout_s)) {
-    std::fprintf(stderr, "apflight-gcs: %s does not take commands from this participant\n",
-                 link.vehicle().c_str());
-    return 1;
-  }
-  link.poll();
-  using msg::VehicleCommand;
-  if (cmd == "watch") return gcs::watch(link, duration_s, refresh_hz, g_stop);
-  if (cmd == "record") return gcs::record(link, record_file, duration_s, g_stop);
-  if (cmd == "arm") return send_one(link, VehicleCommand::CMD_ARM, 0.0, "arm", timeout_s);
-  if (cmd == "disarm") {
-    return send_one(link, VehicleCommand::CMD_DISARM, force_disarm ? 1.0 : 0.0, "disarm",
-                    timeout_s);
-  }
-  if (cmd == "takeoff")
-    return send_one(link, VehicleCommand::CMD_TAKEOFF, height_m, "takeoff", timeout_s);
-  if (cmd == "land") return send_one(link, VehicleCommand::CMD_LAND, 0.0, "land", timeout_s);
-  if (cmd == "hold") return send_one(link, VehicleCommand::CMD_HOLD, 0.0, "hold", timeout_s);
-  if (cmd == "start")
-    return send_one(link, VehicleCommand::CMD_MISSION_START, 0.0, "start", timeout_s);
-  if (cmd == "upload") return upload(link, traj, timeout_s);
-  if (cmd == "param") return gcs::run_param(link, param_cli, timeout_s);
-  const double no_target[3] = {0.0, 0.0, 0.0};
-  if (cmd == "mission") {
-    return send_mission(link, msg::MissionRequest::KIND_MISSION, mission_yaml, no_target,
-                        "mission upload", timeout_s);
-  }
-  if (cmd == "goto") {
-    const double p[4] = {goto_ned[0], goto_ned[1], goto_ned[2], 0.0};
-    const uint32_t seq = link.send_command_params(VehicleCommand::CMD_GOTO, p);
-    std::string text;
-    const bool ok = seq != 0 && link.wait_answer(seq, timeout_s, &text);
-    std::printf("goto: %s (%s)\n", ok ? "accepted" : "REFUSED", text.c_str());
-    return ok ? 0 : 1;
-  }
-  if (cmd == "return") {
-    return send_mission(link, msg::MissionRequest::KIND_RETURN, "", no_target, "return", timeout_s);
-  }
-  // plan-and-fly
-  const nlohmann::json summary = gcs::fly(link, traj, fly_opts);
-  if (!summary_file.empty()) std::ofstream(summary_file) << summary.dump(2) << "\n";
+int fly_and_report(gcs::GcsLink& link, const trajectory::PolyTrajectory& traj,
+                   const GcsOptions& o) {
+  const nlohmann::json summary = gcs::fly(link, traj, o.fly_opts);
+  if (!o.summary_file.empty()) std::ofstream(o.summary_file) << summary.dump(2) << "\n";
   std::printf(
       "apflight-gcs: flight %s%s; vehicle_state %.1f Hz (max gap %.1f ms); tracking RMSE "
       "%.3f m, MaxAE %.3f m (from telemetry)\n",
@@ -284,4 +230,87 @@ int main(int argc, char** argv) {
       summary["vehicle_state"]["max_gap_ms"].get<double>(),
       summary["tracking"]["rmse_m"].get<double>(), summary["tracking"]["maxae_m"].get<double>());
   return summary["ok"].get<bool>() ? 0 : 1;
+}
+
+// The command on an open link. Returns the exit status.
+int run_command(gcs::GcsLink& link, const std::string& cmd, const GcsOptions& o,
+                const trajectory::PolyTrajectory& traj, const std::string& mission_yaml) {
+  using msg::VehicleCommand;
+  const double timeout_s = o.timeout_s;
+  if (cmd == "watch") return gcs::watch(link, o.duration_s, o.refresh_hz, g_stop);
+  if (cmd == "record") return gcs::record(link, o.record_file, o.duration_s, g_stop);
+  if (cmd == "arm") return send_one(link, VehicleCommand::CMD_ARM, 0.0, "arm", timeout_s);
+  if (cmd == "disarm") {
+    return send_one(link, VehicleCommand::CMD_DISARM, o.force_disarm ? 1.0 : 0.0, "disarm",
+                    timeout_s);
+  }
+  if (cmd == "takeoff")
+    return send_one(link, VehicleCommand::CMD_TAKEOFF, o.height_m, "takeoff", timeout_s);
+  if (cmd == "land") return send_one(link, VehicleCommand::CMD_LAND, 0.0, "land", timeout_s);
+  if (cmd == "hold") return send_one(link, VehicleCommand::CMD_HOLD, 0.0, "hold", timeout_s);
+  if (cmd == "start")
+    return send_one(link, VehicleCommand::CMD_MISSION_START, 0.0, "start", timeout_s);
+  if (cmd == "upload") return upload(link, traj, timeout_s);
+  if (cmd == "param") return gcs::run_param(link, o.param_cli, timeout_s);
+  const double no_target[3] = {0.0, 0.0, 0.0};
+  if (cmd == "mission") {
+    return send_mission(link, msg::MissionRequest::KIND_MISSION, mission_yaml, no_target,
+                        "mission upload", timeout_s);
+  }
+  if (cmd == "goto") {
+    const double p[4] = {o.goto_ned[0], o.goto_ned[1], o.goto_ned[2], 0.0};
+    const uint32_t seq = link.send_command_params(VehicleCommand::CMD_GOTO, p);
+    std::string text;
+    const bool ok = seq != 0 && link.wait_answer(seq, timeout_s, &text);
+    std::printf("goto: %s (%s)\n", ok ? "accepted" : "REFUSED", text.c_str());
+    return ok ? 0 : 1;
+  }
+  if (cmd == "return") {
+    return send_mission(link, msg::MissionRequest::KIND_RETURN, "", no_target, "return", timeout_s);
+  }
+  return fly_and_report(link, traj, o);  // plan-and-fly
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"apflight ground station: telemetry and commands over DDS"};
+  app.footer("Exit status: 0 accepted / done, 1 refused or failed, 2 bad input, 3 no vehicle.");
+  apflight::cli::show_defaults(app);
+  app.require_subcommand(1);
+  GcsOptions o;
+  add_link_and_command_options(app, &o);
+  add_planning_options(app, &o);
+  if (const int rc = apflight::cli::parse(app, argc, argv); rc != apflight::cli::kNotDone)
+    return rc;
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  dds::use_config_file(o.dds_config.c_str());
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  trajectory::PolyTrajectory traj;
+  std::string mission_yaml;
+  if (const int rc = read_inputs(o, cmd, &traj, &mission_yaml); rc != 0) return rc;
+
+  gcs::GcsLink link;
+  std::string err;
+  if (cmd == "list") {
+    if (!link.open(o.domain, "vehicle0", 0.0, &err)) return bad_input(err);
+    const auto found = link.discover(o.timeout_s);
+    for (const std::string& v : found) std::printf("%s\n", v.c_str());
+    return found.empty() ? 3 : 0;
+  }
+  if (!link.open(o.domain, o.vehicle, o.timeout_s, &err)) {
+    std::fprintf(stderr, "apflight-gcs: %s\n", err.c_str());
+    return 3;
+  }
+  // Let the reliable endpoints match before the first write (after the DDS Security handshake
+  // when the domain is secured); telemetry alone needs no match.
+  if (cmd != "watch" && cmd != "record" && !link.wait_command_matched(o.timeout_s)) {
+    std::fprintf(stderr, "apflight-gcs: %s does not take commands from this participant\n",
+                 link.vehicle().c_str());
+    return 1;
+  }
+  link.poll();
+  return run_command(link, cmd, o, traj, mission_yaml);
 }
