@@ -107,8 +107,11 @@ FUZZ_SECONDS ?= 30
 # integration tests (label integration: ~30 SITL flights, each ~120 s of CPU in this tree); the
 # sanitized tree flies one whole circle instead (test sitl_flight_sanitized).
 SANITIZE_CTEST_ARGS ?= -LE integration
+# -O1, as the ASan documentation advises: it compiles this tree 0-33 % faster than -O3 (ekf.cpp
+# 22 -> 18 s, tailsitter_mpc.cpp 21 -> 14 s) and keeps the checks.
 configure-sanitize: setup
 	@CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_DIR) -G Ninja -DAPFLIGHT_BOARD=$(BOARD) \
+	  -DCMAKE_C_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
 	  -DAPFLIGHT_WERROR=$(WERROR) -DAPFLIGHT_SANITIZE=ON -DAPFLIGHT_BUILD_BENCHMARKS=OFF $(CMAKE_ARGS) >/dev/null
 
 test-sanitize: configure-sanitize
