@@ -39,6 +39,7 @@
 #include "apflight_sitl/invariants.hpp"
 #include "apflight_sitl/offboard_flight.hpp"
 #include "apflight_sitl/replan_script.hpp"
+#include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
@@ -481,19 +482,17 @@ void FirmwareObserver::track(ScriptedRun& run, const sitl_app::FlightOperator& o
       replans.add_tracking(t_us, (ps.position_ned_m - p_ref).norm());
       msg::WindEstimate we{};
       if (wind_sub_.copy(&we)) {
-        run.metrics.add_wind_estimate(
-            tt, Eigen::Vector3d(we.wind_ned_mps[0], we.wind_ned_mps[1], we.wind_ned_mps[2]),
-            we.valid, s_.wind_ned, ps.velocity_ned_mps);
+        run.metrics.add_wind_estimate(tt, msg::to_eigen(we.wind_ned_mps), we.valid, s_.wind_ned,
+                                      ps.velocity_ned_mps);
       }
     }
   }
   msg::VehicleState vs{};
   if (airborne_phase(op) && t_us % 10000 == 0 && state_sub_.copy(&vs)) {
-    run.metrics.add_estimator(
-        Eigen::Vector3d(vs.position_m[0], vs.position_m[1], vs.position_m[2]), ps.position_ned_m,
-        Eigen::Vector3d(vs.velocity_mps[0], vs.velocity_mps[1], vs.velocity_mps[2]),
-        ps.velocity_ned_mps, Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
-        ps.attitude_b_to_ned);
+    run.metrics.add_estimator(msg::to_eigen(vs.position_m), ps.position_ned_m,
+                              msg::to_eigen(vs.velocity_mps), ps.velocity_ned_mps,
+                              Eigen::Quaterniond(vs.q[0], vs.q[1], vs.q[2], vs.q[3]).normalized(),
+                              ps.attitude_b_to_ned);
   }
 }
 
