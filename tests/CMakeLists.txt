@@ -111,6 +111,23 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND TARGET apflight_plan AND TAR
             $<TARGET_FILE:apflight_sitl> ${CMAKE_BINARY_DIR}/test_runs/mavlink_mission)
   set_tests_properties(mavlink_mission PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 endif()
+# The aarch64 image in the loop: its apflight under the emulator (qemu-user) on the board's end
+# of the pty, the native apflight-sitl (the sitl/default tree, which make test builds first) on
+# the other. Skipped (77) without that tree.
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR AND TARGET apflight
+   AND TARGET apflight_module_hitl)
+  set(APFLIGHT_HOST_BIN "${CMAKE_SOURCE_DIR}/build/sitl_default/bin" CACHE PATH
+      "directory of the native apflight-sitl that flies the emulated board in HITL")
+  add_test(NAME hitl_hover_emulated
+    COMMAND bash -c "test -x \"$1/apflight-sitl\" || exit 77; shift; exec \"$@\"" hitl_hover_emulated
+            ${APFLIGHT_HOST_BIN} ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py
+            --bin ${APFLIGHT_HOST_BIN} --board-bin ${CMAKE_BINARY_DIR}/bin
+            --board-emulator ${CMAKE_CROSSCOMPILING_EMULATOR}
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_hover_emulated --timeout 200 --realtime
+            --stall-retries 1 -- --scenario hover)
+  set_tests_properties(hitl_hover_emulated PROPERTIES TIMEOUT 450 LABELS integration RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77)
+endif()
 # Hardware in the loop on one machine: apflight-sitl --hitl on a pty, the native apflight board
 # on its other end (tools/hitl_flight.py), the board in real-time mode. Wall-clock flights: run
 # alone, and not under the sanitizers (which slow them past their deadlines).

@@ -20,6 +20,7 @@ import argparse
 import json
 import os
 import re
+import shlex
 import signal
 import socket
 import subprocess
@@ -195,7 +196,8 @@ def fly_once(args, sitl_args):
         stop(sim)
         print(open(os.path.join(args.out, "sim.log")).read())
         sys.exit("hitl_flight: the simulator made no pty")
-    board_cmd = [os.path.join(args.bin, "apflight"), "--hitl", device,
+    board_cmd = shlex.split(args.board_emulator) + [
+                 os.path.join(args.board_bin or args.bin, "apflight"), "--hitl", device,
                  "--log-dir", os.path.join(args.out, "board"), "--param", f"MAV_UDP_PORT={port}",
                  "--status-json", os.path.join(args.out, "board_work_queues.json")]
     for kv in dds + args.board_param:
@@ -229,6 +231,11 @@ def fly_once(args, sitl_args):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--bin", required=True, help="directory of apflight and apflight-sitl")
+    p.add_argument("--board-bin", help="directory of the board's apflight (default --bin): "
+                   "e.g. the aarch64 image's build")
+    p.add_argument("--board-emulator", default="",
+                   help="command line that runs the board binary (e.g. qemu-aarch64 for the "
+                   "aarch64 image)")
     p.add_argument("--out", required=True)
     p.add_argument("--realtime", action="store_true", help="the board's work queues SCHED_FIFO")
     p.add_argument("--board-param", action="append", default=[], help="NAME=VALUE for the board")
