@@ -179,5 +179,7 @@ if(TARGET apflight_sitl AND TARGET apflight_gcs AND NOT CMAKE_CROSSCOMPILING)
     --bin ${CMAKE_BINARY_DIR}/bin --root ${CMAKE_SOURCE_DIR} --run)
   add_test(NAME docs_readme_checker COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tree/check_readme_test.sh
     ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/check_readme.py ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(docs_readme docs_readme_checker PROPERTIES LABELS docs TIMEOUT 120)
+  # docs_readme flies the README's flights: an integration test (not under the sanitizers).
+  set_tests_properties(docs_readme PROPERTIES LABELS "docs;integration" TIMEOUT 300)
+  set_tests_properties(docs_readme_checker PROPERTIES LABELS docs TIMEOUT 120)
 endif()
