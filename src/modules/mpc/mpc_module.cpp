@@ -185,14 +185,15 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     // failure is consumed one cycle at a time, as a real one would show every cycle.
     const bool injecting = injected_fail_cycles_ > 0 || injected_slow_cycles_ > 0;
     const bool standby = status_.control_source != msg::CommanderStatus::CONTROL_MPC && !injecting;
-    standby_cycle_ = standby ? standby_cycle_ + 1 : 0;
-    if (standby && standby_cycle_ % standby_div_ != 1 % standby_div_) return;
+    const bool solve_now = !standby || standby_cycles_ % standby_div_ == 0;
+    standby_cycles_ = standby ? standby_cycles_ + 1 : 0;  // cycles since standby began
+    if (!solve_now) return;
 
     const uint64_t t0 = time::wall_ns();
     // f_c is not measured: while the MPC flies, it comes from its own previous solution (the
     // paper's choice). While another controller flies (take-off, landing, hover fallback), that
-    // guess would drift open-loop, so the MPC restarts every cycle from the thrusts the
-    // allocator actually commands; the hand-over then starts from the real f_c.
+    // guess would drift open-loop, so the MPC restarts at every standby solve from the thrusts
+    // the allocator actually commands; the hand-over then starts from the real f_c.
     msg::RateSetpoint rs{};
     const bool mpc_in_control =
         setpoint_sub_.copy(&rs) && rs.source == msg::RateSetpoint::SOURCE_MPC;
@@ -361,7 +362,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   aero_estimator::LowSpeedDisturbance disturbance_;  // MPC_DIST_*: hover / hold in wind
   uint64_t period_us_ = 20000;
   uint64_t prepared_for_us_ = 0;
-  uint32_t standby_div_ = 1, standby_cycle_ = 0;
+  uint32_t standby_div_ = 1, standby_cycles_ = 0;
   uint64_t solves_ = 0, failures_ = 0, rejected_trajectories_ = 0;
   uint32_t injected_fail_cycles_ = 0, injected_slow_cycles_ = 0;
   uint64_t overruns_ = 0;
