@@ -138,9 +138,10 @@ if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND 
             --out ${CMAKE_BINARY_DIR}/test_runs/hitl_hover --timeout 150 --realtime --stall-retries 1 -- --scenario hover)
   set_tests_properties(hitl_hover PROPERTIES TIMEOUT 350 LABELS integration RUN_SERIAL TRUE)
   # A 50 ms gap is flagged and ridden through; a 300 ms one is a loss and the vehicle lands.
+  # Over the UDP link (loopback), so both kinds of link fly in the suite.
   add_test(NAME hitl_sensor_gaps
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
-            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_sensor_gaps --timeout 150 --realtime
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_sensor_gaps --timeout 150 --realtime --udp
             --expect-gaps 2 --expect-losses 1 --expect-board-land-after 8 10
             -- --scenario hover --hitl-gap 3:0.05 --hitl-gap 8:0.3)
   set_tests_properties(hitl_sensor_gaps PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
-"""A HITL flight on one machine: apflight-sitl --hitl on a pty it creates, the board
-(apflight --hitl) on the pty's other end, the operator on the board's MAVLink UDP link.
+"""A HITL flight on one machine: apflight-sitl --hitl on a pty it creates (or on UDP with
+--udp), the board (apflight --hitl) on the other end, the simulator's operator on the same link.
 
   tools/hitl_flight.py --bin build/sitl_default/bin --out out/hitl -- --scenario hover
 
@@ -27,6 +27,7 @@ import subprocess
 import sys
 import time
 
+MAVLINK_LINE = re.compile(r"mavlink: UDP \w+, serial \w+, HITL link (\w+), (\d+) frames in")
 HITL_LINE = re.compile(
     r"hitl: (\d+) frames in, (\d+) out, (\d+) bad checksum, (\d+) samples rejected; IMU stream "
     r"(.+?), (\d+) gaps > [\d.]+ ms \(longest ([\d.]+) ms\), (\d+) losses > [\d.]+ ms; (\d+) motor "
@@ -73,6 +74,12 @@ def board_status(log_text):
     return out
 
 
+def mavlink_on_link(log_text):
+    """The board's MAVLink module on the HITL link: the frames it took from there (None: off)."""
+    m = MAVLINK_LINE.search(log_text)
+    return int(m.group(2)) if m and m.group(1) == "on" else None
+
+
 def queue_row(rows, item):
     return next((r for r in rows if r["item"] == item), None)
 
@@ -102,6 +109,7 @@ def summarize(out, sim_rc, board_rc):
         "rate_ctrl_deadline_misses": rate.get("deadline_misses"),
         "rate_ctrl_miss_fraction": rate.get("deadline_misses", 0) / runs if runs else None,
         "board": board_status(board_log),
+        "board_mavlink_on_hitl_link": mavlink_on_link(board_log),
         "operator": metrics.get("operator", {}),
         "failure": metrics.get("failure"),
     }
@@ -131,6 +139,10 @@ def check(summary, args):
     expect(summary["board"] is not None, "the board reported its HITL link")
     expect(summary["commands_rejected"] == 0, "every motor command a DShot value (no NaN)")
     expect(summary["commands_stale"] == 0, "no motor command computed from stale samples")
+    if summary["flight"] == "hover":
+        heard = summary["board_mavlink_on_hitl_link"]
+        expect(heard is not None and heard > 0,
+               f"the operator flew it over the HITL link ({heard} frames to the board's MAVLink)")
     if args.expect_gaps is not None:
         expect(board.get("gaps", 0) >= args.expect_gaps,
                f"the board flagged >= {args.expect_gaps} gaps ({board.get('gaps')})")
@@ -155,7 +167,7 @@ def print_targets(args, sitl_args, summary):
         if skip:
             skip = False
             continue
-        if a in ("--hitl-gap", "--hitl-board-port"):
+        if a == "--hitl-gap":
             skip = True
             continue
         lock_args.append(a)
@@ -187,11 +199,17 @@ def fly_once(args, sitl_args):
         if os.path.exists(os.path.join(args.out, f)):
             os.remove(os.path.join(args.out, f))
     port = free_udp_port()
-    sim_cmd = [os.path.join(args.bin, "apflight-sitl"), "--hitl", "pty", "--out", args.out,
-               "--hitl-board-port", str(port), "--quiet", "--no-plots"] + sitl_args
+    sim_link, board_link = "pty", None
+    if args.udp:
+        hitl_port = free_udp_port()
+        sim_link = board_link = f"udp:127.0.0.1:{hitl_port}"
+    # The board's own MAVLink UDP port (for a ground station beside the operator) is a free one,
+    # so that flights in parallel do not share it.
+    sim_cmd = [os.path.join(args.bin, "apflight-sitl"), "--hitl", sim_link, "--out", args.out,
+               "--quiet", "--no-plots"] + sitl_args
     sim_log = open(os.path.join(args.out, "sim.log"), "w")
     sim = subprocess.Popen(sim_cmd, stdout=sim_log, stderr=subprocess.STDOUT)
-    device = wait_for_file(os.path.join(args.out, "hitl_device"), sim, 20.0)
+    device = board_link or wait_for_file(os.path.join(args.out, "hitl_device"), sim, 20.0)
     if device is None:
         stop(sim)
         print(open(os.path.join(args.out, "sim.log")).read())
@@ -238,6 +256,8 @@ def main():
                    "aarch64 image)")
     p.add_argument("--out", required=True)
     p.add_argument("--realtime", action="store_true", help="the board's work queues SCHED_FIFO")
+    p.add_argument("--udp", action="store_true",
+                   help="the HITL link over UDP on loopback (a free port) instead of a pty")
     p.add_argument("--board-param", action="append", default=[], help="NAME=VALUE for the board")
     p.add_argument("--dds-domain", type=int,
                    help="a trajectory flight: the board's DDS link on this domain (the simulator's "

@@ -213,7 +213,9 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
   if (!link.link().is_udp()) {
     // A serial line too slow for the sensor stream cannot fly: refused before anything starts.
     const double rate_hz = 1e6 / static_cast<double>(work_queue_status::inner_loop_period_us());
-    const hitl::HilBudget b = hitl::hil_budget({rate_hz, 10.0, rate_hz}, o.baud);
+    // The board's telemetry as this side's MAV_RATE_* set it (the same defaults as the board's).
+    const hitl::HilBudget b =
+        hitl::hil_budget({rate_hz, 10.0, rate_hz, mavlink::configured_stream_rates_hz()}, o.baud);
     std::printf(
         "apflight-sitl: HITL link at %d baud: to the board %.0f, to the simulator %.0f of "
         "%.0f bytes/s (%.0f %%)\n",
@@ -239,13 +241,12 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
   HitlOperator op;
   HitlGroundStation gs;
   HitlOperatorOptions oo;
-  oo.board_udp_port = o.board_udp_port;
   oo.home_altitude_m = param::get(param::Id::MAV_HOME_ALT);
   oo.takeoff_height_m = -o.hover_point_ned_m.z();
   oo.hold_s = o.hold_s;
-  if (operator_flies && !op.open(oo, &err)) {
-    std::fprintf(stderr, "apflight-sitl: --hitl operator: %s\n", err.c_str());
-    return 2;
+  if (operator_flies) {
+    op.open(oo, &link.link());
+    link.set_frame_sink(&op);
   }
   if (ground_station && !gs.start(o.dds_domain, o.trajectory, o.board_wait_s, &err)) {
     std::fprintf(stderr, "apflight-sitl: --hitl ground station: %s\n", err.c_str());

@@ -2,7 +2,7 @@
 #pragma once
 // apflight-sitl --hitl: the plant and the sensor models only, paced by the wall clock, against
 // a board running apflight --hitl: sensors out and motor commands in over the HITL link
-// (PlantLink). A hover is flown by the operator on the board's MAVLink link (HitlOperator), a
+// (PlantLink). A hover is flown by the operator on the same link (HitlOperator), a
 // trajectory by the ground station on its DDS link (HitlGroundStation); with --offboard by
 // whoever is on those links. Sensor gaps are injected on the link. Writes DIR/metrics.json: the
 // hover's tracking error (plant truth against the held take-off point), the link statistics
@@ -20,10 +20,9 @@
 namespace apflight::sitl_app {
 
 struct HitlFlightOptions {
-  std::string link;                 // DEVICE | udp:HOST:PORT | pty
-  int baud = 921600;                // HIL_SER_BAUD
-  uint16_t board_udp_port = 18570;  // the board's MAV_UDP_PORT (the operator's link)
-  bool scripted = true;             // false: a ground station flies it (--offboard)
+  std::string link;      // DEVICE | udp:HOST:PORT | pty
+  int baud = 921600;     // HIL_SER_BAUD
+  bool scripted = true;  // false: a ground station flies it (--offboard)
   // >= 0: fly this trajectory with the ground station on the board's DDS domain
   int dds_domain = -1;
   trajectory::PolyTrajectory trajectory;

@@ -27,12 +27,9 @@ const char* to_string(HitlPhase p) {
   return "?";
 }
 
-bool HitlOperator::open(const HitlOperatorOptions& o, std::string* error) {
+void HitlOperator::open(const HitlOperatorOptions& o, hitl::HilLink* link) {
   o_ = o;
-  link_.sender().system_id = 255;  // a ground station
-  link_.sender().component_id = 190;
-  return link_.open("udp:127.0.0.1:" + std::to_string(o.board_udp_port), hitl::LinkRole::kBoard, 0,
-                    error);
+  link_ = link;
 }
 
 void HitlOperator::enter(HitlPhase p, uint64_t now_us) {
@@ -55,44 +52,43 @@ void HitlOperator::command(uint16_t id, float param1, float param7, uint64_t now
   c.param7 = param7;
   c.target_system = kBoardSystem;
   c.target_component = kBoardComponent;
-  link_.send(c);
+  send(c);
   pending_ = id;
   accepted_ = false;
   next_send_us_ = now_us + kRepeatUs;
 }
 
-void HitlOperator::receive(uint64_t now_us) {
-  link_.poll(8192, [&](const mav::Frame& f) {
-    mav::Heartbeat hb{};
-    mav::CommandAck ack{};
-    if (f.system_id == kBoardSystem && f.decode_as(&hb) && hb.type != mav::kMavTypeGcs) {
-      ++vehicle_heartbeats_;
-      armed_ = (hb.base_mode & mav::kModeFlagSafetyArmed) != 0;
-      if (hb.custom_mode != nav_state_) {
-        events_.push_back({static_cast<double>(now_us - t0_us_) * 1e-6,
-                           "board nav state " + std::to_string(hb.custom_mode)});
-      }
-      nav_state_ = static_cast<uint8_t>(hb.custom_mode);
-    } else if (f.decode_as(&ack) && ack.command == pending_) {
-      if (ack.result == mav::kResultAccepted) {
-        accepted_ = true;
-      } else if (ack.result != mav::kResultInProgress) {
-        last_refusal_ = "result " + std::to_string(ack.result);
-      }
+void HitlOperator::on_frame(const mav::Frame& f, uint64_t now_us) {
+  if (t0_us_ == 0) t0_us_ = phase_since_us_ = now_us;
+  mav::Heartbeat hb{};
+  mav::CommandAck ack{};
+  const bool from_board = f.system_id == kBoardSystem && f.component_id == kBoardComponent;
+  if (from_board && f.decode_as(&hb) && hb.type != mav::kMavTypeGcs) {
+    ++vehicle_heartbeats_;
+    armed_ = (hb.base_mode & mav::kModeFlagSafetyArmed) != 0;
+    if (hb.custom_mode != nav_state_) {
+      events_.push_back({static_cast<double>(now_us - t0_us_) * 1e-6,
+                         "board nav state " + std::to_string(hb.custom_mode)});
     }
-  });
+    nav_state_ = static_cast<uint8_t>(hb.custom_mode);
+  } else if (f.decode_as(&ack) && ack.command == pending_) {
+    if (ack.result == mav::kResultAccepted) {
+      accepted_ = true;
+    } else if (ack.result != mav::kResultInProgress) {
+      last_refusal_ = "result " + std::to_string(ack.result);
+    }
+  }
 }
 
 void HitlOperator::step(uint64_t now_us) {
   if (t0_us_ == 0) t0_us_ = phase_since_us_ = now_us;
-  receive(now_us);
   if (now_us >= next_heartbeat_us_) {
     next_heartbeat_us_ = now_us + kHeartbeatPeriodUs;
     mav::Heartbeat hb{};
     hb.type = mav::kMavTypeGcs;
     hb.autopilot = 8;  // MAV_AUTOPILOT_INVALID: not a vehicle
     hb.mavlink_version = mav::kMavVersion;
-    link_.send(hb);
+    send(hb);
   }
   if (finished()) return;
   if (expired(now_us)) {

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// apflight-sitl --hitl: the scripted operator, a MAVLink ground station on the board's MAVLink
-// link (UDP, the board's MAV_UDP_PORT): arm, take off to the hover height, hold, land, wait for
-// the disarm; heartbeats at 1 Hz. Refused commands are repeated (arming waits for the board's
+// apflight-sitl --hitl: the scripted operator, a MAVLink ground station (system 255) on the
+// HITL link itself, beside the sensor stream, as an operator's ground station on the board's
+// USB port would be: arm, take off to the hover height, hold, land, wait for the disarm;
+// heartbeats at 1 Hz. Refused commands are repeated (arming waits for the board's
 // estimator) until a phase's time runs out. The board's nav state is read from its HEARTBEAT
 // (custom_mode); a LAND the board chose itself (a failsafe) is recorded and not fought.
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "apflight_sitl/hitl_plant_link.hpp"
 #include "hitl/hil_link.hpp"
 
 namespace apflight::sitl_app {
@@ -19,16 +21,18 @@ enum class HitlPhase { kWaitVehicle, kArm, kTakeoff, kHold, kLand, kDone, kFaile
 const char* to_string(HitlPhase p);
 
 struct HitlOperatorOptions {
-  uint16_t board_udp_port = 18570;  // the board's MAV_UDP_PORT
-  double home_altitude_m = 488.0;   // MAV_HOME_ALT: take-off altitudes are above sea level
+  double home_altitude_m = 488.0;  // MAV_HOME_ALT: take-off altitudes are above sea level
   double takeoff_height_m = 5.0;
   double hold_s = 20.0;
   double phase_timeout_s = 90.0;
 };
 
-class HitlOperator {
+class HitlOperator final : public FrameSink {
  public:
-  bool open(const HitlOperatorOptions& o, std::string* error);
+  // Sends on link (the simulator's end, which the caller polls and owns).
+  void open(const HitlOperatorOptions& o, hitl::HilLink* link);
+  // A frame the link received that is not the simulator's (not HIL_ACTUATOR_CONTROLS).
+  void on_frame(const mavlink::Frame& f, uint64_t now_us) override;
   void step(uint64_t now_us);
   HitlPhase phase() const { return phase_; }
   bool finished() const { return phase_ == HitlPhase::kDone || phase_ == HitlPhase::kFailed; }
@@ -41,13 +45,17 @@ class HitlOperator {
   nlohmann::json to_json() const;
 
  private:
-  void receive(uint64_t now_us);
+  template <class Message>
+  void send(const Message& m) {
+    link_->send(m, sender_);
+  }
   void command(uint16_t id, float param1, float param7, uint64_t now_us);
   void enter(HitlPhase p, uint64_t now_us);
   bool expired(uint64_t now_us) const;
 
   HitlOperatorOptions o_;
-  hitl::HilLink link_;
+  hitl::HilLink* link_ = nullptr;
+  mavlink::Sender sender_{255, 190, 0};  // a ground station
   HitlPhase phase_ = HitlPhase::kWaitVehicle;
   uint64_t phase_since_us_ = 0;
   uint64_t next_heartbeat_us_ = 0;

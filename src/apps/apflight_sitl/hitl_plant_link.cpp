@@ -89,7 +89,10 @@ void PlantLink::receive(uint64_t now_us) {
   link_.poll(4096, [&](const mavlink::Frame& f) {
     mavlink::HilActuatorControls m{};
     if (f.message_id == mavlink::Heartbeat::kId) ++stats_.board_heartbeats;
-    if (!f.decode_as(&m)) return;
+    if (!f.decode_as(&m)) {
+      if (sink_ != nullptr) sink_->on_frame(f, now_us);
+      return;
+    }
     const hitl::DecodedActuators d = hitl::decode_actuators(m);
     if (!d.ok) {
       ++stats_.commands_rejected;  // the ESCs keep the last frames they had

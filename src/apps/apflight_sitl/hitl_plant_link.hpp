@@ -37,12 +37,21 @@ struct PlantLinkStats {
   uint64_t board_heartbeats = 0;
 };
 
+// Takes the frames from the board that are not for the plant (the operator's replies).
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual void on_frame(const mavlink::Frame& f, uint64_t now_us) = 0;
+};
+
 class PlantLink {
  public:
   // baud: of a serial link (the load is measured against it); stale_after_us: a command whose
   // newest sample is older than this when it arrives counts as computed from stale samples.
   bool open(const std::string& spec, int baud, uint64_t stale_after_us, std::string* error);
   const hitl::HilLink& link() const { return link_; }
+  hitl::HilLink& link() { return link_; }  // others on the link send through it
+  void set_frame_sink(FrameSink* sink) { sink_ = sink; }
 
   // After the vehicle published its samples for now_us: sends them (unless in a gap).
   void send_samples(uint64_t now_us, bool in_gap);
@@ -57,6 +66,7 @@ class PlantLink {
   void send_sample_frame(uint64_t now_us);
 
   hitl::HilLink link_;
+  FrameSink* sink_ = nullptr;
   int baud_ = 0;
   uint64_t stale_after_us_ = 20'000;
   hitl::Home home_{geo::LocalProjection(0.0, 0.0), 0.0};

@@ -93,7 +93,6 @@ struct Options {
   std::string mavlink_serial;  // serial device of the MAVLink link
   std::string hitl;            // HITL link: plant and sensors only, the board flies them
   std::vector<std::string> hitl_gaps;
-  int hitl_board_port = 0;  // the board's MAV_UDP_PORT (0: this side's MAV_UDP_PORT)
   sitl_app::OffboardOptions offboard_options;
   double replan_every_s = 0.0;
   int replan_count = 1;
@@ -206,14 +205,11 @@ void add_link_options(CLI::App& app, Options& o) {
                  "on this link to a board running apflight --hitl: a serial device (at "
                  "HIL_SER_BAUD), udp:HOST:PORT (listens on PORT) or pty (a new pseudo-terminal; "
                  "its device is printed and written to DIR/hitl_device). A hover scenario is "
-                 "flown over the board's MAVLink UDP link, a trajectory over its DDS link "
-                 "(DDS_DOMAIN); --offboard leaves it to a ground station");
+                 "flown by a scripted operator over the HITL link's MAVLink, a trajectory over "
+                 "the board's DDS link (DDS_DOMAIN); --offboard leaves it to a ground station");
   app.add_option("--hitl-gap", o.hitl_gaps,
                  "--hitl: T:S, no sensor samples for S s from T s after the vehicle holds its "
                  "take-off height (repeatable)");
-  app.add_option("--hitl-board-port", o.hitl_board_port,
-                 "--hitl: the board's MAV_UDP_PORT, where the operator sends (0: MAV_UDP_PORT)")
-      ->check(CLI::Range(0, 65535));
   app.add_option("--time-factor", o.offboard_options.time_factor,
                  "--offboard: simulated seconds per wall-clock second")
       ->check(CLI::Range(0.1, 20.0));
@@ -390,7 +386,7 @@ int run_hitl_flight(const Options& o, const Flight& f, sitl::SitlVehicle& vehicl
     if (!sitl_app::parse_sensor_gap(g, &gap, &err)) return fail_input(err);
     h.gaps.push_back(gap);
   }
-  // A hover is the MAVLink operator's (take-off, hold, land); a trajectory the DDS ground
+  // A hover is the HITL link's operator's (take-off, hold, land); a trajectory the DDS ground
   // station's, on the board's DDS_DOMAIN.
   if (f.scenario.path.type != planner::PathType::kHover) {
     h.dds_domain = param::get_int(param::Id::DDS_DOMAIN);
@@ -398,8 +394,6 @@ int run_hitl_flight(const Options& o, const Flight& f, sitl::SitlVehicle& vehicl
   }
   h.link = o.hitl;
   h.baud = param::get_int(param::Id::HIL_SER_BAUD);
-  h.board_udp_port = static_cast<uint16_t>(
-      o.hitl_board_port > 0 ? o.hitl_board_port : param::get_int(param::Id::MAV_UDP_PORT));
   h.scripted = !o.offboard;
   h.hover_point_ned_m = f.start;
   h.hold_s = f.traj.total_duration_s();

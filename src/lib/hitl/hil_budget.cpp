@@ -26,9 +26,11 @@ HilBudget hil_budget(const HilRates& rates, int baud) {
   b.to_board.needed_bytes_per_s = positive(rates.imu_hz) * mav::frames_bytes<mav::HilSensor>() +
                                   positive(rates.gnss_hz) * mav::frames_bytes<mav::HilGps>() +
                                   kHeartbeatHz * mav::frames_bytes<mav::Heartbeat>();
+  const double telemetry_bytes_per_s =
+      mav::link_budget(rates.telemetry_rates_hz, baud).needed_bytes_per_s;
   b.to_simulator.needed_bytes_per_s =
       positive(rates.actuator_hz) * mav::frames_bytes<mav::HilActuatorControls>() +
-      kHeartbeatHz * mav::frames_bytes<mav::Heartbeat>();
+      std::max(telemetry_bytes_per_s, kHeartbeatHz * mav::frames_bytes<mav::Heartbeat>());
   return b;
 }
 

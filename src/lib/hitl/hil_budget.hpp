@@ -3,7 +3,7 @@
 // What the HITL link costs each direction of a serial line at a baud rate (full duplex, 8N1),
 // at full payloads (the worst case): to the board HIL_SENSOR at the IMU rate, HIL_GPS at the
 // GNSS rate and the operator's HEARTBEAT; to the simulator HIL_ACTUATOR_CONTROLS at the rate
-// loop's rate and the board's HEARTBEAT.
+// loop's rate and the board's MAVLink telemetry (its HEARTBEAT among it), which shares the link.
 #include "mavlink/link_budget.hpp"
 
 namespace apflight::hitl {
@@ -12,6 +12,9 @@ struct HilRates {
   double imu_hz = 400.0;
   double gnss_hz = 10.0;
   double actuator_hz = 400.0;
+  // The board's telemetry streams (mavlink::configured_stream_rates_hz()); all off: a bare
+  // HEARTBEAT at 1 Hz.
+  std::array<double, mavlink::StreamSchedule::kCount> telemetry_rates_hz{};
 };
 
 struct HilBudget {

@@ -77,10 +77,17 @@ class HilLink {
 
   template <class Message>
   bool send(const Message& m) {
+    return send(m, sender_);
+  }
+  // As another sender on the same link (the simulator's scripted ground station beside it).
+  template <class Message>
+  bool send(const Message& m, mavlink::Sender& as) {
     uint8_t frame[mavlink::kMaxFrameBytes];
-    const std::size_t n = mavlink::encode_message(m, sender_, nullptr, frame);
+    const std::size_t n = mavlink::encode_message(m, as, nullptr, frame);
     return send_bytes(frame, n);
   }
+  // A whole frame another module encoded (the board's MAVLink module).
+  bool send_frame(const uint8_t* frame, std::size_t size) { return send_bytes(frame, size); }
 
   const LinkStats& stats() const { return stats_; }
   const mavlink::ParserStats& parser_stats() const { return parser_.stats(); }

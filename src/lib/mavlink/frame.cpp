@@ -3,6 +3,7 @@
 
 #include <cstring>
 
+#include "apflight/mavlink/messages.hpp"
 #include "mavlink/crc.hpp"
 #include "mavlink/signing.hpp"
 
@@ -28,6 +29,13 @@ std::size_t encode_frame(uint32_t message_id, uint8_t crc_extra, const uint8_t* 
   out[n++] = static_cast<uint8_t>(crc);
   out[n++] = static_cast<uint8_t>(crc >> 8);
   return signer != nullptr ? signer->sign(out, n, signer->time_10us() + 1) : n;
+}
+
+std::size_t reencode_frame(const Frame& f, uint8_t* out) {
+  const MessageInfo* info = find_message(f.message_id);
+  if (info == nullptr) return 0;
+  Sender as_sent{f.system_id, f.component_id, f.sequence};
+  return encode_frame(f.message_id, info->crc_extra, f.payload, f.length, as_sent, nullptr, out);
 }
 
 }  // namespace apflight::mavlink

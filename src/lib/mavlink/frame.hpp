@@ -63,4 +63,9 @@ struct Frame {
   }
 };
 
+// A checked frame as wire bytes again (MAVLink 2, unsigned; its sender, sequence and payload
+// kept), for a link's driver to hand on to the module that speaks the protocol. 0 for an id this
+// build does not speak (the parser drops those anyway). out holds at least kMaxFrameBytes.
+std::size_t reencode_frame(const Frame& f, uint8_t* out);
+
 }  // namespace apflight::mavlink

@@ -5,6 +5,7 @@
 
 #include "apflight/mavlink/messages.hpp"
 #include "mavlink/frame.hpp"
+#include "param/param.hpp"
 
 namespace apflight::mavlink {
 
@@ -19,6 +20,18 @@ std::size_t stream_frame_bytes(Stream s) {
     case Stream::kCount: break;
   }
   return 0;
+}
+
+std::array<double, StreamSchedule::kCount> configured_stream_rates_hz() {
+  std::array<double, StreamSchedule::kCount> r{};
+  auto at = [&r](Stream s) -> double& { return r[static_cast<std::size_t>(s)]; };
+  at(Stream::kHeartbeat) = 1.0;
+  at(Stream::kSysStatus) = param::get(param::Id::MAV_RATE_SYS);
+  at(Stream::kAttitude) = param::get(param::Id::MAV_RATE_ATT);
+  at(Stream::kPosition) = param::get(param::Id::MAV_RATE_POS);
+  at(Stream::kGps) = param::get(param::Id::MAV_RATE_GPS);
+  at(Stream::kHud) = param::get(param::Id::MAV_RATE_HUD);
+  return r;
 }
 
 LinkBudget link_budget(const std::array<double, StreamSchedule::kCount>& rates_hz, int baud) {

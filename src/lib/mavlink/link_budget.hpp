@@ -30,6 +30,9 @@ struct LinkBudget {
   bool fits() const { return needed_bytes_per_s <= capacity_bytes_per_s; }
 };
 
+// Each stream's rate as the MAV_RATE_* parameters set it (the heartbeat at 1 Hz).
+std::array<double, StreamSchedule::kCount> configured_stream_rates_hz();
+
 // rates_hz[s]: each stream's rate (<= 0 or not finite: off).
 LinkBudget link_budget(const std::array<double, StreamSchedule::kCount>& rates_hz, int baud);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "geo/local_projection.hpp"
 #include "mavlink/mav_enums.hpp"
 
 namespace apflight::mavlink {
@@ -106,6 +107,7 @@ MissionConversion mission_to_scenario(const MissionItemInt* items, std::size_t c
   double takeoff_height_m = 0.0, first_height_m = 0.0;
   double cruise_mps = kDefaultMissionSpeed_mps, speed_mps = 0.0;
   bool land_at_end = false;
+  bool have_cruise = false;
   Point last;
   int32_t last_x = 0, last_y = 0;
   for (std::size_t i = 0; i < count; ++i) {
@@ -125,8 +127,10 @@ MissionConversion mission_to_scenario(const MissionItemInt* items, std::size_t c
         if (it.param2 == -1.0F) continue;  // -1: no change
         if (!within(it.param2, 0.1, kMaxSpeed_mps))
           return refuse(invalid_param(2), k, "speed must be 0.1 .. 40 m/s");
-        if (point_count == 0) {
+        // The first sets the cruise speed; any later one the limit of the points after it.
+        if (point_count == 0 && !have_cruise) {
           cruise_mps = static_cast<double>(it.param2);
+          have_cruise = true;
         } else {
           speed_mps = static_cast<double>(it.param2);
         }
@@ -176,6 +180,59 @@ MissionConversion mission_to_scenario(const MissionItemInt* items, std::size_t c
   c.scenario_yaml = scenario_text(start_ned_m.value_or(Eigen::Vector3d(0.0, 0.0, -start_height_m)),
                                   cruise_mps, home, points);
   return c;
+}
+
+namespace {
+
+MissionItemInt change_speed(double speed_mps) {
+  MissionItemInt it{};
+  it.command = kCmdDoChangeSpeed;
+  it.param1 = 1.0F;  // ground speed
+  it.param2 = static_cast<float>(speed_mps);
+  it.param3 = -1.0F;  // throttle: no change
+  return it;
+}
+
+MissionItemInt waypoint_item(const planner::WaypointSpec& w,
+                             const geo::LocalProjection& projection) {
+  const geo::LatLonDeg ll = projection.to_global(w.position_ned_m.x(), w.position_ned_m.y());
+  MissionItemInt it{};
+  it.command = kCmdNavWaypoint;
+  it.frame = kFrameGlobalRelativeAltInt;
+  it.autocontinue = 1;
+  it.param1 = static_cast<float>(w.hold_s);
+  it.param2 = static_cast<float>(w.corridor_half_width_m.value_or(0.0));
+  it.x = static_cast<int32_t>(std::lround(ll.lat_deg * 1e7));
+  it.y = static_cast<int32_t>(std::lround(ll.lon_deg * 1e7));
+  it.z = static_cast<float>(-w.position_ned_m.z());  // above home
+  return it;
+}
+
+}  // namespace
+
+std::size_t scenario_to_mission_items(const planner::Scenario& s, const Home& home,
+                                      MissionItemInt* out, std::size_t max_items) {
+  if (s.path.type != planner::PathType::kWaypoints || s.path.waypoints.empty()) return 0;
+  const geo::LocalProjection projection(home.latitude_deg, home.longitude_deg);
+  std::size_t n = 0;
+  bool fits = true;
+  auto put = [&](MissionItemInt it) {
+    if (n >= max_items) {
+      fits = false;
+      return;
+    }
+    it.seq = static_cast<uint16_t>(n);
+    out[n++] = it;
+  };
+  put(change_speed(s.speed_mps));
+  double speed_mps = s.speed_mps;  // the limit the next point gets
+  for (const planner::WaypointSpec& w : s.path.waypoints) {
+    const double wanted_mps = w.speed_mps.value_or(s.speed_mps);
+    if (wanted_mps != speed_mps) put(change_speed(wanted_mps));
+    speed_mps = wanted_mps;
+    put(waypoint_item(w, projection));
+  }
+  return fits ? n : 0;
 }
 
 }  // namespace apflight::mavlink

@@ -11,6 +11,12 @@
 // timeout stops the motors. Past HIL_LOST_MS the stream is lost; the commander has by then switched
 // to LAND (its estimate is older than 100 ms: "failsafe: estimator invalid") and lands and disarms
 // once samples come back. docs/hitl.md.
+//
+// The rest of MAVLink on the link (a ground station's or the simulator's commands, missions,
+// parameters; the board's telemetry) is the MAVLink module's: the reader hands every other
+// frame to it on mavlink_frame and writes what it sends back, as a driver would for a protocol
+// stack. With that module off (MAV_EN 0) this module sends the heartbeat that announces the
+// board (a UDP simulator learns from it where the board is).
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -27,6 +33,7 @@
 #include "hitl/hil_sensors.hpp"
 #include "hitl/sample_gap_monitor.hpp"
 #include "hitl/sensor_topics.hpp"
+#include "mavlink/frame.hpp"
 #include "mavlink/mav_enums.hpp"
 #include "mavlink/wait_readable.hpp"
 #include "module/module.hpp"
@@ -83,21 +90,26 @@ class HitlModule final : public module::Module, public wq::WorkItem {
   void handle_frame(const mavlink::Frame& f, uint64_t now_us);
   void handle_sensor(const mavlink::HilSensor& m, uint64_t now_us);
   void handle_gnss(const mavlink::HilGps& m, uint64_t now_us);
+  void forward_to_link();
   void watch_stream(uint64_t now_us);
   void publish_status(uint64_t now_us);
   hitl::GapStats gap_stats_snapshot() const;
   void Run() override;
 
-  // Both threads send: the reader its heartbeat, the work item the motor commands.
-  template <class Message>
-  void send(const Message& m) {
+  // Both threads send: the reader the heartbeat and the MAVLink module's frames, the work item
+  // the motor commands.
+  template <class SendFn>
+  void send_locked(SendFn&& send_fn) {
     while (send_lock_.test_and_set(std::memory_order_acquire)) {
     }
-    const bool ok = link_.send(m);
+    send_fn();  // a failure is counted in the link's statistics
     frames_out_.store(link_.stats().frames_out, std::memory_order_relaxed);
     send_failures_.store(link_.stats().send_failures, std::memory_order_relaxed);
     send_lock_.clear(std::memory_order_release);
-    (void)ok;
+  }
+  template <class Message>
+  void send(const Message& m) {
+    send_locked([&] { link_.send(m); });
   }
 
   hitl::HilLink link_;
@@ -112,6 +124,7 @@ class HitlModule final : public module::Module, public wq::WorkItem {
   float gnss_velocity_std_mps_ = 0.05f;
   uint64_t last_sim_imu_us_ = 0;
   uint64_t next_heartbeat_us_ = 0, next_status_us_ = 0;
+  bool own_heartbeat_ = true;  // false while the MAVLink module announces the board
   hitl::StreamState reported_state_ = hitl::StreamState::kNoData;
   // Shared with the work item and print_status.
   // The newest IMU sample's time on the board's clock: its age includes the delivery, so a
@@ -128,6 +141,8 @@ class HitlModule final : public module::Module, public wq::WorkItem {
   bus::Publication<msg::SensorBaro> baro_pub_{0};
   bus::Publication<msg::SensorGnss> gnss_pub_{0};
   bus::Publication<msg::HitlStatus> status_pub_{0};
+  bus::Publication<msg::MavlinkFrame> from_link_pub_{msg::MavlinkFrame::INSTANCE_FROM_LINK};
+  bus::Subscription<msg::MavlinkFrame> to_link_sub_{msg::MavlinkFrame::INSTANCE_TO_LINK};
   bus::Subscription<msg::DshotFrames> frames_sub_{0};
   bus::Subscription<msg::CommanderStatus> commander_sub_{0};
 };
@@ -146,6 +161,7 @@ bool HitlModule::configure(const char* device) {
   gaps_ = hitl::SampleGapMonitor(gc);
   gap_us_ = gc.gap_us;
   gnss_velocity_std_mps_ = static_cast<float>(param::get(param::Id::HIL_GPS_SACC));
+  own_heartbeat_ = param::get_int(param::Id::MAV_EN) == 0;
   home_ = {geo::LocalProjection(param::get(param::Id::MAV_HOME_LAT),
                                 param::get(param::Id::MAV_HOME_LON)),
            param::get(param::Id::MAV_HOME_ALT)};
@@ -157,7 +173,9 @@ bool HitlModule::configure(const char* device) {
   }
   if (!link_.is_udp()) {
     const double rate_hz = 1e6 / static_cast<double>(work_queue_status::inner_loop_period_us());
-    const hitl::HilBudget b = hitl::hil_budget({rate_hz, 10.0, rate_hz}, baud);
+    hitl::HilRates rates{rate_hz, 10.0, rate_hz, {}};
+    if (!own_heartbeat_) rates.telemetry_rates_hz = mavlink::configured_stream_rates_hz();
+    const hitl::HilBudget b = hitl::hil_budget(rates, baud);
     std::fprintf(stderr,
                  "hitl: %s at %d baud: to the board %.0f, to the simulator %.0f of %.0f "
                  "bytes/s (%.0f %%)%s\n",
@@ -180,7 +198,8 @@ void HitlModule::reader_main() {
     frames_in_.store(link_.stats().frames_in, std::memory_order_relaxed);
     bad_checksum_.store(link_.parser_stats().bad_checksum, std::memory_order_relaxed);
     watch_stream(now);
-    if (now >= next_heartbeat_us_) {
+    forward_to_link();
+    if (own_heartbeat_ && now >= next_heartbeat_us_) {
       next_heartbeat_us_ = now + kHeartbeatPeriodUs;
       mavlink::Heartbeat hb{};
       hb.type = mavlink::kMavTypeVtolTailsitterQuadrotor;
@@ -199,6 +218,21 @@ void HitlModule::handle_frame(const mavlink::Frame& f, uint64_t now_us) {
     handle_sensor(s, now_us);
   } else if (f.decode_as(&g)) {
     handle_gnss(g, now_us);
+  } else {
+    msg::MavlinkFrame out{};
+    out.timestamp = now_us;
+    out.size = static_cast<uint16_t>(mavlink::reencode_frame(f, out.bytes));
+    if (out.size > 0) from_link_pub_.publish(out);
+  }
+}
+
+// What the MAVLink module sends on this link, in its order.
+void HitlModule::forward_to_link() {
+  msg::MavlinkFrame f{};
+  for (int i = 0; i < msg::TopicTraits<msg::MavlinkFrame>::kQueueLength && to_link_sub_.update(&f);
+       ++i) {
+    if (f.size == 0 || f.size > sizeof(f.bytes)) continue;
+    send_locked([&] { link_.send_frame(f.bytes, f.size); });
   }
 }
 

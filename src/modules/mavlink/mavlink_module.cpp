@@ -59,8 +59,11 @@ constexpr uint64_t kLinkHeartbeatPeriodUs = 200'000;  // GCS heartbeats forwarde
 constexpr int kParamsPerCycle = 8;                    // PARAM_VALUEs of a list per cycle
 constexpr uint32_t kSequenceBase = 0x80000000u;       // vehicle_command sequences of this link
 constexpr uint8_t kSeverityWarning = 4;
-// The peer index of the serial link (UDP peers are 0 .. PeerTable::kMaxPeers - 1).
+// The peer indices of the serial link and the HITL link (UDP peers are 0 ..
+// PeerTable::kMaxPeers - 1).
 constexpr int kSerialPeer = mav::PeerTable::kMaxPeers;
+constexpr int kHitlPeer = kSerialPeer + 1;
+constexpr int kMaxHitlFramesPerCycle = 32;     // the mavlink_frame queue's length
 constexpr std::size_t kSerialReadBytes = 256;  // per cycle: 57600 baud brings ~6 bytes a ms
 
 uint64_t wall_us() {
@@ -109,7 +112,9 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
         std::fprintf(stderr, "mavlink: %s; the serial link is off\n", err.c_str());
       }
     }
-    if (!socket_.is_open() && !serial_.is_open()) return true;
+    // On a HITL board the link's driver (hitl module) hands this module the link's MAVLink.
+    hitl_ = ctx.hitl_device != nullptr && ctx.hitl_device[0] != '\0';
+    if (!socket_.is_open() && !serial_.is_open() && !hitl_) return true;
     read_params(wall_us());
     running_.store(true);
     thread_ = std::thread([this] { thread_main(); });
@@ -126,11 +131,12 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
   void print_status(std::FILE* out) const override {
     const mav::ParserStats s = parser_stats();
     std::fprintf(out,
-                 "mavlink: UDP %s, serial %s, %u frames in, %u dropped (%u checksum, %u unknown, "
-                 "%u truncated), %u wrong target, %u rate-limited, %u out, %u send failures\n",
-                 socket_.is_open() ? "on" : "off", serial_.is_open() ? "on" : "off", s.frames,
-                 s.dropped(), s.bad_checksum, s.unknown_message, s.truncated, wrong_target_,
-                 rate_limited_, frames_out_, send_failures_);
+                 "mavlink: UDP %s, serial %s, HITL link %s, %u frames in, %u dropped (%u checksum, "
+                 "%u unknown, %u truncated), %u wrong target, %u rate-limited, %u out, %u send "
+                 "failures\n",
+                 socket_.is_open() ? "on" : "off", serial_.is_open() ? "on" : "off",
+                 hitl_ ? "on" : "off", s.frames, s.dropped(), s.bad_checksum, s.unknown_message,
+                 s.truncated, wrong_target_, rate_limited_, frames_out_, send_failures_);
     const mav::MissionProtocolStats& m = mission_.stats();
     std::fprintf(out,
                  "mavlink missions: %u accepted, %u refused, %u denied, %u timed out, %u "
@@ -162,27 +168,15 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
              param::get(param::Id::MAV_HOME_ALT)};
     command_rate_hz_ = param::get(param::Id::MAV_CMD_RATE);
     mission_.set_home(home_);
-    const std::array<double, mav::StreamSchedule::kCount> rates = stream_rates_hz();
+    const std::array<double, mav::StreamSchedule::kCount> rates = mav::configured_stream_rates_hz();
     for (int i = 0; i < mav::StreamSchedule::kCount; ++i)
       schedule_.set_rate(static_cast<mav::Stream>(i), rates[static_cast<std::size_t>(i)], now);
-  }
-
-  static std::array<double, mav::StreamSchedule::kCount> stream_rates_hz() {
-    std::array<double, mav::StreamSchedule::kCount> r{};
-    auto at = [&r](mav::Stream s) -> double& { return r[static_cast<std::size_t>(s)]; };
-    at(mav::Stream::kHeartbeat) = 1.0;
-    at(mav::Stream::kSysStatus) = param::get(param::Id::MAV_RATE_SYS);
-    at(mav::Stream::kAttitude) = param::get(param::Id::MAV_RATE_ATT);
-    at(mav::Stream::kPosition) = param::get(param::Id::MAV_RATE_POS);
-    at(mav::Stream::kGps) = param::get(param::Id::MAV_RATE_GPS);
-    at(mav::Stream::kHud) = param::get(param::Id::MAV_RATE_HUD);
-    return r;
   }
 
   // A radio at a baud rate below what the streams need drops frames at random: say so at once.
   void check_serial_budget(const char* device) {
     const int baud = param::get_int(param::Id::MAV_SER_BAUD);
-    const mav::LinkBudget b = mav::link_budget(stream_rates_hz(), baud);
+    const mav::LinkBudget b = mav::link_budget(mav::configured_stream_rates_hz(), baud);
     if (b.fits()) {
       std::fprintf(stderr,
                    "mavlink: serial %s at %d baud, telemetry %.0f of %.0f bytes/s (%.0f %%)\n",
@@ -205,12 +199,23 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
     }
   }
 
-  // To one peer: a UDP ground station (its PeerTable index) or the serial link (kSerialPeer).
+  // To the HITL link's driver, which writes it in order with its own frames.
+  bool send_on_hitl(const uint8_t* frame, std::size_t n) {
+    msg::MavlinkFrame out{};
+    out.timestamp = time::now_us();
+    out.size = static_cast<uint16_t>(n);
+    std::memcpy(out.bytes, frame, n);
+    return hitl_pub_.publish(out);
+  }
+
+  // To one peer: a UDP ground station (its PeerTable index), the serial link (kSerialPeer) or
+  // the HITL link (kHitlPeer).
   template <class Message>
   void send_to(const Message& m, int peer) {
     uint8_t frame[mav::kMaxFrameBytes];
     const std::size_t n = mav::encode_message(m, sender_, nullptr, frame);
     count_sent(peer == kSerialPeer ? serial_.write(frame, n)
+               : peer == kHitlPeer ? send_on_hitl(frame, n)
                                    : socket_.send(peers_.endpoint(peer), frame, n));
   }
 
@@ -225,19 +230,22 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
                       [&](const mav::UdpEndpoint& to) { count_sent(socket_.send(to, frame, n)); });
     }
     if (serial_.is_open()) count_sent(serial_.write(frame, n));
+    if (hitl_) count_sent(send_on_hitl(frame, n));
   }
 
-  // Both links' parser counts.
+  // All links' parser counts.
   mav::ParserStats parser_stats() const {
     mav::ParserStats t = parser_.stats();
-    const mav::ParserStats& s = serial_parser_.stats();
-    t.frames += s.frames;
-    t.bad_checksum += s.bad_checksum;
-    t.unknown_message += s.unknown_message;
-    t.truncated += s.truncated;
-    t.bad_signature += s.bad_signature;
-    t.unsigned_frame += s.unsigned_frame;
-    t.skipped_bytes += s.skipped_bytes;
+    for (const mav::Parser* p : {&serial_parser_, &hitl_parser_}) {
+      const mav::ParserStats& s = p->stats();
+      t.frames += s.frames;
+      t.bad_checksum += s.bad_checksum;
+      t.unknown_message += s.unknown_message;
+      t.truncated += s.truncated;
+      t.bad_signature += s.bad_signature;
+      t.unsigned_frame += s.unsigned_frame;
+      t.skipped_bytes += s.skipped_bytes;
+    }
     return t;
   }
 
@@ -317,6 +325,14 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
     const int n = serial_.read(bytes, sizeof(bytes));
     for (int k = 0; k < n; ++k) {
       if (serial_parser_.push(bytes[k])) handle(serial_parser_.frame(), kSerialPeer, now);
+    }
+    // Whole frames the HITL link's driver checked once; parsed again as any link's bytes.
+    msg::MavlinkFrame in{};
+    for (int i = 0; i < kMaxHitlFramesPerCycle && hitl_in_sub_.update(&in); ++i) {
+      for (uint16_t k = 0; k < in.size && k < sizeof(in.bytes); ++k) {
+        if (hitl_parser_.push(in.bytes[k])) handle(hitl_parser_.frame(), kHitlPeer, now);
+      }
+      hitl_parser_.end_of_datagram();
     }
   }
 
@@ -649,6 +665,8 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
   mav::PeerTable peers_{{}};
   mav::Parser parser_;
   mav::Parser serial_parser_;
+  mav::Parser hitl_parser_;
+  bool hitl_ = false;
   mav::Sender sender_;
   mav::StreamSchedule schedule_;
   mav::PendingCommands pending_;
@@ -686,6 +704,8 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
   bus::Publication<msg::ParameterUpdate> param_update_pub_{-1};
   bus::Subscription<msg::MissionAck> mission_ack_sub_{0};
   bus::Publication<msg::MissionRequest> mission_request_pub_{-1};
+  bus::Subscription<msg::MavlinkFrame> hitl_in_sub_{msg::MavlinkFrame::INSTANCE_FROM_LINK};
+  bus::Publication<msg::MavlinkFrame> hitl_pub_{msg::MavlinkFrame::INSTANCE_TO_LINK};
 };
 
 }  // namespace apflight::mavlink_module

@@ -87,6 +87,44 @@ TEST(MavlinkFrame, EncodesV2HeaderTruncatesZerosAndParsesBack) {
   EXPECT_EQ(ack_back.result, 0);
 }
 
+TEST(MavlinkFrame, ReencodedFrameIsTheBytesThatWereParsed) {
+  uint8_t buf[kMaxFrameBytes];
+  Sender s{255, 190, 41};
+  CommandLong c;
+  c.command = 400;
+  c.param1 = 1.0f;
+  c.target_system = 1;
+  const std::size_t n = encode_message(c, s, nullptr, buf);
+  Parser p;
+  ASSERT_EQ(feed(p, buf, n), 1);
+  uint8_t again[kMaxFrameBytes];
+  ASSERT_EQ(reencode_frame(p.frame(), again), n);
+  EXPECT_EQ(std::memcmp(buf, again, n), 0);  // sender, sequence, payload and checksum kept
+  // A MAVLink 1 frame comes out as MAVLink 2 with the same content, and parses back.
+  uint8_t v1[6 + 9 + 2] = {kStxV1, 9, 5, 255, 190, 0};
+  Heartbeat hb;
+  hb.type = 6;
+  hb.mavlink_version = 3;
+  encode(hb, v1 + 6);
+  uint16_t crc = crc_accumulate(v1 + 1, 5 + 9, kCrcInit);
+  crc = crc_accumulate(Heartbeat::kCrcExtra, crc);
+  v1[15] = static_cast<uint8_t>(crc);
+  v1[16] = static_cast<uint8_t>(crc >> 8);
+  ASSERT_EQ(feed(p, v1, sizeof(v1)), 1);
+  const std::size_t m = reencode_frame(p.frame(), again);
+  ASSERT_GT(m, 0u);
+  EXPECT_EQ(again[0], kStxV2);
+  ASSERT_EQ(feed(p, again, m), 1);
+  Heartbeat back;
+  ASSERT_TRUE(p.frame().decode_as(&back));
+  EXPECT_EQ(back.type, 6);
+  EXPECT_EQ(p.frame().sequence, 5);
+  EXPECT_EQ(p.frame().system_id, 255);
+  Frame unknown;
+  unknown.message_id = 9999;
+  EXPECT_EQ(reencode_frame(unknown, again), 0u);
+}
+
 TEST(MavlinkParser, CountsBadChecksumTruncationUnknownIdsAndGarbage) {
   uint8_t buf[kMaxFrameBytes];
   Sender s;

@@ -158,3 +158,43 @@ TEST(MissionItems, UploadedInTheAirTheRouteStartsAtTheHoverPoint) {
   EXPECT_NEAR(s.start_ned_m.z(), -10.0, 1e-9);
   EXPECT_EQ(s.path.waypoints.size(), 1U);
 }
+
+TEST(MissionItems, AWaypointScenarioUploadedAsItemsComesBackAsTheSameRoute) {
+  const char* yaml =
+      "name: route\nstart_ned_m: [0, 0, -10]\nspeed_mps: 12\npath:\n  type: waypoints\n"
+      "  waypoints:\n"
+      "    - {ned_m: [60, 0, -12], speed_mps: 8, corridor_half_width_m: 4}\n"
+      "    - {ned_m: [60, 50, -14], hold_s: 3}\n"
+      "    - {ned_m: [20, 50, -14]}\n";
+  const auto loaded = apflight::planner::parse_scenario_yaml(yaml);
+  ASSERT_TRUE(loaded.ok) << loaded.error;
+  MissionItemInt items[16];
+  const std::size_t n = scenario_to_mission_items(loaded.scenario, kHome, items, 16);
+  // Cruise speed, 8 m/s for the first point, back to cruise, then the three points.
+  ASSERT_EQ(n, 6U);
+  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(items[i].seq, i);
+  EXPECT_EQ(items[0].command, kCmdDoChangeSpeed);
+  EXPECT_FLOAT_EQ(items[0].param2, 12.0F);
+  EXPECT_FLOAT_EQ(items[1].param2, 8.0F);
+  EXPECT_FLOAT_EQ(items[3].param2, 12.0F);
+  // Uploaded while holding at the start, it converts back to the route it came from (within the
+  // 1e-7 deg of MISSION_ITEM_INT, about a centimetre).
+  const MissionConversion c =
+      mission_to_scenario(items, n, kHome, loaded.scenario.start_ned_m);
+  const apflight::planner::Scenario back = parse(c);
+  ASSERT_EQ(back.path.waypoints.size(), 3U);
+  EXPECT_DOUBLE_EQ(back.speed_mps, 12.0);
+  for (int i = 0; i < 3; ++i) {
+    const auto& a = loaded.scenario.path.waypoints[static_cast<std::size_t>(i)];
+    const auto& b = back.path.waypoints[static_cast<std::size_t>(i)];
+    EXPECT_LT((a.position_ned_m - b.position_ned_m).norm(), 0.02) << i;
+    EXPECT_DOUBLE_EQ(a.hold_s, b.hold_s) << i;
+    EXPECT_DOUBLE_EQ(a.speed_mps.value_or(12.0), b.speed_mps.value_or(12.0)) << i;
+  }
+  ASSERT_TRUE(back.path.waypoints[0].corridor_half_width_m.has_value());
+  EXPECT_DOUBLE_EQ(*back.path.waypoints[0].corridor_half_width_m, 4.0);
+  // Too few slots, or not a route: nothing.
+  EXPECT_EQ(scenario_to_mission_items(loaded.scenario, kHome, items, 5), 0U);
+  apflight::planner::Scenario hover;
+  EXPECT_EQ(scenario_to_mission_items(hover, kHome, items, 16), 0U);
+}
