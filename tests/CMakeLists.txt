@@ -145,6 +145,13 @@ if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND 
             --expect-gaps 2 --expect-losses 1 --expect-board-land-after 8 10
             -- --scenario hover --hitl-gap 3:0.05 --hitl-gap 8:0.3)
   set_tests_properties(hitl_sensor_gaps PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)
+  # The bundled waypoint route as a MAVLink mission: uploaded by the simulator's operator over the
+  # HITL link itself, planned on the board, flown, then landed.
+  add_test(NAME hitl_mission
+    COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_mission --timeout 200 --realtime --stall-retries 1
+            -- --scenario waypoints)
+  set_tests_properties(hitl_mission PROPERTIES TIMEOUT 450 LABELS integration RUN_SERIAL TRUE)
   # The 10 m/s circle, flown by the ground station over the board's DDS link.
   add_test(NAME hitl_circle
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin

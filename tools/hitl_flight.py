@@ -111,6 +111,7 @@ def summarize(out, sim_rc, board_rc):
         "board": board_status(board_log),
         "board_mavlink_on_hitl_link": mavlink_on_link(board_log),
         "operator": metrics.get("operator", {}),
+        "mission": metrics.get("mission"),
         "failure": metrics.get("failure"),
     }
     json.dump(summary, open(os.path.join(out, "hitl_summary.json"), "w"), indent=2)
@@ -139,7 +140,16 @@ def check(summary, args):
     expect(summary["board"] is not None, "the board reported its HITL link")
     expect(summary["commands_rejected"] == 0, "every motor command a DShot value (no NaN)")
     expect(summary["commands_stale"] == 0, "no motor command computed from stale samples")
-    if summary["flight"] == "hover":
+    if summary["flight"] == "mission":
+        m = summary["mission"] or {}
+        points = len(m.get("waypoints", []))
+        reached = summary["operator"].get("mission_items_reached", [])
+        expect(points > 0 and len(reached) == points,
+               f"the board reported every waypoint reached ({len(reached)} of {points})")
+        expect(points > 0 and m.get("within_corridor") == points,
+               f"the vehicle passed every waypoint within its box and 1 m "
+               f"({m.get('within_corridor')} of {points})")
+    if summary["flight"] in ("hover", "mission"):
         heard = summary["board_mavlink_on_hitl_link"]
         expect(heard is not None and heard > 0,
                f"the operator flew it over the HITL link ({heard} frames to the board's MAVLink)")

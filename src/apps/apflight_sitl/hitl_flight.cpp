@@ -4,9 +4,11 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "apflight_sitl/crash_check.hpp"
@@ -55,6 +57,9 @@ struct TruthSample {
 
 struct HitlRun {
   FlightMetrics metrics;
+  // Per mission waypoint, while the mission is flown: the closest distance, and the closest in
+  // the horizontal box norm (max of |north|, |east|) the planner's waypoint boxes use.
+  std::vector<double> closest_m, closest_box_m;
   std::vector<TruthSample> truth;
   wq::MicrosHistogram wake_late;
   uint64_t t_start_us = 0;
@@ -70,6 +75,14 @@ void observe(const HitlFlightOptions& o, const HitlOperator& op, sitl::SitlVehic
   const sitl::PlantOutputs& po = vehicle.outputs();
   const bool airborne = op.phase() == HitlPhase::kHold;
   if (const char* crash = crash_reason(ps, po, airborne)) run.metrics.mark_crash(crash);
+  if (op.flying_mission()) {
+    for (std::size_t i = 0; i < o.waypoints.size(); ++i) {
+      const Eigen::Vector3d d = ps.position_ned_m - o.waypoints[i].position_ned_m;
+      run.closest_m[i] = std::min(run.closest_m[i], d.norm());
+      run.closest_box_m[i] =
+          std::min(run.closest_box_m[i], std::max(std::fabs(d.x()), std::fabs(d.y())));
+    }
+  }
   if (op.holding() && (run.t_us - run.t_start_us) % 10000 == 0) {
     const double tt = static_cast<double>(run.t_us - op.hold_start_us()) * 1e-6;
     if (tt <= o.hold_s)
@@ -160,12 +173,41 @@ bool flight_ok(const HitlRun& run, const HitlOperator* op, const HitlGroundStati
          s.commands_rejected == 0 && s.commands_stale == 0;
 }
 
+// How close the vehicle came to each point of the route. The planned trajectory passes through
+// each point's box (its corridor half-width, axis-aligned); a vehicle that tracks it within the
+// missions' 1 m MaxAE bound passes within that much more.
+nlohmann::json mission_json(const HitlFlightOptions& o, const HitlRun& run) {
+  nlohmann::json points = nlohmann::json::array();
+  constexpr double kTrackingBound_m = 1.0;
+  auto finite_or = [](double v) { return std::isfinite(v) ? v : -1.0; };
+  int within = 0;
+  for (std::size_t i = 0; i < o.waypoints.size(); ++i) {
+    const bool in = run.closest_box_m[i] <= o.waypoints[i].corridor_half_width_m + kTrackingBound_m;
+    within += in ? 1 : 0;
+    points.push_back({{"closest_m", finite_or(run.closest_m[i])},
+                      {"closest_box_m", finite_or(run.closest_box_m[i])},
+                      {"corridor_half_width_m", o.waypoints[i].corridor_half_width_m},
+                      {"within", in}});
+  }
+  return {{"waypoints", points}, {"within_corridor", within}, {"items_uploaded", o.mission.size()}};
+}
+
 void print_report(const nlohmann::json& j) {
   const auto& l = j["link"];
   std::printf("\napflight-sitl --hitl: %s %s\n", j["flight"].get<std::string>().c_str(),
               j["ok"].get<bool>() ? "flown" : "FAILED");
   std::printf("  tracking: RMSE %.3f m, MaxAE %.3f m over %.1f s\n", j["rmse_m"].get<double>(),
               j["maxae_m"].get<double>(), j["tracking_s"].get<double>());
+  if (j.contains("mission")) {
+    const auto& m = j["mission"];
+    std::printf(
+        "  mission: %zu items uploaded over the link; %d of %zu waypoints passed within "
+        "their box and 1 m (closest horizontally",
+        m["items_uploaded"].get<std::size_t>(), m["within_corridor"].get<int>(),
+        m["waypoints"].size());
+    for (const auto& w : m["waypoints"]) std::printf(" %.2f", w["closest_box_m"].get<double>());
+    std::printf(" m)\n");
+  }
   for (const char* p : {"forward_transition", "level", "backward_transition"}) {
     if (j["phases"][p]["rmse_m"].get<double>() > 0.0)
       std::printf("    %-20s RMSE %.3f m, MaxAE %.3f m\n", p,
@@ -244,6 +286,8 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
   oo.home_altitude_m = param::get(param::Id::MAV_HOME_ALT);
   oo.takeoff_height_m = -o.hover_point_ned_m.z();
   oo.hold_s = o.hold_s;
+  oo.mission = o.mission;
+  oo.mission_duration_s = o.mission_duration_s;
   if (operator_flies) {
     op.open(oo, &link.link());
     link.set_frame_sink(&op);
@@ -258,6 +302,8 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
   if (!work_queue_status::raise_to_driver_priority())
     std::fprintf(stderr, "apflight-sitl: warning: SCHED_FIFO refused for the simulator thread\n");
   HitlRun run;
+  run.closest_m.assign(o.waypoints.size(), std::numeric_limits<double>::infinity());
+  run.closest_box_m = run.closest_m;
   run.truth.reserve(static_cast<std::size_t>(o.max_s * 100.0) + 1);
   fly(o, link, operator_flies ? &op : nullptr, ground_station ? &gs : nullptr, vehicle, run);
   gs.join();
@@ -271,7 +317,11 @@ int run_hitl(const HitlFlightOptions& o, sitl::SitlVehicle& vehicle) {
   nlohmann::json j = run.metrics.to_json();
   j["ok"] = ok;
   j["mode"] = "hitl";
-  j["flight"] = ground_station ? "trajectory" : operator_flies ? "hover" : "offboard";
+  j["flight"] = ground_station                         ? "trajectory"
+                : operator_flies && !o.mission.empty() ? "mission"
+                : operator_flies                       ? "hover"
+                                                       : "offboard";
+  if (!o.waypoints.empty()) j["mission"] = mission_json(o, run);
   if (ground_station) j["ground_station"] = gs.summary();
   j["link"] = link.to_json(elapsed_s);
   j["sim_s"] = elapsed_s;

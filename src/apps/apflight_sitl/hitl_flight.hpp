@@ -19,6 +19,11 @@
 
 namespace apflight::sitl_app {
 
+struct MissionWaypoint {
+  Eigen::Vector3d position_ned_m;
+  double corridor_half_width_m;
+};
+
 struct HitlFlightOptions {
   std::string link;      // DEVICE | udp:HOST:PORT | pty
   int baud = 921600;     // HIL_SER_BAUD
@@ -28,6 +33,11 @@ struct HitlFlightOptions {
   trajectory::PolyTrajectory trajectory;
   Eigen::Vector3d hover_point_ned_m = Eigen::Vector3d(0, 0, -5);
   double hold_s = 20.0;
+  // A waypoint route: uploaded over the link after hold_s, and how close the vehicle came to
+  // each point.
+  std::vector<mavlink::MissionItemInt> mission;
+  std::vector<MissionWaypoint> waypoints;
+  double mission_duration_s = 0.0;
   std::vector<SensorGap> gaps;
   double board_wait_s = 30.0;  // for the board's first frame
   double max_s = 600.0;

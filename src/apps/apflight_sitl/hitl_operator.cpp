@@ -20,6 +20,9 @@ const char* to_string(HitlPhase p) {
     case HitlPhase::kArm: return "arm";
     case HitlPhase::kTakeoff: return "takeoff";
     case HitlPhase::kHold: return "hold";
+    case HitlPhase::kUpload: return "upload";
+    case HitlPhase::kStart: return "start";
+    case HitlPhase::kMission: return "mission";
     case HitlPhase::kLand: return "land";
     case HitlPhase::kDone: return "done";
     case HitlPhase::kFailed: return "failed";
@@ -41,7 +44,45 @@ void HitlOperator::enter(HitlPhase p, uint64_t now_us) {
 }
 
 bool HitlOperator::expired(uint64_t now_us) const {
-  return static_cast<double>(now_us - phase_since_us_) * 1e-6 > o_.phase_timeout_s;
+  const double limit_s =
+      o_.phase_timeout_s + (phase_ == HitlPhase::kMission ? o_.mission_duration_s : 0.0);
+  return static_cast<double>(now_us - phase_since_us_) * 1e-6 > limit_s;
+}
+
+bool HitlOperator::board_lands(uint64_t now_us) {
+  if (nav_state_ != msg::CommanderStatus::NAV_LAND) return false;
+  board_land_us_ = now_us;
+  enter(HitlPhase::kLand, now_us);
+  return true;
+}
+
+// Upload, start, fly: each phase ends on the board's answer.
+void HitlOperator::fly_mission(uint64_t now_us) {
+  if (board_lands(now_us)) return;
+  switch (phase_) {
+    case HitlPhase::kUpload:
+      upload_.tick(now_us, to_board());
+      if (upload_.state() == mav::MissionUpload::State::kAccepted) {
+        enter(HitlPhase::kStart, now_us);
+      } else if (upload_.done()) {
+        failure_ =
+            "operator: mission upload " +
+            std::string(upload_.state() == mav::MissionUpload::State::kTimedOut
+                            ? "timed out"
+                            : "refused, MAV_MISSION_RESULT " + std::to_string(upload_.result()));
+        enter(HitlPhase::kFailed, now_us);
+      }
+      break;
+    case HitlPhase::kStart:
+      command(mav::kCmdMissionStart, 0.0f, 0.0f, now_us);
+      if (accepted_ && nav_state_ == msg::CommanderStatus::NAV_MISSION)
+        enter(HitlPhase::kMission, now_us);
+      break;
+    case HitlPhase::kMission:  // complete: the commander holds at the route's end
+      if (nav_state_ == msg::CommanderStatus::NAV_HOLD) enter(HitlPhase::kLand, now_us);
+      break;
+    default: break;
+  }
 }
 
 void HitlOperator::command(uint16_t id, float param1, float param7, uint64_t now_us) {
@@ -71,6 +112,10 @@ void HitlOperator::on_frame(const mav::Frame& f, uint64_t now_us) {
                          "board nav state " + std::to_string(hb.custom_mode)});
     }
     nav_state_ = static_cast<uint8_t>(hb.custom_mode);
+  } else if (mav::MissionItemReached r{}; from_board && f.decode_as(&r)) {
+    reached_.push_back(r.seq);
+  } else if (phase_ == HitlPhase::kUpload) {
+    upload_.on_frame(f, now_us, to_board());
   } else if (f.decode_as(&ack) && ack.command == pending_) {
     if (ack.result == mav::kResultAccepted) {
       accepted_ = true;
@@ -114,13 +159,19 @@ void HitlOperator::step(uint64_t now_us) {
       }
       break;
     case HitlPhase::kHold:
-      if (nav_state_ == msg::CommanderStatus::NAV_LAND) {
-        board_land_us_ = now_us;
+      if (board_lands(now_us)) break;
+      if (static_cast<double>(now_us - hold_start_us_) * 1e-6 < o_.hold_s) break;
+      if (o_.mission.empty()) {
         enter(HitlPhase::kLand, now_us);
-      } else if (static_cast<double>(now_us - hold_start_us_) * 1e-6 >= o_.hold_s) {
-        enter(HitlPhase::kLand, now_us);
+      } else {
+        enter(HitlPhase::kUpload, now_us);
+        upload_.start(o_.mission.data(), o_.mission.size(), kBoardSystem, kBoardComponent, now_us,
+                      to_board());
       }
       break;
+    case HitlPhase::kUpload:
+    case HitlPhase::kStart:
+    case HitlPhase::kMission: fly_mission(now_us); break;
     case HitlPhase::kLand:
       if (nav_state_ != msg::CommanderStatus::NAV_LAND && armed_)
         command(mav::kCmdNavLand, 0.0f, 0.0f, now_us);
@@ -138,6 +189,8 @@ nlohmann::json HitlOperator::to_json() const {
   return {{"phase", to_string(phase_)},
           {"board_landed_itself", board_landed_itself()},
           {"vehicle_heartbeats", vehicle_heartbeats_},
+          {"mission_items", o_.mission.size()},
+          {"mission_items_reached", reached_},
           {"events", ev}};
 }
 

@@ -3,7 +3,9 @@
 // apflight-sitl --hitl: the scripted operator, a MAVLink ground station (system 255) on the
 // HITL link itself, beside the sensor stream, as an operator's ground station on the board's
 // USB port would be: arm, take off to the hover height, hold, land, wait for the disarm;
-// heartbeats at 1 Hz. Refused commands are repeated (arming waits for the board's
+// heartbeats at 1 Hz. With a mission: after the hold it uploads the mission (the MAVLink mission
+// protocol), starts it, waits until the board holds at its end, then lands.
+// MISSION_ITEM_REACHED is recorded. Refused commands are repeated (arming waits for the board's
 // estimator) until a phase's time runs out. The board's nav state is read from its HEARTBEAT
 // (custom_mode); a LAND the board chose itself (a failsafe) is recorded and not fought.
 #include <nlohmann/json.hpp>
@@ -14,17 +16,31 @@
 
 #include "apflight_sitl/hitl_plant_link.hpp"
 #include "hitl/hil_link.hpp"
+#include "mavlink/mission_upload.hpp"
 
 namespace apflight::sitl_app {
 
-enum class HitlPhase { kWaitVehicle, kArm, kTakeoff, kHold, kLand, kDone, kFailed };
+enum class HitlPhase {
+  kWaitVehicle,
+  kArm,
+  kTakeoff,
+  kHold,
+  kUpload,
+  kStart,
+  kMission,
+  kLand,
+  kDone,
+  kFailed
+};
 const char* to_string(HitlPhase p);
 
 struct HitlOperatorOptions {
   double home_altitude_m = 488.0;  // MAV_HOME_ALT: take-off altitudes are above sea level
   double takeoff_height_m = 5.0;
-  double hold_s = 20.0;
-  double phase_timeout_s = 90.0;
+  double hold_s = 20.0;                          // before the mission, or the whole hover
+  double phase_timeout_s = 90.0;                 // the mission phase: this plus mission_duration_s
+  double mission_duration_s = 0.0;               // as planned here
+  std::vector<mavlink::MissionItemInt> mission;  // empty: a hover
 };
 
 class HitlOperator final : public FrameSink {
@@ -39,6 +55,9 @@ class HitlOperator final : public FrameSink {
   const std::string& failure() const { return failure_; }
   uint64_t hold_start_us() const { return hold_start_us_; }
   bool holding() const { return phase_ == HitlPhase::kHold; }
+  bool flying_mission() const { return phase_ == HitlPhase::kMission; }
+  // The mission items the board said it reached (MISSION_ITEM_REACHED), in order.
+  const std::vector<uint16_t>& reached() const { return reached_; }
   // The board switched to LAND by itself (not commanded) while holding.
   bool board_landed_itself() const { return board_land_us_ != 0; }
   uint64_t board_land_us() const { return board_land_us_; }
@@ -49,9 +68,14 @@ class HitlOperator final : public FrameSink {
   void send(const Message& m) {
     link_->send(m, sender_);
   }
+  auto to_board() {
+    return [this](const auto& m) { send(m); };
+  }
   void command(uint16_t id, float param1, float param7, uint64_t now_us);
   void enter(HitlPhase p, uint64_t now_us);
   bool expired(uint64_t now_us) const;
+  void fly_mission(uint64_t now_us);
+  bool board_lands(uint64_t now_us);  // a LAND the board chose: recorded, the phase is land
 
   HitlOperatorOptions o_;
   hitl::HilLink* link_ = nullptr;
@@ -68,6 +92,8 @@ class HitlOperator final : public FrameSink {
   bool armed_ = false;
   uint64_t hold_start_us_ = 0;
   uint64_t board_land_us_ = 0;
+  mavlink::MissionUpload upload_;
+  std::vector<uint16_t> reached_;
   std::string failure_;
   std::vector<std::pair<double, std::string>> events_;  // [s since open, what]
   uint64_t t0_us_ = 0;

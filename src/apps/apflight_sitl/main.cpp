@@ -41,6 +41,8 @@
 #include "apflight_sitl/replan_script.hpp"
 #include "bus/field_vector.hpp"
 #include "bus/topic.hpp"
+#include "mavlink/mission_items.hpp"
+#include "mavlink/mission_protocol.hpp"
 #include "module/module.hpp"
 #include "param/param.hpp"
 #include "planner/planner.hpp"
@@ -377,7 +379,26 @@ void stop_firmware() {
   for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
 }
 
-// --hitl: the scenario's hover, flown by the board.
+// --hitl with a waypoint route: the operator uploads it over the link as a MAVLink mission once
+// the vehicle has held its start for a few seconds; the board plans it.
+bool hitl_mission(const Flight& f, sitl_app::HitlFlightOptions* h) {
+  constexpr double kSettle_s = 3.0;
+  const mavlink::Home home{param::get(param::Id::MAV_HOME_LAT), param::get(param::Id::MAV_HOME_LON),
+                           param::get(param::Id::MAV_HOME_ALT)};
+  h->mission.resize(mavlink::MissionProtocol::kMaxItems);
+  const std::size_t n =
+      mavlink::scenario_to_mission_items(f.scenario, home, h->mission.data(), h->mission.size());
+  h->mission.resize(n);
+  for (const planner::WaypointSpec& w : f.scenario.path.waypoints) {
+    h->waypoints.push_back(
+        {w.position_ned_m, w.corridor_half_width_m.value_or(f.scenario.corridor_half_size_m.x())});
+  }
+  h->mission_duration_s = f.traj.total_duration_s();
+  h->hold_s = kSettle_s;
+  return n > 0;
+}
+
+// --hitl: the scenario, flown by the board.
 int run_hitl_flight(const Options& o, const Flight& f, sitl::SitlVehicle& vehicle) {
   sitl_app::HitlFlightOptions h;
   std::string err;
@@ -386,9 +407,12 @@ int run_hitl_flight(const Options& o, const Flight& f, sitl::SitlVehicle& vehicl
     if (!sitl_app::parse_sensor_gap(g, &gap, &err)) return fail_input(err);
     h.gaps.push_back(gap);
   }
-  // A hover is the HITL link's operator's (take-off, hold, land); a trajectory the DDS ground
-  // station's, on the board's DDS_DOMAIN.
-  if (f.scenario.path.type != planner::PathType::kHover) {
+  // A hover is the HITL link's operator's (take-off, hold, land), and so is a waypoint route (a
+  // MAVLink mission on the same link); a trajectory the DDS ground station's, on the board's
+  // DDS_DOMAIN.
+  if (f.scenario.path.type == planner::PathType::kWaypoints) {
+    if (!hitl_mission(f, &h)) return fail_input("--hitl: the route does not fit in a mission");
+  } else if (f.scenario.path.type != planner::PathType::kHover) {
     h.dds_domain = param::get_int(param::Id::DDS_DOMAIN);
     h.trajectory = f.traj;
   }
@@ -396,7 +420,7 @@ int run_hitl_flight(const Options& o, const Flight& f, sitl::SitlVehicle& vehicl
   h.baud = param::get_int(param::Id::HIL_SER_BAUD);
   h.scripted = !o.offboard;
   h.hover_point_ned_m = f.start;
-  h.hold_s = f.traj.total_duration_s();
+  if (h.mission.empty()) h.hold_s = f.traj.total_duration_s();  // the hover
   h.max_s = o.offboard ? o.offboard_options.max_sim_s : f.traj.total_duration_s() + 150.0;
   h.out = o.out;
   h.quiet = o.quiet;

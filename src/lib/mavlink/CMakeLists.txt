@@ -21,7 +21,7 @@ add_dependencies(apflight_mavlink apflight_mavlink_gen)
 apflight_test(NAME mavlink SOURCES test/frame_test.cpp test/telemetry_test.cpp
   test/commands_test.cpp test/param_protocol_test.cpp test/stream_schedule_test.cpp
   test/serial_port_test.cpp test/link_budget_test.cpp test/mission_items_test.cpp test/mission_protocol_test.cpp
-  test/mission_progress_test.cpp
+  test/mission_progress_test.cpp test/mission_upload_test.cpp
   DEPENDS apflight::mavlink apflight::planner apflight_test_support)
 apflight_fuzz(NAME mavlink_parser SOURCES fuzz/mavlink_parser_fuzz.cpp DEPENDS apflight::mavlink)
 apflight_fuzz(NAME mission_protocol SOURCES fuzz/mission_protocol_fuzz.cpp DEPENDS apflight::mavlink)

@@ -179,8 +179,7 @@ TEST(MissionItems, AWaypointScenarioUploadedAsItemsComesBackAsTheSameRoute) {
   EXPECT_FLOAT_EQ(items[3].param2, 12.0F);
   // Uploaded while holding at the start, it converts back to the route it came from (within the
   // 1e-7 deg of MISSION_ITEM_INT, about a centimetre).
-  const MissionConversion c =
-      mission_to_scenario(items, n, kHome, loaded.scenario.start_ned_m);
+  const MissionConversion c = mission_to_scenario(items, n, kHome, loaded.scenario.start_ned_m);
   const apflight::planner::Scenario back = parse(c);
   ASSERT_EQ(back.path.waypoints.size(), 3U);
   EXPECT_DOUBLE_EQ(back.speed_mps, 12.0);
