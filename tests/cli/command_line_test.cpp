@@ -49,6 +49,21 @@ TEST(CommandLine, BadHitlLinksExitWith2) {
   }
 }
 
+TEST(CommandLine, ABoardWhoseModuleCannotStartDoesNotFly) {
+  // The link is not there, or its parameters contradict each other: exit 1, said, at once.
+  for (const char* args : {"--hitl /dev/apflight_no_such_tty",
+                           "--hitl /dev/null --param HIL_GAP_MS=300 --param HIL_LOST_MS=200"}) {
+    std::string out;
+    EXPECT_EQ(
+        status(std::string("bin/apflight --no-realtime --log-dir test_runs/cli_board ") + args,
+               &out),
+        1)
+        << args << ": " << out;
+    EXPECT_NE(out.find("module hitl failed to start"), std::string::npos) << args << ": " << out;
+    EXPECT_NE(out.find("not flying"), std::string::npos) << args << ": " << out;
+  }
+}
+
 TEST(CommandLine, HelpExitsWith0AndShowsTheDefaults) {
   std::string out;
   EXPECT_EQ(status("bin/apflight-sitl --help", &out), 0) << out;

@@ -108,14 +108,20 @@ int main(int argc, char** argv) {
       ++failed;
     }
   }
+  if (failed > 0) {
+    // A board missing a module it was built with is misconfigured (a link that is not there,
+    // parameters a module refuses): it does not fly. What started is stopped again.
+    std::fprintf(stderr, "apflight: %d module(s) failed to start: not flying\n", failed);
+    for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
+    return 1;
+  }
   const wq::ThreadOptions opt = work_queue_status::thread_options_from_params(realtime);
   wq::WorkQueueManager::instance().start_threads(opt);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGUSR1, on_status_signal);
-  std::printf("apflight: %d modules running%s (kill -USR1 %d prints the work-queue status)\n",
-              module::kModuleCount - failed, failed ? " (some failed)" : "",
-              static_cast<int>(getpid()));
+  std::printf("apflight: %d modules running (kill -USR1 %d prints the work-queue status)\n",
+              module::kModuleCount, static_cast<int>(getpid()));
   std::fflush(stdout);
   while (!g_stop) {
     pause();
@@ -134,5 +140,5 @@ int main(int argc, char** argv) {
   for (int i = 0; i < module::kModuleCount; ++i)
     module::kModules[i].factory()->print_status(stdout);
   for (int i = module::kModuleCount - 1; i >= 0; --i) module::kModules[i].factory()->stop();
-  return failed ? 1 : 0;
+  return 0;
 }
