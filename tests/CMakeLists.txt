@@ -141,7 +141,7 @@ if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND 
   # Over the UDP link (loopback), so both kinds of link fly in the suite.
   add_test(NAME hitl_sensor_gaps
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
-            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_sensor_gaps --timeout 150 --realtime --udp
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_sensor_gaps --timeout 150 --realtime --udp --no-plots
             --expect-gaps 2 --expect-losses 1 --expect-board-land-after 8 10
             -- --scenario hover --hitl-gap 3:0.05 --hitl-gap 8:0.3)
   set_tests_properties(hitl_sensor_gaps PROPERTIES TIMEOUT 200 LABELS integration RUN_SERIAL TRUE)
@@ -149,13 +149,13 @@ if(TARGET apflight_sitl AND TARGET apflight AND TARGET apflight_module_hitl AND 
   # HITL link itself, planned on the board, flown, then landed.
   add_test(NAME hitl_mission
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
-            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_mission --timeout 200 --realtime --stall-retries 1
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_mission --timeout 200 --realtime --stall-retries 1 --no-plots
             -- --scenario waypoints)
   set_tests_properties(hitl_mission PROPERTIES TIMEOUT 450 LABELS integration RUN_SERIAL TRUE)
   # The 10 m/s circle, flown by the ground station over the board's DDS link.
   add_test(NAME hitl_circle
     COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/hitl_flight.py --bin ${CMAKE_BINARY_DIR}/bin
-            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_circle --timeout 200 --dds-domain 61 --realtime
+            --out ${CMAKE_BINARY_DIR}/test_runs/hitl_circle --timeout 200 --dds-domain 61 --realtime --no-plots
             --stall-retries 1
             -- --scenario circle --speed 10)
   set_tests_properties(hitl_circle PROPERTIES TIMEOUT 450 LABELS integration RUN_SERIAL TRUE

@@ -6,8 +6,10 @@
   tools/hitl_flight.py --bin build/sitl_default/bin --out out/hitl -- --scenario hover
 
 Writes OUT/metrics.json (the simulator's: tracking, link statistics), OUT/board.log (the board's
-output, its module status lines), OUT/board_work_queues.json (its work-queue table) and
-OUT/hitl_summary.json (the targets' figures); prints them. --compare-lockstep also flies the
+output, its module status lines), OUT/board_work_queues.json (its work-queue table),
+OUT/hitl_summary.json (the targets' figures; prints them) and, unless --no-plots, the flight
+figures of the board's own log in OUT/board (as tools/plot_flight.py draws a lockstep flight's,
+without the simulator's truth, which the board does not have). --compare-lockstep also flies the
 same flight in lockstep (OUT/lockstep) and prints the targets: tracking RMSE within 1.5x of
 lockstep's, the board's 400 Hz rate_ctrl deadline misses <= 0.1 %, link load <= 70 % of the baud
 rate. The --expect-* options turn it into a test of behaviour: exit status 1 if an expectation
@@ -17,6 +19,7 @@ fails (the targets are printed, never asserted). Bounded: every wait has a time 
       --compare-lockstep -- --scenario circle --speed 10
 """
 import argparse
+import glob
 import json
 import os
 import re
@@ -118,6 +121,25 @@ def summarize(out, sim_rc, board_rc):
     return summary
 
 
+def board_figures(args):
+    """The flight figures from the board's log: its ULog as CSV, then tools/plot_flight.py."""
+    board_dir = os.path.join(args.out, "board")
+    logs = sorted(glob.glob(os.path.join(board_dir, "*.ulg")))
+    if not logs:
+        return []
+    python = os.environ.get("APFLIGHT_PYTHON", sys.executable)
+    plot = os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot_flight.py")
+    for cmd in ([os.path.join(args.bin, "apflight-ulog"), "csv", logs[-1],
+                 os.path.join(board_dir, "csv")],
+                [python, plot, board_dir]):
+        r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                           timeout=120)
+        if r.returncode != 0:
+            print(f"hitl_flight: figures: {' '.join(cmd)} failed:\n{r.stdout}")
+            return []
+    return sorted(os.path.basename(f) for f in glob.glob(os.path.join(board_dir, "*.png")))
+
+
 def hold_time_s(operator):
     return next((e["t_s"] for e in operator.get("events", []) if e["event"] == "hold"), None)
 
@@ -153,6 +175,10 @@ def check(summary, args):
         heard = summary["board_mavlink_on_hitl_link"]
         expect(heard is not None and heard > 0,
                f"the operator flew it over the HITL link ({heard} frames to the board's MAVLink)")
+    if not args.no_plots:
+        figures = summary.get("figures", [])
+        expect("top_view.png" in figures and "attitude.png" in figures,
+               f"the flight figures from the board's log ({len(figures)} in board/)")
     if args.expect_gaps is not None:
         expect(board.get("gaps", 0) >= args.expect_gaps,
                f"the board flagged >= {args.expect_gaps} gaps ({board.get('gaps')})")
@@ -247,6 +273,9 @@ def fly_once(args, sitl_args):
         print(open(os.path.join(args.out, "board.log")).read())
         sys.exit("hitl_flight: the simulator wrote no metrics.json")
     summary = summarize(args.out, sim_rc, board_rc)
+    if not args.no_plots:
+        summary["figures"] = board_figures(args)
+        json.dump(summary, open(os.path.join(args.out, "hitl_summary.json"), "w"), indent=2)
     print(f"board: {json.dumps(summary['board'])}")
     frac = summary["rate_ctrl_miss_fraction"]
     print(f"board rate_ctrl: {summary['rate_ctrl_deadline_misses']} deadline misses in "
@@ -266,6 +295,8 @@ def main():
                    "aarch64 image)")
     p.add_argument("--out", required=True)
     p.add_argument("--realtime", action="store_true", help="the board's work queues SCHED_FIFO")
+    p.add_argument("--no-plots", action="store_true",
+                   help="no flight figures from the board's log")
     p.add_argument("--udp", action="store_true",
                    help="the HITL link over UDP on loopback (a free port) instead of a pty")
     p.add_argument("--board-param", action="append", default=[], help="NAME=VALUE for the board")
