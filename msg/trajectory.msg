@@ -2,6 +2,9 @@
 # The active trajectory: up to 64 pieces of 7th-order 3-D polynomials (MINCO, minimum snap).
 # Piece i covers local time s in [0, duration_s[i]]; p(s) = sum_k c[i][k] s^k with
 # coefficients[(i * 8 + k) * 3 + axis], axis in NED.
+# SHARED_WRITERS
+# Written by the onboard planner, the DDS bridge (a ground station's upload) and the simulator's
+# script: one instance, the newest is the active one, the writes serialised.
 uint64 timestamp            # [us]
 float64[64] duration_s
 float64[1536] coefficients  # 64 pieces x 8 coefficients x 3 axes

@@ -4,6 +4,8 @@
 # MAX_INSTANCES 2
 # One instance per link that sends commands (the DDS bridge, the MAVLink link), each claimed
 # on first publish; the CLI and the simulator script publish on instance 0 when no link runs.
+# SHARED_WRITERS
+# Instance 0 can have two writers: a link that claimed it first and the CLI or the script.
 uint64 timestamp            # [us]
 float64[4] param            # command parameters (meaning per command)
 uint32 sequence             # echoed in vehicle_command_ack

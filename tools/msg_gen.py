@@ -15,6 +15,8 @@ Reads PX4-style .msg files and writes, into --out:
   uint8 MODE_HOLD = 3       # constants: UPPER_CASE name = value
   # QUEUE_LENGTH 4          # optional: bus queue length (power of two, default 1)
   # MAX_INSTANCES 4         # optional: multi-instance topics (default 1)
+  # SHARED_WRITERS          # optional: several publishers write one instance (their writes
+                            # serialise on the instance's lock; default: one writer each)
 Fields are laid out in order of decreasing alignment (stable), so structs have no interior
 padding and the ULog data format is the struct's bytes without trailing padding.
 """
@@ -69,7 +71,7 @@ def parse(path: str) -> dict:
     if not NAME_RE.match(name):
         raise MsgError(f"{path}: message name '{name}' must be lower_snake_case")
     msg = {"name": name, "type": camel(name), "fields": [], "constants": [], "doc": [],
-           "queue_length": 1, "max_instances": 1, "path": path}
+           "queue_length": 1, "max_instances": 1, "shared_writers": False, "path": path}
     seen = set()
     with open(path, encoding="utf-8") as f:
         for lineno, raw in enumerate(f, 1):
@@ -83,6 +85,8 @@ def parse(path: str) -> dict:
                 if m:
                     key = m.group(1).lower()
                     msg[key] = int(m.group(2))
+                elif comment == "SHARED_WRITERS":
+                    msg["shared_writers"] = True
                 elif comment.startswith("SPDX-License-Identifier:"):
                     pass  # the licence line, not documentation of the message
                 elif comment and not msg["fields"]:
@@ -158,6 +162,7 @@ def gen_header(msg) -> str:
     out.append(f'  static constexpr const char* kName = "{msg["name"]}";')
     out.append(f"  static constexpr int kQueueLength = {msg['queue_length']};")
     out.append(f"  static constexpr int kMaxInstances = {msg['max_instances']};")
+    out.append(f"  static constexpr bool kSharedWriters = {'true' if msg['shared_writers'] else 'false'};")
     out.append(f"  static constexpr std::size_t kSizeNoPadding = {msg['size_no_padding']};")
     out.append("};")
     out.append("")

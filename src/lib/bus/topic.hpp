@@ -19,7 +19,8 @@ namespace apflight::bus {
 
 template <class T>
 using BufferFor =
-    TopicBuffer<T, msg::TopicTraits<T>::kQueueLength, msg::TopicTraits<T>::kMaxInstances>;
+    TopicBuffer<T, msg::TopicTraits<T>::kQueueLength, msg::TopicTraits<T>::kMaxInstances,
+                msg::TopicTraits<T>::kSharedWriters>;
 
 template <class T>
 BufferFor<T>& topic_storage() {

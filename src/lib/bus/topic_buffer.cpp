@@ -10,9 +10,18 @@ namespace {
 constexpr int kMaxReadRetries = 1 << 16;
 }  // namespace
 
+void TopicBufferBase::init_writer_lock(InstanceHeader& h) {
+  pthread_mutexattr_t a;
+  pthread_mutexattr_init(&a);
+  pthread_mutexattr_setprotocol(&a, PTHREAD_PRIO_INHERIT);
+  pthread_mutex_init(&h.writer_lock, &a);
+  pthread_mutexattr_destroy(&a);
+}
+
 void TopicBufferBase::publish(int instance, const void* src) {
   if (!valid_instance(instance)) return;
   InstanceHeader& ih = inst(instance);
+  if (shared_writers_) pthread_mutex_lock(&ih.writer_lock);
   const uint64_t gen = ih.generation.load(std::memory_order_relaxed) + 1;
   SlotHeader& s = slot(instance, gen);
   s.seq.store(2 * gen - 1, std::memory_order_relaxed);
@@ -20,6 +29,7 @@ void TopicBufferBase::publish(int instance, const void* src) {
   std::memcpy(payload(s), src, size_);
   s.seq.store(2 * gen, std::memory_order_release);
   ih.generation.store(gen, std::memory_order_release);
+  if (shared_writers_) pthread_mutex_unlock(&ih.writer_lock);
   for (auto& l : ih.listeners) {
     PublishListener* p = l.load(std::memory_order_acquire);
     if (p != nullptr) p->on_publish();

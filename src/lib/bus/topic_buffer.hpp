@@ -6,8 +6,13 @@
 // 2*gen - 1 while message `gen` is being written and 2*gen once it is complete; a reader
 // that wants generation g copies only when it reads exactly 2*g before and after the copy
 // (a seqlock whose sequence also names the lap, so a reused slot is never mistaken). Readers never
-// see a torn message and never block the writer. All memory is inside the object, which lives in
-// static storage: nothing here ever allocates.
+// see a torn message and never block the writer. A topic whose instance has several publishers
+// (`# SHARED_WRITERS` in its .msg: the planner, the DDS bridge and the simulator all write the
+// trajectory) serialises its writers on a priority-inheriting mutex per instance, as uORB locks
+// a write; a lower-priority writer holding it is boosted, and readers still take no lock. All
+// memory is inside the object, which lives in static storage: nothing here ever allocates.
+#include <pthread.h>
+
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -37,8 +42,9 @@ class TopicBufferBase {
   uint64_t generation(int instance) const {
     return valid_instance(instance) ? inst(instance).generation.load(std::memory_order_acquire) : 0;
   }
-  // Publishes a message (the caller owns the instance: one writer per instance).
+  // Publishes a message (the caller owns the instance, or the topic has shared writers).
   void publish(int instance, const void* src);
+  bool shared_writers() const { return shared_writers_; }
   // Claims the next free instance for a new publisher; -1 when all are taken.
   int advertise();
   // Instances with a publisher so far.
@@ -55,19 +61,27 @@ class TopicBufferBase {
   struct InstanceHeader {
     std::atomic<uint64_t> generation{0};  // messages published so far
     std::atomic<PublishListener*> listeners[kMaxListenersPerInstance]{};
+    pthread_mutex_t writer_lock;  // shared-writer topics only (initialised then)
   };
   struct SlotHeader {
     std::atomic<uint64_t> seq{0};  // 2*gen - 1 while writing gen, 2*gen when complete
   };
 
   constexpr TopicBufferBase(std::byte* storage, std::size_t size, std::size_t slot_stride,
-                            std::size_t instance_stride, int queue_length, int max_instances)
+                            std::size_t instance_stride, int queue_length, int max_instances,
+                            bool shared_writers)
       : storage_(storage),
         size_(size),
         slot_stride_(slot_stride),
         instance_stride_(instance_stride),
         queue_length_(queue_length),
-        max_instances_(max_instances) {}
+        max_instances_(max_instances),
+        shared_writers_(shared_writers) {}
+  // The writer lock of a shared-writer instance: priority inheritance, so a high-priority
+  // writer waits at most for one copy of the message by a lower-priority one.
+  // A PI mutex holds no resource while unlocked (a futex word), so it is never destroyed: the
+  // buffers live until exit, when another thread may still publish.
+  static void init_writer_lock(InstanceHeader& h);
 
  private:
   InstanceHeader& inst(int i) const {
@@ -98,10 +112,11 @@ class TopicBufferBase {
   std::size_t instance_stride_;
   int queue_length_;
   int max_instances_;
+  bool shared_writers_;
   std::atomic<int> advertised_{0};
 };
 
-template <class T, int QueueLength, int MaxInstances>
+template <class T, int QueueLength, int MaxInstances, bool SharedWriters = false>
 class TopicBuffer final : public TopicBufferBase {
   static_assert(QueueLength >= 1 && MaxInstances >= 1);
   static constexpr std::size_t kSlotStride =
@@ -111,12 +126,13 @@ class TopicBuffer final : public TopicBufferBase {
  public:
   TopicBuffer()
       : TopicBufferBase(storage_, sizeof(T), kSlotStride, kInstanceStride, QueueLength,
-                        MaxInstances) {
+                        MaxInstances, SharedWriters) {
     // Headers are trivially zero-initialised atomics in zeroed static storage; construct them
     // explicitly so the object is also valid outside static storage (tests).
     for (int i = 0; i < MaxInstances; ++i) {
       std::byte* base = storage_ + static_cast<std::size_t>(i) * kInstanceStride;
-      new (base) InstanceHeader();
+      auto* header = new (base) InstanceHeader();
+      if (SharedWriters) init_writer_lock(*header);
       for (int k = 0; k < QueueLength; ++k)
         new (base + kInstanceHeaderBytes + k * kSlotStride) SlotHeader();
     }

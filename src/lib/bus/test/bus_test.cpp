@@ -158,3 +158,42 @@ TEST(Bus, NoTornReadsSmallQueued) {
 TEST(Bus, NoTornReadsLarge) {
   stress<BusTestLarge>(0);
 }
+
+// Two writers on one instance of a shared-writer topic, a reader beside them: the writes
+// serialise, so every message read is whole and none is lost to a race on the generation
+// (without the lock both writers fill the same slot and count the same generation).
+TEST(Bus, SharedWritersOnOneInstanceNeverTearAMessage) {
+  struct Big {
+    uint64_t writer;
+    uint64_t words[512];  // 4 KiB: a copy long enough for two writers to overlap
+  };
+  static apflight::bus::TopicBuffer<Big, 1, 1, true> buf;
+  ASSERT_TRUE(buf.shared_writers());
+  constexpr int kPerWriter = 200000;
+  std::atomic<int> started{0}, finished{0};
+  auto write = [&](uint64_t id) {
+    Big m{};
+    m.writer = id;
+    for (uint64_t& w : m.words) w = id;
+    started.fetch_add(1);
+    while (started.load() < 2) {
+    }
+    for (int i = 0; i < kPerWriter; ++i) buf.publish(0, &m);
+    finished.fetch_add(1);
+  };
+  std::thread a(write, 1), b(write, 2);
+  uint64_t reads = 0, torn = 0;
+  Big m{};
+  while (finished.load() < 2) {
+    if (buf.copy_latest(0, &m) == 0) continue;
+    ++reads;
+    for (uint64_t w : m.words) torn += w != m.writer ? 1 : 0;
+  }
+  a.join();
+  b.join();
+  EXPECT_EQ(buf.generation(0), 2u * kPerWriter);
+  EXPECT_EQ(torn, 0u);
+  EXPECT_GT(reads, 0u);
+  EXPECT_TRUE(apflight::bus::topic_storage<apflight::msg::Trajectory>().shared_writers());
+  EXPECT_FALSE(apflight::bus::topic_storage<apflight::msg::VehicleState>().shared_writers());
+}
