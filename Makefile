@@ -4,7 +4,8 @@
 #   make sitl            flight-only set-up, build the two programs it runs, fly the default flight
 #   make test            full set-up (tests, benchmarks, CI), build everything, run every test
 #   make bench           the Google Benchmark suite (JSON in build/sitl_default/bench.json)
-#   make experiments     the paper's experiments (benchmark, wind, transition) into docs/results
+#   make results         the cheap tables of docs/results.md (planner, benchmark, transitions), re-measured
+#   make experiments     the paper's experiments (make results, then the wind maps) into docs/results
 #   make format          clang-format the tree
 #   make param-docs      docs/parameters.md from the module.yaml files
 #   make test-sanitize   the test suite under ASan + UBSan (clang tree build/sanitize)
@@ -30,7 +31,7 @@ CROSS_BOARD ?= companion/aarch64
 # What `make sitl` builds: the SITL program and the ULog tool its figures are made with.
 SITL_TARGETS := apflight_sitl apflight_ulog_tool
 
-.PHONY: all setup setup-flight configure configure-sitl build test sitl bench experiments param-docs format clean configure-sanitize test-sanitize fuzz $(BOARD_TARGETS)
+.PHONY: all setup setup-flight configure configure-sitl build test sitl bench results experiments param-docs format clean configure-sanitize test-sanitize fuzz $(BOARD_TARGETS)
 
 all: build
 
@@ -83,9 +84,16 @@ sitl: configure-sitl
 bench: build
 	@$(BUILD_DIR)/apflight_bench --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json $(BENCH_ARGS)
 
-experiments: build
-	@for e in benchmark wind wind-circuits; do $(BUILD_DIR)/bin/apflight-experiments $$e --build $(BUILD_DIR) $(EXPERIMENTS_ARGS) || exit 1; done
+# Each table in docs/results.md is written from its JSON in docs/results/ with the command and the
+# commit that made it (tools/results_tables.py; `ctest -R docs_results_tables` checks they agree).
+results: build
+	@/usr/bin/python3 tools/results_tables.py plan --build $(BUILD_DIR)
+	@$(BUILD_DIR)/bin/apflight-experiments benchmark --build $(BUILD_DIR) $(EXPERIMENTS_ARGS)
 	@for a in phi_theory ma_bspline lyu_global; do $(BUILD_DIR)/bin/apflight-experiments transition --build $(BUILD_DIR) --airframe $$a $(EXPERIMENTS_ARGS) || exit 1; done
+	@/usr/bin/python3 tools/results_tables.py write
+
+experiments: results
+	@for e in wind wind-circuits; do $(BUILD_DIR)/bin/apflight-experiments $$e --build $(BUILD_DIR) $(EXPERIMENTS_ARGS) || exit 1; done
 
 # docs/parameters.md from the module.yaml files (the build writes it into the build tree).
 param-docs:

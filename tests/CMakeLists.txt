@@ -3,7 +3,8 @@
 # shared by the libraries' own tests.
 
 # Checks on the source tree itself (every source file carries the licence line, the generated
-# parameter reference is current) and the tests of the tools behind them and of compare_runs.py.
+# parameter reference and the results tables are current) and the tests of the tools behind them and of
+# compare_runs.py.
 add_test(NAME tree_spdx COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/check_spdx.py --root ${CMAKE_SOURCE_DIR})
 add_test(NAME tree_spdx_checker COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/check_spdx_test.py)
 # docs/parameters.md is what tools/param_gen.py makes of the module.yaml files (make param-docs).
@@ -11,8 +12,9 @@ add_test(NAME docs_parameters COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/too
   --check ${CMAKE_SOURCE_DIR}/docs/parameters.md ${APFLIGHT_PARAM_FILES})
 add_test(NAME tree_param_gen COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/param_gen_test.py)
 add_test(NAME tree_compare_runs COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/compare_runs_test.py)
+add_test(NAME tree_results_tables COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/results_tables_test.py)
 set_tests_properties(tree_spdx tree_spdx_checker docs_parameters tree_param_gen tree_compare_runs
-  PROPERTIES TIMEOUT 60 LABELS tree)
+  tree_results_tables PROPERTIES TIMEOUT 60 LABELS tree)
 
 add_library(apflight_test_support STATIC support/allocation_counter.cpp support/run_command.cpp
   support/sitl_flight.cpp support/offboard_vehicle.cpp support/pty_pair.cpp)

@@ -33,13 +33,12 @@ import json
 import math
 import os
 import re
-import shlex
-import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import airframe_campaign  # noqa: E402
+import provenance as provenance_of  # noqa: E402
 import sitl_jobs  # noqa: E402
 
 import matplotlib  # noqa: E402
@@ -60,24 +59,16 @@ def flown_ok(rc, m):
 
 
 def command_line():
-    return "apflight-experiments " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-
-
-def source_commit():
-    """The commit of the source tree, with "+changes" when a file that can change a flight differs from it
-    (anything but docs/ and Markdown)."""
-    try:
-        head = subprocess.run(["git", "-C", SRC, "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", SRC, "status", "--porcelain", "--untracked-files=no", "--", ".",
-                                ":(exclude)docs", ":(exclude)*.md"], capture_output=True, text=True, check=True).stdout.strip()
-        return head + ("+changes" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
+    return provenance_of.command_line("apflight-experiments")
 
 
 def provenance():
-    return f"Command: `{command_line()}`, commit `{source_commit()}`"
+    return f"Command: `{command_line()}`, commit `{provenance_of.source_commit()}`"
+
+
+def provenance_fields():
+    """The command and the commit for a JSON summary (tools/results_tables.py quotes both)."""
+    return {"command": command_line(), "commit": provenance_of.source_commit()}
 
 
 def write(path, text):
@@ -161,7 +152,7 @@ def benchmark_report(a, results):
                              f"{better('cascaded-pid')} | {better('phi-mpc')} |")
     write(os.path.join(a.results, "benchmark.md"), "\n".join(lines) + "\n")
     write(os.path.join(a.results, "benchmark.json"),
-          json.dumps({"command": command_line(), "runs": summary}, indent=1) + "\n")
+          json.dumps({**provenance_fields(), "runs": summary}, indent=1) + "\n")
     benchmark_figure(a, s, os.path.join(a.results, "benchmark.png"))
     print("\n".join(lines))
 
@@ -297,7 +288,7 @@ def wind_report(a, results):
                      f"training accuracy {100 * acc:.0f} %.")
     write(os.path.join(a.results, f"wind_{a.controller}_{a.airframe}.md"), "\n".join(lines) + "\n")
     write(os.path.join(a.results, f"wind_{a.controller}_{a.airframe}.json"),
-          json.dumps({"command": command_line(), "cells": rows,
+          json.dumps({**provenance_fields(), "cells": rows,
                       "classifier_weights": None if w is None else list(w)}, indent=1) + "\n")
     fig, ax = plt.subplots(figsize=(6.5, 5.5))
     flown = [r for r in rows if r["flown"]]
@@ -412,7 +403,7 @@ def circuit_report(a, results):
         lines += ["", summary + ".", ""]
     write(os.path.join(a.results, f"wind_circuits_{a.controller}.md"), "\n".join(lines) + "\n")
     write(os.path.join(a.results, f"wind_circuits_{a.controller}.json"),
-          json.dumps({"command": command_line(), "cells": rows}, indent=1) + "\n")
+          json.dumps({**provenance_fields(), "cells": rows}, indent=1) + "\n")
     fig, axes = plt.subplots(1, len(a.turbulence), figsize=(6 * len(a.turbulence), 4.5), squeeze=False)
     for ax, turb in zip(axes[0], a.turbulence):
         for airframe, marker in zip(a.airframes, "os^"):
@@ -542,7 +533,7 @@ def transition_report(a, results):
                      f"{f('fwd_height_maxae_m', '%.2f')} | {f('back_s', '%.2f')} | {f('back_peak_decel_mps2', '%.1f')} | "
                      f"{f('back_height_maxae_m', '%.2f')} | {m.get('maxae_m', math.nan):.2f} | {res} |")
     write(os.path.join(a.results, f"transition_{a.airframe}.md"), "\n".join(lines) + "\n")
-    write(os.path.join(a.results, f"transition_{a.airframe}.json"), json.dumps({"command": command_line(), "runs": summary},
+    write(os.path.join(a.results, f"transition_{a.airframe}.json"), json.dumps({**provenance_fields(), "runs": summary},
                                                                  indent=1) + "\n")
     fig, ax = plt.subplots(2, 3, figsize=(13, 7))
     for (c, lvl), tr in sorted(traces.items()):
