@@ -12,9 +12,11 @@ add_test(NAME docs_parameters COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/too
   --check ${CMAKE_SOURCE_DIR}/docs/parameters.md ${APFLIGHT_PARAM_FILES})
 add_test(NAME tree_param_gen COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/param_gen_test.py)
 add_test(NAME tree_compare_runs COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/compare_runs_test.py)
+# docs/results.md's measured tables are what tools/results_tables.py makes of docs/results/*.json.
+add_test(NAME docs_results_tables COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/results_tables.py check)
 add_test(NAME tree_results_tables COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/results_tables_test.py)
 set_tests_properties(tree_spdx tree_spdx_checker docs_parameters tree_param_gen tree_compare_runs
-  tree_results_tables PROPERTIES TIMEOUT 60 LABELS tree)
+  docs_results_tables tree_results_tables PROPERTIES TIMEOUT 60 LABELS tree)
 
 add_library(apflight_test_support STATIC support/allocation_counter.cpp support/run_command.cpp
   support/sitl_flight.cpp support/offboard_vehicle.cpp support/pty_pair.cpp)
