@@ -188,12 +188,13 @@ class RiccatiIpm {
  public:
   using Problem = OcpQp<NX, NU, NMAX>;
   using Solution = OcpQpSolution<NX, NU, NMAX>;
-  using MatXX = Eigen::Matrix<double, NX, NX>;
-  using MatXU = Eigen::Matrix<double, NX, NU>;
-  using MatUX = Eigen::Matrix<double, NU, NX>;
-  using MatUU = Eigen::Matrix<double, NU, NU>;
-  using VecX = Eigen::Matrix<double, NX, 1>;
-  using VecU = Eigen::Matrix<double, NU, 1>;
+  // The problem's fixed-size types, named once in OcpQp.
+  using MatXX = typename Problem::MatXX;
+  using MatXU = typename Problem::MatXU;
+  using MatUX = typename Problem::MatUX;
+  using MatUU = typename Problem::MatUU;
+  using VecX = typename Problem::VecX;
+  using VecU = typename Problem::VecU;
 
   QpStatus solve(const Problem& qp, Solution& sol, const IpmSettings& settings = {},
                  IpmInfo* info = nullptr);
