@@ -15,8 +15,9 @@ add_test(NAME tree_compare_runs COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURC
 # docs/results.md's measured tables are what tools/results_tables.py makes of docs/results/*.json.
 add_test(NAME docs_results_tables COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/results_tables.py check)
 add_test(NAME tree_results_tables COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/results_tables_test.py)
+add_test(NAME tree_bench_compare COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/bench_compare_test.py)
 set_tests_properties(tree_spdx tree_spdx_checker docs_parameters tree_param_gen tree_compare_runs
-  docs_results_tables tree_results_tables PROPERTIES TIMEOUT 60 LABELS tree)
+  docs_results_tables tree_results_tables tree_bench_compare PROPERTIES TIMEOUT 60 LABELS tree)
 
 add_library(apflight_test_support STATIC support/allocation_counter.cpp support/run_command.cpp
   support/sitl_flight.cpp support/offboard_vehicle.cpp support/pty_pair.cpp)
