@@ -3,8 +3,8 @@
 # shared by the libraries' own tests.
 
 # Checks on the source tree itself (every source file carries the licence line, the generated
-# parameter reference and the results tables are current) and the tests of the tools behind them and of
-# compare_runs.py.
+# parameter reference and the results tables are current) and the tests of the tools behind them,
+# of compare_runs.py and of bench_compare.py.
 add_test(NAME tree_spdx COMMAND ${APFLIGHT_PYTHON} ${CMAKE_SOURCE_DIR}/tools/check_spdx.py --root ${CMAKE_SOURCE_DIR})
 add_test(NAME tree_spdx_checker COMMAND ${APFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tree/check_spdx_test.py)
 # docs/parameters.md is what tools/param_gen.py makes of the module.yaml files (make param-docs).
