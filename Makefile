@@ -94,6 +94,8 @@ results: build
 
 experiments: results
 	@for e in wind wind-circuits; do $(BUILD_DIR)/bin/apflight-experiments $$e --build $(BUILD_DIR) $(EXPERIMENTS_ARGS) || exit 1; done
+	@$(BUILD_DIR)/bin/apflight-experiments airframes --build $(BUILD_DIR) --count 100 --seed 1 $(EXPERIMENTS_ARGS)
+	@for b in 0.85 1.15; do $(BUILD_DIR)/bin/apflight-experiments airframes --build $(BUILD_DIR) --count 20 --seed 1 --mass-belief $$b --runs out/experiments/airframes_mass$$b $(EXPERIMENTS_ARGS) || exit 1; done
 
 # docs/parameters.md from the module.yaml files (the build writes it into the build tree).
 param-docs:
