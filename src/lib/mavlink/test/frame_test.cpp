@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstring>
 #include <string>
 
@@ -27,6 +28,21 @@ int feed(Parser& p, const uint8_t* data, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) frames += p.push(data[i]);
   p.end_of_datagram();
   return frames;
+}
+
+// A MAVLink 1 HEARTBEAT of a ground station (type 6, sequence 5, system 255, component 190),
+// built by hand: STX 0xFE, len, seq, sys, comp, msgid, payload, CRC.
+std::array<uint8_t, 6 + 9 + 2> gcs_heartbeat_v1() {
+  std::array<uint8_t, 6 + 9 + 2> f = {kStxV1, 9, 5, 255, 190, 0};
+  Heartbeat hb;
+  hb.type = 6;
+  hb.mavlink_version = 3;
+  encode(hb, f.data() + 6);
+  uint16_t crc = crc_accumulate(f.data() + 1, 5 + 9, kCrcInit);
+  crc = crc_accumulate(Heartbeat::kCrcExtra, crc);
+  f[15] = static_cast<uint8_t>(crc);
+  f[16] = static_cast<uint8_t>(crc >> 8);
+  return f;
 }
 
 std::string hex(const Sha256::Digest& d) {
@@ -101,16 +117,8 @@ TEST(MavlinkFrame, ReencodedFrameIsTheBytesThatWereParsed) {
   ASSERT_EQ(reencode_frame(p.frame(), again), n);
   EXPECT_EQ(std::memcmp(buf, again, n), 0);  // sender, sequence, payload and checksum kept
   // A MAVLink 1 frame comes out as MAVLink 2 with the same content, and parses back.
-  uint8_t v1[6 + 9 + 2] = {kStxV1, 9, 5, 255, 190, 0};
-  Heartbeat hb;
-  hb.type = 6;
-  hb.mavlink_version = 3;
-  encode(hb, v1 + 6);
-  uint16_t crc = crc_accumulate(v1 + 1, 5 + 9, kCrcInit);
-  crc = crc_accumulate(Heartbeat::kCrcExtra, crc);
-  v1[15] = static_cast<uint8_t>(crc);
-  v1[16] = static_cast<uint8_t>(crc >> 8);
-  ASSERT_EQ(feed(p, v1, sizeof(v1)), 1);
+  const auto v1 = gcs_heartbeat_v1();
+  ASSERT_EQ(feed(p, v1.data(), v1.size()), 1);
   const std::size_t m = reencode_frame(p.frame(), again);
   ASSERT_GT(m, 0u);
   EXPECT_EQ(again[0], kStxV2);
@@ -154,18 +162,9 @@ TEST(MavlinkParser, CountsBadChecksumTruncationUnknownIdsAndGarbage) {
 }
 
 TEST(MavlinkParser, AcceptsMavlink1Frames) {
-  // A MAVLink 1 HEARTBEAT built by hand: STX 0xFE, len, seq, sys, comp, msgid, payload, CRC.
-  uint8_t f[6 + 9 + 2] = {kStxV1, 9, 5, 255, 190, 0};
-  Heartbeat hb;
-  hb.type = 6;  // a ground station
-  hb.mavlink_version = 3;
-  encode(hb, f + 6);
-  uint16_t crc = crc_accumulate(f + 1, 5 + 9, kCrcInit);
-  crc = crc_accumulate(Heartbeat::kCrcExtra, crc);
-  f[15] = static_cast<uint8_t>(crc);
-  f[16] = static_cast<uint8_t>(crc >> 8);
+  const auto f = gcs_heartbeat_v1();
   Parser p;
-  ASSERT_EQ(feed(p, f, sizeof(f)), 1);
+  ASSERT_EQ(feed(p, f.data(), f.size()), 1);
   EXPECT_EQ(p.frame().version, 1);
   EXPECT_EQ(p.frame().system_id, 255);
   Heartbeat back;
