@@ -34,7 +34,7 @@ MAVLINK_LINE = re.compile(r"mavlink: UDP \w+, serial \w+, HITL link (\w+), (\d+)
 HITL_LINE = re.compile(
     r"hitl: (\d+) frames in, (\d+) out, (\d+) bad checksum, (\d+) samples rejected; IMU stream "
     r"(.+?), (\d+) gaps > [\d.]+ ms \(longest ([\d.]+) ms\), (\d+) losses > [\d.]+ ms; (\d+) motor "
-    r"commands withheld, (\d+) send failures")
+    r"commands withheld, (\d+) send failures, (\d+) MAVLink frames lost to a full queue")
 
 
 def free_udp_port():
@@ -69,7 +69,7 @@ def board_status(log_text):
     if not m:
         return None
     keys = ["frames_in", "frames_out", "bad_checksum", "samples_rejected", "stream_state", "gaps",
-            "longest_gap_ms", "losses", "commands_withheld", "send_failures"]
+            "longest_gap_ms", "losses", "commands_withheld", "send_failures", "mavlink_frames_lost"]
     values = list(m.groups())
     out = {}
     for k, v in zip(keys, values):
@@ -160,6 +160,8 @@ def check(summary, args):
     expect(summary["sim_exit"] == 0 and summary["flown"], "flown, landed and disarmed")
     expect(summary["board_exit"] == 0, "the board stopped cleanly")
     expect(summary["board"] is not None, "the board reported its HITL link")
+    expect(board.get("mavlink_frames_lost", 1) == 0,
+           "no MAVLink frame lost between the link's driver and the MAVLink module")
     expect(summary["commands_rejected"] == 0, "every motor command a DShot value (no NaN)")
     expect(summary["commands_stale"] == 0, "no motor command computed from stale samples")
     if summary["flight"] == "mission":

@@ -76,12 +76,14 @@ class HitlModule final : public module::Module, public wq::WorkItem {
     std::fprintf(out,
                  "hitl: %llu frames in, %llu out, %u bad checksum, %u samples rejected; IMU "
                  "stream %s, %u gaps > %.0f ms (longest %.1f ms), %u losses > %.0f ms; %u motor "
-                 "commands withheld, %llu send failures\n",
+                 "commands withheld, %llu send failures, %u MAVLink frames lost to a full "
+                 "queue\n",
                  static_cast<unsigned long long>(frames_in_.load()),
                  static_cast<unsigned long long>(frames_out_.load()), bad_checksum_.load(),
                  rejected_.load(), hitl::to_string(static_cast<hitl::StreamState>(state_.load())),
                  g.gaps, gap_ms_, static_cast<double>(g.longest_gap_us) * 1e-3, g.losses, lost_ms_,
-                 withheld_.load(), static_cast<unsigned long long>(send_failures_.load()));
+                 withheld_.load(), static_cast<unsigned long long>(send_failures_.load()),
+                 to_link_sub_.lost_count());
   }
 
  private:

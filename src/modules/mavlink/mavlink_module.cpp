@@ -63,7 +63,7 @@ constexpr uint8_t kSeverityWarning = 4;
 // PeerTable::kMaxPeers - 1).
 constexpr int kSerialPeer = mav::PeerTable::kMaxPeers;
 constexpr int kHitlPeer = kSerialPeer + 1;
-constexpr int kMaxHitlFramesPerCycle = 32;     // the mavlink_frame queue's length
+constexpr int kMaxHitlFramesPerCycle = msg::TopicTraits<msg::MavlinkFrame>::kQueueLength;
 constexpr std::size_t kSerialReadBytes = 256;  // per cycle: 57600 baud brings ~6 bytes a ms
 
 uint64_t wall_us() {
@@ -133,10 +133,11 @@ class MavlinkModule final : public module::Module, private mav::MissionOutbox {
     std::fprintf(out,
                  "mavlink: UDP %s, serial %s, HITL link %s, %u frames in, %u dropped (%u checksum, "
                  "%u unknown, %u truncated), %u wrong target, %u rate-limited, %u out, %u send "
-                 "failures\n",
+                 "failures, %u HITL link frames lost to a full queue\n",
                  socket_.is_open() ? "on" : "off", serial_.is_open() ? "on" : "off",
                  hitl_ ? "on" : "off", s.frames, s.dropped(), s.bad_checksum, s.unknown_message,
-                 s.truncated, wrong_target_, rate_limited_, frames_out_, send_failures_);
+                 s.truncated, wrong_target_, rate_limited_, frames_out_, send_failures_,
+                 hitl_in_sub_.lost_count());
     const mav::MissionProtocolStats& m = mission_.stats();
     std::fprintf(out,
                  "mavlink missions: %u accepted, %u refused, %u denied, %u timed out, %u "
