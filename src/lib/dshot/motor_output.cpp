@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dshot/dshot_frame.hpp"
 
@@ -22,7 +23,9 @@ MotorOutputReport MotorOutput::update(const std::array<double, kNumMotors>& thru
   MotorOutputReport r;
   r.armed = armed;
   const double max_thrust = config_.curve.max_thrust_n;
-  const double tol = 1e-9 * max_thrust;  // the mixer's own rounding is not an error
+  // A demand at the limit that arrives as float32 (motor_thrust) rounds by up to half a float
+  // ulp either way, as the mixer's own arithmetic does: neither is an error.
+  const double tol = static_cast<double>(std::numeric_limits<float>::epsilon()) * max_thrust;
   for (int i = 0; i < kNumMotors; ++i) {
     const double f = thrust_n[i];
     double throttle = 0.0;

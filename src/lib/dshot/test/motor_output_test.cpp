@@ -65,6 +65,24 @@ TEST(MotorOutput, BadValuesAreClampedCountedAndReported) {
   EXPECT_EQ(r.nonfinite_count, 3u);
 }
 
+// A motor whose maximum thrust is not a float: the mixer's demand at that maximum reaches the
+// output through the float32 motor_thrust topic, rounded up by up to half an ulp. That is the
+// limit, not a demand beyond it; a demand a thousandth above it still is.
+TEST(MotorOutput, ADemandAtTheLimitRoundedToFloatIsNotOutOfRange) {
+  MotorOutputConfig c;
+  c.curve.max_thrust_n = 7.7210621414972662;  // float(max) = max + 4.2e-8
+  const double as_sent = static_cast<double>(static_cast<float>(c.curve.max_thrust_n));
+  ASSERT_GT(as_sent, c.curve.max_thrust_n);
+  MotorOutput mo;
+  ASSERT_TRUE(mo.configure(c));
+  auto r = mo.update({as_sent, as_sent, 1.0, 1.0}, true);
+  EXPECT_EQ(r.out_of_range_count, 0u);
+  EXPECT_EQ(r.values[0], 2047);
+  r = mo.update({c.curve.max_thrust_n * 1.001, 1.0, 1.0, 1.0}, true);
+  EXPECT_EQ(r.out_of_range_count, 1u);
+  EXPECT_TRUE(r.sanitised[0]);
+}
+
 TEST(MotorOutput, PropertyEveryFrameIsValidAndInRange) {
   MotorOutput mo;
   std::mt19937 rng(5);
