@@ -10,3 +10,4 @@ float64 alpha_rad                   # angle of attack (wind-free), filtered whil
 bool alpha_valid                    # false below 1 m/s (alpha undefined; alpha_rad is then 0)
 float64 cz_alpha_slope_per_m_rad    # local slope dc_z/dalpha of the learnt c_z(alpha) at alpha_rad [1/(m rad)]
 bool cz_alpha_slope_valid           # enough learnt c_z(alpha) bins around alpha_rad
+float64 c_z_now                     # c_z carried over the low-pass's lag along the learnt curve: c_z + C(alpha now) - C(alpha_rad); c_z where C is not learnt at both [1/m]

@@ -117,6 +117,37 @@ CzSlopeEstimate CzSlopeEstimator::slope(double alpha_rad) const {
   return e;
 }
 
+bool CzSlopeEstimator::curve_value(double alpha_rad, double* cz_per_m) const {
+  const int c = params_ok_ && std::isfinite(alpha_rad) ? bin_index(alpha_rad) : -1;
+  if (c < 0) return false;
+  const Bin* below = nullptr;
+  const Bin* above = nullptr;
+  for (int i = std::max(0, c - 2); i <= std::min(num_bins_ - 1, c + 2); ++i) {
+    const Bin& b = bins_[static_cast<std::size_t>(i)];
+    if (b.samples < params_.min_bin_samples) continue;
+    if (b.mean_alpha_rad <= alpha_rad &&
+        (below == nullptr || b.mean_alpha_rad > below->mean_alpha_rad))
+      below = &b;
+    if (b.mean_alpha_rad > alpha_rad &&
+        (above == nullptr || b.mean_alpha_rad < above->mean_alpha_rad))
+      above = &b;
+  }
+  if (below == nullptr || above == nullptr) return false;
+  const double span = above->mean_alpha_rad - below->mean_alpha_rad;
+  if (!(span > 0.0 && span <= 2.0 * params_.bin_width_rad)) return false;
+  const double w = (alpha_rad - below->mean_alpha_rad) / span;
+  *cz_per_m = (1.0 - w) * below->mean_cz_per_m + w * above->mean_cz_per_m;
+  return true;
+}
+
+double CzSlopeEstimator::carry_over_lag(double cz_filtered_per_m, double alpha_filtered_rad,
+                                        double alpha_now_rad) const {
+  double c_now = 0.0, c_filtered = 0.0;
+  if (!curve_value(alpha_now_rad, &c_now) || !curve_value(alpha_filtered_rad, &c_filtered))
+    return cz_filtered_per_m;
+  return cz_filtered_per_m + (c_now - c_filtered);
+}
+
 bool CzSlopeEstimator::bin_value(double alpha_rad, double* cz_per_m) const {
   const int i = params_ok_ && std::isfinite(alpha_rad) ? bin_index(alpha_rad) : -1;
   if (i < 0) return false;

@@ -65,6 +65,27 @@ class CzSlopeEstimator {
   // Local slope of the learnt curve at alpha_rad.
   CzSlopeEstimate slope(double alpha_rad) const;
 
+  // The table's grid, for publishing the slope at every bin centre (the MPC evaluates the curve
+  // along its horizon, not only at the current alpha).
+  int num_bins() const { return num_bins_; }
+  double alpha_min_rad() const { return params_.alpha_min_rad; }
+  double bin_width_rad() const { return params_.bin_width_rad; }
+  double bin_centre_rad(int i) const {
+    return params_.alpha_min_rad + (i + 0.5) * params_.bin_width_rad;
+  }
+
+  // The learnt curve at alpha_rad: linear between the means of the two learnt bins whose mean
+  // alphas are nearest below and above it, no further apart than two bin widths; false if there
+  // are none.
+  bool curve_value(double alpha_rad, double* cz_per_m) const;
+
+  // c_z at the present alpha from a c_z that passed the c_z estimator's low-pass: alpha passes
+  // the same filter here (update() returns it), so the filter's lag is known and the learnt
+  // curve C carries c_z over it: cz + C(alpha_now) - C(alpha_filtered); cz itself where C is not
+  // learnt at both.
+  double carry_over_lag(double cz_filtered_per_m, double alpha_filtered_rad,
+                        double alpha_now_rad) const;
+
   // Learnt mean c_z of the bin holding alpha_rad; false if the bin holds < min_bin_samples.
   bool bin_value(double alpha_rad, double* cz_per_m) const;
 
@@ -87,13 +108,13 @@ class CzSlopeEstimator {
 };
 
 // The MPC's kappa from the learnt slope: scale x slope, clamped. Measured in SITL with constant
-// kappas (docs/control_design.md): well below the slope in magnitude the MPC asks for more alpha than
-// the airframe needs (phi_theory, slope ~ -0.10 at 25-30 deg: kappa -0.05 swung alpha +-12 deg;
-// lyu_global at 14 m/s, slope ~ -0.15: -0.05 swung it +-12 deg), well above it the MPC withholds
-// alpha (ma_bspline on its plateau at 12 m/s: -0.17 swung +-9 deg). On a plateau the slope is ~0
-// and alpha would no longer change the modelled force (kappa 0 flew 41 deg sideslip), hence the
-// least-negative bound. While no slope is learnt around alpha (hover, the first transition) the
-// fallback applies.
+// kappas (docs/control_design.md): well below the slope in magnitude the MPC asks for more alpha
+// than the airframe needs (phi_theory, slope ~ -0.10 at 25-30 deg: kappa -0.05 swung alpha +-12
+// deg; lyu_global at 14 m/s, slope ~ -0.15: -0.05 swung it +-12 deg), well above it the MPC
+// withholds alpha (ma_bspline on its plateau at 12 m/s: -0.17 swung +-9 deg). On a plateau the
+// slope is ~0 and alpha would no longer change the modelled force (kappa 0 flew 41 deg sideslip),
+// hence the least-negative bound. While no slope is learnt around alpha (hover, the first
+// transition) the fallback applies.
 struct KappaSchedule {
   double fallback_per_m_rad = -0.1;
   double scale = 1.0;

@@ -56,6 +56,8 @@ bool TailsitterMpc::configure(const MpcParams& params) {
   params_ = params;
   params_ok_ = valid(params);
   model_ = TailsitterModel(params.model);
+  kappa_per_m_rad_ = params.model.cz_alpha_gain_per_m_rad;
+  kappa_curve_ = KappaCurve{};
   reset();
   needs_shift_ = false;
   ref_set_.fill(false);
@@ -127,6 +129,7 @@ MpcStatus TailsitterMpc::initialize(const MpcState& state, const Eigen::Vector4d
   if (!params_ok_) return MpcStatus::kInvalidParams;
   if (!state_ok(state) || !motor_thrust_n.allFinite()) return MpcStatus::kInvalidState;
   x_[0] = to_augmented(state, motor_thrust_n);
+  model_.set_cz_alpha_gain(kappa_per_m_rad_);
   for (int k = 0; k < n_; ++k) {
     u_[k].setZero();
     x_[k + 1] = model_.step(x_[k], u_[k], dt_, params_.rk4_substeps);
@@ -193,6 +196,15 @@ void TailsitterMpc::build_costs_and_bounds() {
   }
 }
 
+// The stage's kappa is frozen at its linearisation point (as the reference is): the QP sees the
+// curve's slope where the previous solution predicts alpha, not the curve's curvature.
+double TailsitterMpc::kappa_of_stage(const StateVec& x) const {
+  constexpr double kMinAirspeed_mps = 1.0;  // below, alpha is the direction of noise
+  const Eigen::Vector3d v_b = attitude(x).conjugate() * (x.segment<3>(sidx::kVel) - model_.wind());
+  if (!(v_b.squaredNorm() > kMinAirspeed_mps * kMinAirspeed_mps)) return kappa_per_m_rad_;
+  return kappa_at(kappa_curve_, std::atan2(v_b.z(), v_b.x()), kappa_per_m_rad_);
+}
+
 MpcStatus TailsitterMpc::prepare() {
   if (!params_ok_) return MpcStatus::kInvalidParams;
   if (!initialized_) return MpcStatus::kNotInitialized;
@@ -205,6 +217,9 @@ MpcStatus TailsitterMpc::prepare() {
     needs_shift_ = false;
   }
   for (int k = 0; k < n_; ++k) {
+    // Stage 0 starts at the measured state (feedback), whose alpha the caller's kappa is for.
+    stage_kappa_[static_cast<std::size_t>(k)] = k == 0 ? kappa_per_m_rad_ : kappa_of_stage(x_[k]);
+    model_.set_cz_alpha_gain(stage_kappa_[static_cast<std::size_t>(k)]);
     model_.linearize(x_[k], u_[k], x_[k + 1], dt_, params_.rk4_substeps, &qp_.A[k], &qp_.B[k],
                      &qp_.b[k]);
     if (!qp_.A[k].allFinite() || !qp_.B[k].allFinite() || !qp_.b[k].allFinite()) {

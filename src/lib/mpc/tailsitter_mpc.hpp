@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <ostream>
 
+#include "mpc/kappa_curve.hpp"
 #include "mpc/tailsitter_model.hpp"
 #include "qp/ocp_qp.hpp"
 #include "qp/riccati_ipm.hpp"
@@ -177,11 +178,19 @@ class TailsitterMpc {
   void set_external_acceleration(const Eigen::Vector3d& accel_ned_mps2) {
     model_.set_external_acceleration(accel_ned_mps2);
   }
-  // The model's kappa (tailsitter_model.hpp), used from the next prepare().
   // The model's wind (tailsitter_model.hpp), used from the next prepare().
   void set_wind(const Eigen::Vector3d& wind_ned_mps) { model_.set_wind(wind_ned_mps); }
-  void set_cz_alpha_gain(double kappa_per_m_rad) { model_.set_cz_alpha_gain(kappa_per_m_rad); }
-  double cz_alpha_gain() const { return model_.params().cz_alpha_gain_per_m_rad; }
+  // The model's kappa (tailsitter_model.hpp), used from the next prepare(): for every stage
+  // without a kappa curve, or where the curve has nothing at the stage's alpha.
+  void set_cz_alpha_gain(double kappa_per_m_rad) {
+    if (std::isfinite(kappa_per_m_rad)) kappa_per_m_rad_ = kappa_per_m_rad;
+  }
+  double cz_alpha_gain() const { return kappa_per_m_rad_; }
+  // kappa as a function of alpha (kappa_curve.hpp), used from the next prepare(): stage k is
+  // linearised with the curve at its predicted air-relative alpha. num_points = 0: off.
+  void set_kappa_curve(const KappaCurve& c) { kappa_curve_ = c; }
+  // The kappa stage k was last linearised with.
+  double stage_kappa(int k) const { return stage_kappa_[static_cast<std::size_t>(k)]; }
 
   // Preparation phase: shift (if a feedback happened since the last prepare), linearise, build
   // the QP. Call between control steps; feedback() calls it itself if it was not called.
@@ -204,12 +213,16 @@ class TailsitterMpc {
  private:
   void shift();
   void build_costs_and_bounds();
+  double kappa_of_stage(const StateVec& x) const;
   StateVec to_augmented(const MpcState& m, const Eigen::Vector4d& motor_thrust_n) const;
   void fill_output(MpcStatus status, MpcOutput* out) const;
 
   MpcParams params_;
   bool params_ok_ = false;
   TailsitterModel model_;
+  double kappa_per_m_rad_ = 0.0;
+  KappaCurve kappa_curve_{};
+  std::array<double, kMaxStages> stage_kappa_{};
   int n_ = 0;
   double dt_ = 0.0;
   double input_weight_ = 0.0;  // R / m^2 on u in N/s

@@ -97,6 +97,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
       std::fprintf(stderr, "estimator: invalid c_z slope estimator parameters\n");
       return false;
     }
+    lag_compensation_ = param::get_bool(param::Id::AER_LAG_COMP);
     wind_enabled_ = param::get_bool(param::Id::WND_EN);
     wind_ = wind_estimator::WindEstimator(wind_params_from_params(cp.sample_rate_hz));
     if (!wind_.params_valid()) {
@@ -146,6 +147,28 @@ class Estimator final : public module::Module, public wq::WorkItem {
     const Eigen::Vector3d air_velocity =
         msg::to_eigen(last_state_.velocity_mps) - update_wind(last_state_);
     publish_aero(last_state_, air_velocity);
+    // The whole curve at the MPC's rate (it reads it once per solve).
+    constexpr int kCurveDivider = 8;  // 400 Hz IMU -> 50 Hz
+    if (++curve_counter_ >= kCurveDivider) {
+      curve_counter_ = 0;
+      publish_slope_curve(last_state_.timestamp);
+    }
+  }
+
+  void publish_slope_curve(uint64_t timestamp_us) {
+    msg::CzSlopeCurve c{};
+    c.timestamp = timestamp_us;
+    constexpr int kCapacity = static_cast<int>(sizeof(c.valid) / sizeof(c.valid[0]));
+    const int n = std::min(cz_slope_.num_bins(), kCapacity);
+    c.num_bins = static_cast<uint8_t>(n);
+    c.alpha_min_rad = cz_slope_.alpha_min_rad();
+    c.bin_width_rad = cz_slope_.bin_width_rad();
+    for (int i = 0; i < n; ++i) {
+      const aero_estimator::CzSlopeEstimate e = cz_slope_.slope(cz_slope_.bin_centre_rad(i));
+      c.valid[i] = e.valid ? 1 : 0;
+      c.slope_per_m_rad[i] = e.valid ? static_cast<float>(e.slope_per_m_rad) : 0.0f;
+    }
+    curve_pub_.publish(c);
   }
 
   // The wind estimate on this sample, published; returns the wind the air-relative models use
@@ -217,6 +240,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
     a.alpha_rad = a.alpha_valid ? alpha_q : 0.0;
     a.cz_alpha_slope_valid = slope.valid && a.valid;
     a.cz_alpha_slope_per_m_rad = slope.valid ? slope.slope_per_m_rad : 0.0;
+    // The MPC's initial c_z belongs with its initial (present) alpha, not the filtered one.
+    a.c_z_now = lag_compensation_ ? cz_slope_.carry_over_lag(a.c_z, alpha, alpha_raw) : a.c_z;
     aero_pub_.publish(a);
   }
 
@@ -324,11 +349,14 @@ class Estimator final : public module::Module, public wq::WorkItem {
   aero_estimator::CzEstimator cz_;
   aero_estimator::CzSlopeEstimator cz_slope_;
   bool wind_enabled_ = true;
+  bool lag_compensation_ = false;
   wind_estimator::WindEstimator wind_;
   bus::Publication<msg::WindEstimate> wind_pub_{0};
   bus::Subscription<msg::SensorAirspeed> airspeed_sub_{0};
   msg::VehicleState last_state_{};
   bus::Publication<msg::AeroEstimate> aero_pub_{0};
+  bus::Publication<msg::CzSlopeCurve> curve_pub_{0};
+  int curve_counter_ = 0;
   bus::Subscription<msg::SensorImu> imu_sub_{0};
   bus::Subscription<msg::SensorGnss> gnss_sub_{0};
   bus::Subscription<msg::SensorBaro> baro_sub_{0};

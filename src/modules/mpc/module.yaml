@@ -48,6 +48,12 @@ parameters:
     type: bool
     default: true
     description: "kappa from the local slope dc_z/dalpha of the c_z(alpha) curve learnt in flight (estimator, aero_estimate.cz_alpha_slope_per_m_rad), scaled by MPC_KAPPA_SCL and clamped to [MPC_KAPPA_LO, MPC_KAPPA_HI]. false: the constant MPC_KAPPA (the paper's model)."
+  MPC_KAPPA_CRV:
+    type: bool
+    default: false
+    description:
+      short: "kappa of each horizon stage from the learnt curve at the stage's predicted alpha."
+      long: "With MPC_KAPPA_EST on: every stage of the horizon is linearised with the learnt slope (cz_slope_curve, scaled and clamped as MPC_KAPPA_EST) at the alpha the previous solution predicts there, instead of the slope at the current alpha for the whole horizon. Off: on lyu_global it lowers the 14 m/s circles' MaxAE and raises the 16 m/s / 40 m one's (docs/control_design.md, section Angle-of-attack limit cycle at high airspeed)."
   MPC_KAPPA_SCL:
     type: float
     default: 1.0
@@ -203,6 +209,12 @@ parameters:
     max: 100.0
     unit: Hz
     description: Butterworth cut-off of the accelerometer filter of the c_z estimate.
+  AER_LAG_COMP:
+    type: bool
+    default: false
+    description:
+      short: "Carry the MPC's initial c_z over the low-pass's lag along the learnt c_z(alpha) curve."
+      long: "c_z is low-passed (AER_CUTOFF_HZ) and lags alpha; the curve learns from alpha through the same filter, so c_z at the present alpha is c_z + C(alpha) - C(alpha filtered) (aero_estimate.c_z_now). Off: it removes lyu_global's level-flight alpha limit cycle at 16 m/s but raises the backward transition's MaxAE (docs/control_design.md, section Angle-of-attack limit cycle at high airspeed)."
   AER_V0:
     type: float
     default: 1.0

@@ -104,6 +104,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     }
     // phi-mpc keeps the constant kappa: its c_z comes from the prior, not from the measurements.
     kappa_from_slope_ = param::get_bool(param::Id::MPC_KAPPA_EST) && !cz_from_phi_model_;
+    kappa_curve_on_ = kappa_from_slope_ && param::get_bool(param::Id::MPC_KAPPA_CRV);
     kappa_schedule_.fallback_per_m_rad = param::get(param::Id::MPC_KAPPA);
     kappa_schedule_.scale = param::get(param::Id::MPC_KAPPA_SCL);
     kappa_schedule_.most_negative_per_m_rad = param::get(param::Id::MPC_KAPPA_LO);
@@ -165,7 +166,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
     ms.body_rate_radps = msg::to_eigen(s.angular_velocity_radps);
     msg::AeroEstimate ae{};
     const bool have_aero = aero_sub_.copy(&ae) && ae.valid;
-    ms.cz_per_m = have_aero ? ae.c_z : 0.0;
+    ms.cz_per_m = have_aero && std::isfinite(ae.c_z_now) ? ae.c_z_now : 0.0;
     wind_ned_ = model_wind();
     mpc_.set_wind(wind_ned_);
     const Eigen::Vector3d air_velocity = ms.velocity_mps - wind_ned_;
@@ -175,6 +176,7 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       slope.valid = have_aero && ae.cz_alpha_slope_valid;
       slope.slope_per_m_rad = ae.cz_alpha_slope_per_m_rad;
       mpc_.set_cz_alpha_gain(aero_estimator::mpc_kappa(slope, kappa_schedule_));
+      if (kappa_curve_on_) mpc_.set_kappa_curve(kappa_curve(have_aero));
     }
     mpc_.set_external_acceleration(disturbance_.update(msg::to_eigen(s.specific_force_mps2),
                                                        ms.attitude, air_velocity, ms.cz_per_m));
@@ -252,6 +254,31 @@ class MpcModule final : public module::Module, public wq::WorkItem {
       if (c.param[1] == msg::VehicleCommand::FAILURE_TYPE_FAIL) injected_fail_cycles_ = cycles;
       if (c.param[1] == msg::VehicleCommand::FAILURE_TYPE_SLOW) injected_slow_cycles_ = cycles;
     }
+  }
+
+  // The learnt slope curve as kappa per alpha (each entry scaled and clamped like the slope at
+  // the current alpha); no curve (num_points 0) if it is missing or malformed.
+  const mpc::KappaCurve& kappa_curve(bool have_aero) {
+    kappa_curve_ = mpc::KappaCurve{};
+    msg::CzSlopeCurve c{};
+    if (!have_aero || !curve_sub_.copy(&c)) return kappa_curve_;
+    const int n = c.num_bins;
+    if (!(n >= 2 && n <= mpc::KappaCurve::kMaxPoints && std::isfinite(c.alpha_min_rad) &&
+          std::isfinite(c.bin_width_rad) && c.bin_width_rad > 0.0))
+      return kappa_curve_;
+    for (int i = 0; i < n; ++i) {
+      aero_estimator::CzSlopeEstimate e;
+      e.valid = c.valid[i] != 0;
+      e.slope_per_m_rad = static_cast<double>(c.slope_per_m_rad[i]);
+      kappa_curve_.valid[static_cast<std::size_t>(i)] = e.valid && std::isfinite(e.slope_per_m_rad);
+      kappa_curve_.kappa_per_m_rad[static_cast<std::size_t>(i)] =
+          aero_estimator::mpc_kappa(e, kappa_schedule_);
+    }
+    kappa_curve_.alpha_min_rad = c.alpha_min_rad;
+    kappa_curve_.step_rad = c.bin_width_rad;
+    kappa_curve_.num_points = n;
+    mpc::extend_to_nearest(&kappa_curve_);
+    return kappa_curve_;
   }
 
   // The estimator's wind for the air-relative models; zero if it is missing, not finite or
@@ -378,6 +405,9 @@ class MpcModule final : public module::Module, public wq::WorkItem {
   bus::Subscription<msg::WindEstimate> wind_sub_{0};
   Eigen::Vector3d wind_ned_ = Eigen::Vector3d::Zero();  // the model's, this cycle
   bool kappa_from_slope_ = false;
+  bool kappa_curve_on_ = false;
+  mpc::KappaCurve kappa_curve_{};
+  bus::Subscription<msg::CzSlopeCurve> curve_sub_{0};
   aero_estimator::KappaSchedule kappa_schedule_;
   bus::Subscription<msg::MotorThrust> motors_sub_{0};
   bus::Subscription<msg::RateSetpoint> setpoint_sub_{0};

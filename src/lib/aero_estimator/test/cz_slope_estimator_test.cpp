@@ -145,6 +145,48 @@ TEST(CzSlopeEstimator, SkipsSlowAndInvalidSamples) {
   EXPECT_FALSE(e.slope(40.0 * kDeg).valid);
 }
 
+// The learnt curve between bin means: on a stall curve it follows both sides of the break.
+TEST(CzSlopeEstimator, CurveValueInterpolatesTheLearntBins) {
+  CzSlopeEstimator e;
+  fly(&e, stall_curve, sweep(90, -5, 15), 7.0);
+  for (const double a : {0.0, 5.0, 14.0, 15.0, 16.0, 30.0, 70.0}) {
+    double cz = 0.0;
+    ASSERT_TRUE(e.curve_value(a * kDeg, &cz)) << a;
+    // Within the sag of the chord between two bin means across the break (0.16 x 1.25 deg / 2).
+    EXPECT_NEAR(cz, stall_curve(a * kDeg), 0.002) << a;
+  }
+  double cz = 0.0;
+  EXPECT_FALSE(e.curve_value(-20.0 * kDeg, &cz));  // never flown
+  EXPECT_FALSE(e.curve_value(std::nan(""), &cz));
+  EXPECT_FALSE(CzSlopeEstimator().curve_value(10.0 * kDeg, &cz));  // nothing learnt
+}
+
+// At the pace of a pitch oscillation at 16 m/s (alpha 0..20 deg at 1.7 Hz) the 10 Hz low-pass
+// puts c_z 0.0075 1/m (1.9 m/s^2 of normal force) behind alpha across the stall break; carried over
+// the lag along the learnt curve it is within a third of that. Where nothing is learnt c_z stays.
+TEST(CzSlopeEstimator, CarriesTheFilteredCzOverTheFilterLag) {
+  CzSlopeEstimator e;
+  fly(&e, stall_curve, sweep(90, -5, 15), 7.0);
+  ButterworthLowpass2 cz_lpf;
+  cz_lpf.configure(kFs, 10.0);
+  const auto alpha = sine(10.0, 10.0, 1.7);
+  double lag_err = 0.0, carried_err = 0.0;
+  for (int i = 0; i < static_cast<int>(3.0 * kFs); ++i) {
+    const double a = alpha(i / kFs);
+    if (i == 0) cz_lpf.reset(stall_curve(a));
+    const double cz_filtered = cz_lpf.apply(stall_curve(a));
+    const double a_filtered = e.update(a, cz_filtered, 16.0);
+    if (i < static_cast<int>(kFs)) continue;  // filters settled
+    lag_err = std::max(lag_err, std::abs(cz_filtered - stall_curve(a)));
+    carried_err = std::max(carried_err,
+                           std::abs(e.carry_over_lag(cz_filtered, a_filtered, a) - stall_curve(a)));
+  }
+  EXPECT_GT(lag_err, 0.006);
+  EXPECT_LT(carried_err, lag_err / 3.0);
+  EXPECT_EQ(e.carry_over_lag(-0.05, 110.0 * kDeg, 115.0 * kDeg), -0.05);
+  EXPECT_EQ(e.carry_over_lag(-0.05, std::nan(""), 10.0 * kDeg), -0.05);
+}
+
 TEST(CzSlopeEstimator, RejectsBadParameters) {
   const auto bad = [](auto mutate) {
     CzSlopeEstimatorParams p;

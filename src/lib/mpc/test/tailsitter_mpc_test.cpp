@@ -448,3 +448,54 @@ TEST(TailsitterMpc, RecordedQpRoundTrips) {
 
 }  // namespace
 }  // namespace apflight::mpc
+
+namespace apflight::mpc {
+namespace {
+
+// Each stage of the horizon is linearised with the kappa curve at the alpha the previous
+// solution predicts for it (air-relative); stage 0, which starts at the measured state, with the
+// caller's kappa; without a curve every stage with the caller's kappa.
+TEST(TailsitterMpc, StagesTakeKappaFromTheCurveAtTheirPredictedAlpha) {
+  const MpcParams params;
+  auto mpc = std::make_unique<TailsitterMpc>(params);
+  ASSERT_TRUE(mpc->params_valid());
+  const double pitch = 20.0 * M_PI / 180.0;  // level flight north at 12 m/s, alpha = pitch
+  StateVec x;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()));
+  x << 0.0, 0.0, -20.0, 12.0, 0.0, 0.0, q.w(), q.x(), q.y(), q.z(), 0.0, 0.3, 0.0, -0.07,
+      Eigen::Vector4d::Constant(1.0);
+  ASSERT_EQ(mpc->initialize(scenario::measure(x), x.segment<4>(sidx::kThrust)), MpcStatus::kOk);
+  for (int k = 0; k <= mpc->num_stages(); ++k) {
+    const double t = k * mpc->stage_dt_s();
+    mpc->set_reference(k, Eigen::Vector3d(12.0 * t, 0.0, -20.0), Eigen::Vector3d(12.0, 0.0, 0.0),
+                       Eigen::Vector3d::UnitY());
+  }
+  KappaCurve curve;  // kappa = -0.3 + 0.2 alpha [rad] over -30 .. 120 deg
+  curve.alpha_min_rad = -30.0 * M_PI / 180.0;
+  curve.step_rad = 2.5 * M_PI / 180.0;
+  curve.num_points = 60;
+  for (int i = 0; i < 60; ++i) {
+    curve.kappa_per_m_rad[i] = -0.3 + 0.2 * (curve.alpha_min_rad + (i + 0.5) * curve.step_rad);
+    curve.valid[i] = true;
+  }
+  const double scalar = -0.1;
+  mpc->set_cz_alpha_gain(scalar);
+  mpc->set_kappa_curve(curve);
+  ASSERT_EQ(mpc->prepare(), MpcStatus::kOk);
+  EXPECT_EQ(mpc->stage_kappa(0), scalar);
+  double spread = 0.0;
+  for (int k = 1; k < mpc->num_stages(); ++k) {
+    const StateVec& s = mpc->predicted_state(k);
+    const Eigen::Vector3d vb = attitude(s).conjugate() * s.segment<3>(sidx::kVel);
+    const double alpha = std::atan2(vb.z(), vb.x());
+    EXPECT_NEAR(mpc->stage_kappa(k), -0.3 + 0.2 * alpha, 1e-9) << "stage " << k;
+    spread = std::max(spread, std::abs(mpc->stage_kappa(k) - mpc->stage_kappa(1)));
+  }
+  EXPECT_GT(spread, 1e-3);  // the pitching rollout moves alpha along the horizon
+  mpc->set_kappa_curve(KappaCurve{});
+  ASSERT_EQ(mpc->prepare(), MpcStatus::kOk);
+  for (int k = 0; k < mpc->num_stages(); ++k) EXPECT_EQ(mpc->stage_kappa(k), scalar);
+}
+
+}  // namespace
+}  // namespace apflight::mpc
