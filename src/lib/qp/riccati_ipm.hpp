@@ -247,6 +247,13 @@ class RiccatiIpm {
   void build_inequalities(const Problem& qp);
   // mu_ws > 0: dual warm start from the saved multipliers (if their layout matches).
   void initialize(const Problem& qp, const Solution& sol, bool warm, double mu_ws, Iterate& it);
+  // Cold-start multiplier nu of soft pair j: the one that zeroes the slack's stationarity
+  // z + Z s - lam - nu (at least kInitSlack). At the solution nu -> z where the soft bound is
+  // inactive, so the slack penalty, not the value 1, sets its scale; starting at 1 spent the
+  // first iterations' short steps growing nu to it.
+  double slack_multiplier(int j, double s, double lam) const {
+    return std::max(kInitSlack, z_[j] + Z_[j] * s - lam);
+  }
   Residuals compute_residuals(const Problem& qp, const Iterate& it);
   bool factorize(const Problem& qp, const Iterate& it);
   void analyse_sparsity(const Problem& qp);  // also copies S_k' into St_
@@ -462,7 +469,7 @@ void RiccatiIpm<NX, NU, NMAX>::initialize(const Problem& qp, const Solution& sol
         }
         it.s[j] = s0;
         it.t[j] = std::max(r + s0, kInitSlack);
-        it.nu[j] = 1.0;
+        it.nu[j] = slack_multiplier(j, s0, 1.0);
       } else {
         it.s[j] = 0.0;
         it.nu[j] = 0.0;
