@@ -9,7 +9,7 @@ namespace apflight::qp {
 
 inline IpmSettings reference_settings() {
   IpmSettings s;
-  s.tol_complementarity = 1e-14;  // mean of t*lam, s*nu
+  s.tol_complementarity = 1e-13;  // largest of t*lam, s*nu
   s.tol_equality = s.tol_inequality = 1e-12;
   // Relative to max(1, |cost gradient|): rounding of the gradient limits it (riccati_ipm.hpp).
   s.tol_stationarity = 1e-11;

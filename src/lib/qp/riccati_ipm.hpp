@@ -18,6 +18,12 @@
 //   Ru = R~ + B'PB, Su = S + B'PA, Lu Lu' = Ru, Y = Lu^-1 Su, P <- Q~ + A'PA - Y'Y,
 // which only needs Ru > 0 (P may be singular: zero cost in some state directions is fine).
 // The corrector reuses the factorisation of the predictor; only the vector recursion is redone.
+// Iteration count (measured on the recorded NMPC QPs, docs/performance.md):
+//   - cold start at the problem's scale: soft-slack multipliers nu from their penalty (the slack
+//     stationarity is zero at the start), bound multipliers lam >= |cost gradient|_inf / t;
+//   - up to two of Gondzio's centrality correctors on short steps (alpha < 0.9), each one more
+//     vector recursion with the same factorisation;
+//   - a centring target sigma mu of at least 0.1 x tol_complementarity (see solve()).
 //
 // Termination (infinity norms; all absolute except stationarity):
 //   stationarity  |grad_z L|  over u_k, x_1..x_N and the soft slacks, compared with
@@ -27,9 +33,9 @@
 //                 gradients (res_stationarity in IpmInfo is the absolute value)
 //   equality      |A x + B u + b - x_next|
 //   inequality    |sigma (v - bound) + s - t|
-//   complementarity  mu = mean of t*lam and s*nu (a single pair can reach m*mu; the
-//                 max is available from max_complementarity(); driving the max to 1e-8
-//                 instead made the bound weights ~1/mu overflow the factorisation's accuracy)
+//   complementarity  the largest product t*lam or s*nu (the barrier parameter mu is their
+//                 mean; bounding only the mean let one pair of an inactive bound keep
+//                 lam ~ m * tol / t and move u_0 by 5e-6 on the recorded gust QP)
 // Status and what `sol` holds afterwards:
 //   kSuccess          the converged iterate.
 //   kMaxIterations    the best finite iterate (smallest max of the four residuals).
@@ -224,7 +230,17 @@ class RiccatiIpm {
   // A longer step is taken only if no pair ends below this fraction of their mean (centrality).
   static constexpr double kMinCentrality = 1e-2;
   static constexpr double kRefineBelowMu = 1e-2;  // refine Newton steps once mu is small
-  static constexpr double kInitSlack = 1.0;       // t, s (and multipliers) start at >= this
+  // Centrality correctors (see centrality_correctors()): at most this many per iteration, only
+  // for steps shorter than kCorrectBelowStep (the long steps near the solution gain nothing).
+  static constexpr int kMaxCorrectors = 2;
+  static constexpr double kCorrectBelowStep = 0.9;
+  static constexpr double kCorrectorStepGain = 1.5;  // trial step = min(1, gain * alpha)
+  // Products at the trial step are moved into [low, high] * sigma * mu ...
+  static constexpr double kCorrectorLow = 0.1, kCorrectorHigh = 10.0;
+  // ... and a corrected step is kept if it gains this share of (trial step - alpha).
+  static constexpr double kCorrectorAcceptance = 0.1;
+  static constexpr double kInitSlack = 1.0;    // t, s (and multipliers) start at >= this
+  static constexpr double kTargetFloor = 0.1;  // centring target >= this x tol_complementarity
 
   struct Iterate {
     std::array<VecX, NMAX + 1> x;
@@ -235,8 +251,8 @@ class RiccatiIpm {
 
   struct Residuals {
     double stationarity = 0, equality = 0, inequality = 0;
-    double complementarity = 0;  // mean of t*lam, s*nu over all pairs (= mu)
-    double mu = 0;
+    double complementarity = 0;  // largest of t*lam, s*nu
+    double mu = 0;               // mean of t*lam, s*nu over all pairs
     bool finite = true;
     double merit() const {
       return std::max(std::max(stationarity, equality), std::max(inequality, complementarity));
@@ -247,6 +263,10 @@ class RiccatiIpm {
   void build_inequalities(const Problem& qp);
   // mu_ws > 0: dual warm start from the saved multipliers (if their layout matches).
   void initialize(const Problem& qp, const Solution& sol, bool warm, double mu_ws, Iterate& it);
+  // Cold multipliers at the problem's scale: lam = max(1, |cost gradient|_inf / t), so that the
+  // bound terms can balance the cost gradient from the first iteration (starting every lam at 1
+  // spends the first iterations' short steps growing them to that scale).
+  void scale_cold_multipliers(Iterate& it) const;
   // Cold-start multiplier nu of soft pair j: the one that zeroes the slack's stationarity
   // z + Z s - lam - nu (at least kInitSlack). At the solution nu -> z where the soft bound is
   // inactive, so the slack penalty, not the value 1, sets its scale; starting at 1 spent the
@@ -269,6 +289,13 @@ class RiccatiIpm {
   double max_step(const Iterate& it, double cap = 1.0) const;
   // Step length of the corrector for the current barrier parameter mu (see the definition).
   double step_length(const Iterate& it, double mu) const;
+  // Gondzio's multiple centrality correctors: each re-solves the Newton system with the same
+  // factorisation and complementarity targets that move the products of a longer trial step
+  // towards target_mu. Returns the step length of the direction kept (alpha: the current one).
+  double centrality_correctors(const Problem& qp, const Iterate& it, double mu, double target_mu,
+                               double alpha, bool refine_step);
+  void save_direction(int N);  // direction and complementarity targets, for a rejected corrector
+  void restore_direction(int N);
   // Whether every complementarity product of it + alpha * step is at least kMinCentrality times
   // their mean.
   bool centred_after(const Iterate& it, double alpha) const;
@@ -331,6 +358,12 @@ class RiccatiIpm {
   std::array<VecU, NMAX> du_{};
   std::array<VecX, NMAX> dpi_{};
   std::array<double, kMaxIneq> dt_{}, dlam_{}, ds_{}, dnu_{};
+  // Saved copy of the above and of rc1_, rc2_ (save_direction()).
+  std::array<VecX, NMAX + 1> saved_dx_{};
+  std::array<VecU, NMAX> saved_du_{};
+  std::array<VecX, NMAX> saved_dpi_{};
+  std::array<double, kMaxIneq> saved_dt_{}, saved_dlam_{}, saved_ds_{}, saved_dnu_{};
+  std::array<double, kMaxIneq> saved_rc1_{}, saved_rc2_{};
 
   int current_ = 0;  // index into iterates_ of the last iterate (for bound_multipliers)
 
@@ -500,6 +533,15 @@ void RiccatiIpm<NX, NU, NMAX>::initialize(const Problem& qp, const Solution& sol
 }
 
 template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::scale_cold_multipliers(Iterate& it) const {
+  const double scale = cost_gradient_inf_;
+  for (int j = 0; j < m_; ++j) {
+    it.lam[j] = std::max(it.lam[j], scale / it.t[j]);
+    if (soft_[j]) it.nu[j] = slack_multiplier(j, it.s[j], it.lam[j]);
+  }
+}
+
+template <int NX, int NU, int NMAX>
 bool RiccatiIpm<NX, NU, NMAX>::dual_warm_start_matches() const {
   if (ws_m_ != m_) return false;
   for (int k = 0; k <= n_ + 1; ++k) {
@@ -615,7 +657,7 @@ typename RiccatiIpm<NX, NU, NMAX>::Residuals RiccatiIpm<NX, NU, NMAX>::compute_r
   }
   const int pairs = m_ + m_soft_;
   res.mu = pairs > 0 ? comp / pairs : 0.0;
-  res.complementarity = res.mu;
+  res.complementarity = comp_max;
   max_complementarity_ = comp_max;
   res.finite = std::isfinite(fin);
   cost_gradient_inf_ = grad_inf;
@@ -909,6 +951,74 @@ double RiccatiIpm<NX, NU, NMAX>::step_length(const Iterate& it, double mu) const
 }
 
 template <int NX, int NU, int NMAX>
+double RiccatiIpm<NX, NU, NMAX>::centrality_correctors(const Problem& qp, const Iterate& it,
+                                                       double mu, double target_mu, double alpha,
+                                                       bool refine_step) {
+  const double low = kCorrectorLow * target_mu;
+  const double high = kCorrectorHigh * target_mu;
+  // Wanted change of a product v at the trial step: up to low, down to high (by at most high:
+  // large products are left to the barrier, the outliers below are what shortens the step).
+  const auto correction = [low, high](double v) {
+    if (v < low) return low - v;
+    if (v > high) return std::max(high - v, -high);
+    return 0.0;
+  };
+  for (int c = 0; c < kMaxCorrectors && alpha < kCorrectBelowStep; ++c) {
+    const double trial = std::min(1.0, kCorrectorStepGain * alpha);
+    save_direction(qp.N);
+    // lam dt + t dlam = -rc1 (solve_newton): lowering rc1 by c raises the product by c.
+    for (int j = 0; j < m_; ++j) {
+      rc1_[j] -= correction((it.t[j] + trial * dt_[j]) * (it.lam[j] + trial * dlam_[j]));
+      if (soft_[j]) {
+        rc2_[j] -= correction((it.s[j] + trial * ds_[j]) * (it.nu[j] + trial * dnu_[j]));
+      }
+    }
+    solve_newton(qp, it, refine_step);
+    const double a = step_length(it, mu);
+    if (!(a >= alpha + kCorrectorAcceptance * (trial - alpha))) {
+      restore_direction(qp.N);
+      break;
+    }
+    alpha = a;
+  }
+  return alpha;
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::save_direction(int N) {
+  for (int k = 0; k < N; ++k) {
+    saved_dx_[k + 1] = dx_[k + 1];
+    saved_du_[k] = du_[k];
+    saved_dpi_[k] = dpi_[k];
+  }
+  for (int j = 0; j < m_; ++j) {
+    saved_dt_[j] = dt_[j];
+    saved_dlam_[j] = dlam_[j];
+    saved_ds_[j] = ds_[j];
+    saved_dnu_[j] = dnu_[j];
+    saved_rc1_[j] = rc1_[j];
+    saved_rc2_[j] = rc2_[j];
+  }
+}
+
+template <int NX, int NU, int NMAX>
+void RiccatiIpm<NX, NU, NMAX>::restore_direction(int N) {
+  for (int k = 0; k < N; ++k) {
+    dx_[k + 1] = saved_dx_[k + 1];
+    du_[k] = saved_du_[k];
+    dpi_[k] = saved_dpi_[k];
+  }
+  for (int j = 0; j < m_; ++j) {
+    dt_[j] = saved_dt_[j];
+    dlam_[j] = saved_dlam_[j];
+    ds_[j] = saved_ds_[j];
+    dnu_[j] = saved_dnu_[j];
+    rc1_[j] = saved_rc1_[j];
+    rc2_[j] = saved_rc2_[j];
+  }
+}
+
+template <int NX, int NU, int NMAX>
 bool RiccatiIpm<NX, NU, NMAX>::centred_after(const Iterate& it, double alpha) const {
   double min_product = std::numeric_limits<double>::infinity();
   double sum = 0.0;
@@ -1040,6 +1150,11 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
   int best = 0;
   initialize(qp, sol, settings.warm_start, settings.warm_start_dual_mu, iterates_[cur]);
   Residuals res = compute_residuals(qp, iterates_[cur]);
+  if (!ws_used_ && res.finite) {
+    // The cost gradient of the initial point is known only now (compute_residuals).
+    scale_cold_multipliers(iterates_[cur]);
+    res = compute_residuals(qp, iterates_[cur]);
+  }
   Residuals best_res = res;
   current_ = cur;
   if (!res.finite) return finish(QpStatus::kNumericalFailure);
@@ -1109,13 +1224,19 @@ QpStatus RiccatiIpm<NX, NU, NMAX>::solve(const Problem& qp, Solution& sol,
       mu_aff /= pairs;
       const double ratio = mu > 0.0 ? std::min(1.0, mu_aff / mu) : 0.0;
       const double sigma = ratio * ratio * ratio;
+      // Centring target sigma mu, but not below kTargetFloor x the tolerance: products driven far
+      // below what termination needs only raise the bound weights lam/t ~ 1/mu and with them the
+      // rounding error of the multipliers' steps (on a degenerate bound of the MPC-sized test
+      // problem the stationarity then grew with every iteration until the solve failed).
+      const double target_mu = std::max(sigma * mu, kTargetFloor * settings.tol_complementarity);
       // Corrector: same factorisation, new complementarity targets.
       for (int j = 0; j < m_; ++j) {
-        rc1_[j] = it.t[j] * it.lam[j] + dt_[j] * dlam_[j] - sigma * mu;
-        rc2_[j] = soft_[j] ? it.s[j] * it.nu[j] + ds_[j] * dnu_[j] - sigma * mu : 0.0;
+        rc1_[j] = it.t[j] * it.lam[j] + dt_[j] * dlam_[j] - target_mu;
+        rc2_[j] = soft_[j] ? it.s[j] * it.nu[j] + ds_[j] * dnu_[j] - target_mu : 0.0;
       }
       solve_newton(qp, it, mu < kRefineBelowMu);
-      alpha = step_length(it, mu);
+      alpha =
+          centrality_correctors(qp, it, mu, target_mu, step_length(it, mu), mu < kRefineBelowMu);
     } else {
       solve_newton(qp, it, true);
     }

@@ -70,21 +70,20 @@ TEST_F(RecordedQp, StoredSolutionIsTheReference) {
   for (const Recorded& r : *recorded_) {
     ASSERT_EQ(ipm_->solve(*r.qp, *sol_, reference_settings(), &info_), QpStatus::kSuccess)
         << r.name;
-    EXPECT_LE(info_.res_complementarity, 1e-14) << r.name;
+    EXPECT_LE(info_.res_complementarity, 1e-13) << r.name;  // the largest product
     // Rounding differs between compilers and flags (FMA): 6e-11 seen on the gust QP.
     EXPECT_LE(max_u0_error(*sol_, *r.reference), 1e-9) << r.name;
   }
 }
 
-// Default tolerances (1e-8), cold start: u_0 near the reference. The termination rule bounds
-// the mean complementarity, so one nearly degenerate pair may stay at m * 1e-8: on the gust QP
-// u_0 ends 6e-6 from the reference (the circle and hover QPs: <= 1e-8). The bound is the
-// largest error the rule allows here with a margin of 1.6, not the 1e-7 of the solver's target.
+// Default tolerances (1e-8), cold start: u_0 within the solver's target 1e-7 of the reference.
+// The termination rule bounds every complementarity product (bounding only their mean left
+// u_0 of the gust QP 6e-6 away: one inactive bound kept a multiplier of ~m * 1e-8 / t).
 TEST_F(RecordedQp, DefaultSolveMatchesReference) {
   ASSERT_GE(recorded_->size(), 6u);
   for (const Recorded& r : *recorded_) {
     ASSERT_EQ(ipm_->solve(*r.qp, *sol_, {}, &info_), QpStatus::kSuccess) << r.name;
-    EXPECT_LE(max_u0_error(*sol_, *r.reference), 1e-5) << r.name;
+    EXPECT_LE(max_u0_error(*sol_, *r.reference), 1e-7) << r.name;
   }
 }
 

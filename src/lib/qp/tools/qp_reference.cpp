@@ -57,9 +57,10 @@ bool store_reference(const std::string& path) {
     return false;
   }
   std::printf(
-      "%s: %d iterations, complementarity %.1e (max %.1e), stationarity %.1e, equality %.1e\n",
-      path.c_str(), info.iterations, info.res_complementarity, ipm->max_complementarity(),
-      info.res_stationarity, info.res_equality);
+      "%s: %d iterations, largest complementarity product %.1e, stationarity %.1e, equality "
+      "%.1e\n",
+      path.c_str(), info.iterations, info.res_complementarity, info.res_stationarity,
+      info.res_equality);
   return true;
 }
 
