@@ -294,8 +294,16 @@ class RiccatiIpm {
   // towards target_mu. Returns the step length of the direction kept (alpha: the current one).
   double centrality_correctors(const Problem& qp, const Iterate& it, double mu, double target_mu,
                                double alpha, bool refine_step);
-  void save_direction(int N);  // direction and complementarity targets, for a rejected corrector
-  void restore_direction(int N);
+  // f(live, saved) for each part of the direction and of its complementarity targets rc1_, rc2_
+  // (the copy kept while a corrector is tried).
+  template <class F>
+  void for_each_direction_part(int N, F&& f);
+  void save_direction(int N) {
+    for_each_direction_part(N, [](auto& live, auto& saved) { saved = live; });
+  }
+  void restore_direction(int N) {
+    for_each_direction_part(N, [](auto& live, auto& saved) { live = saved; });
+  }
   // Whether every complementarity product of it + alpha * step is at least kMinCentrality times
   // their mean.
   bool centred_after(const Iterate& it, double alpha) const;
@@ -358,7 +366,7 @@ class RiccatiIpm {
   std::array<VecU, NMAX> du_{};
   std::array<VecX, NMAX> dpi_{};
   std::array<double, kMaxIneq> dt_{}, dlam_{}, ds_{}, dnu_{};
-  // Saved copy of the above and of rc1_, rc2_ (save_direction()).
+  // Saved copy of the above and of rc1_, rc2_ (for_each_direction_part()).
   std::array<VecX, NMAX + 1> saved_dx_{};
   std::array<VecU, NMAX> saved_du_{};
   std::array<VecX, NMAX> saved_dpi_{};
@@ -985,36 +993,20 @@ double RiccatiIpm<NX, NU, NMAX>::centrality_correctors(const Problem& qp, const 
 }
 
 template <int NX, int NU, int NMAX>
-void RiccatiIpm<NX, NU, NMAX>::save_direction(int N) {
+template <class F>
+void RiccatiIpm<NX, NU, NMAX>::for_each_direction_part(int N, F&& f) {
   for (int k = 0; k < N; ++k) {
-    saved_dx_[k + 1] = dx_[k + 1];
-    saved_du_[k] = du_[k];
-    saved_dpi_[k] = dpi_[k];
+    f(dx_[k + 1], saved_dx_[k + 1]);
+    f(du_[k], saved_du_[k]);
+    f(dpi_[k], saved_dpi_[k]);
   }
   for (int j = 0; j < m_; ++j) {
-    saved_dt_[j] = dt_[j];
-    saved_dlam_[j] = dlam_[j];
-    saved_ds_[j] = ds_[j];
-    saved_dnu_[j] = dnu_[j];
-    saved_rc1_[j] = rc1_[j];
-    saved_rc2_[j] = rc2_[j];
-  }
-}
-
-template <int NX, int NU, int NMAX>
-void RiccatiIpm<NX, NU, NMAX>::restore_direction(int N) {
-  for (int k = 0; k < N; ++k) {
-    dx_[k + 1] = saved_dx_[k + 1];
-    du_[k] = saved_du_[k];
-    dpi_[k] = saved_dpi_[k];
-  }
-  for (int j = 0; j < m_; ++j) {
-    dt_[j] = saved_dt_[j];
-    dlam_[j] = saved_dlam_[j];
-    ds_[j] = saved_ds_[j];
-    dnu_[j] = saved_dnu_[j];
-    rc1_[j] = saved_rc1_[j];
-    rc2_[j] = saved_rc2_[j];
+    f(dt_[j], saved_dt_[j]);
+    f(dlam_[j], saved_dlam_[j]);
+    f(ds_[j], saved_ds_[j]);
+    f(dnu_[j], saved_dnu_[j]);
+    f(rc1_[j], saved_rc1_[j]);
+    f(rc2_[j], saved_rc2_[j]);
   }
 }
 
