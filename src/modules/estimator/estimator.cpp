@@ -98,6 +98,8 @@ class Estimator final : public module::Module, public wq::WorkItem {
       return false;
     }
     lag_compensation_ = param::get_bool(param::Id::AER_LAG_COMP);
+    // The whole curve is computed only for an MPC that reads it (MPC_KAPPA_CRV).
+    publish_curve_ = param::get_bool(param::Id::MPC_KAPPA_CRV);
     wind_enabled_ = param::get_bool(param::Id::WND_EN);
     wind_ = wind_estimator::WindEstimator(wind_params_from_params(cp.sample_rate_hz));
     if (!wind_.params_valid()) {
@@ -149,7 +151,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
     publish_aero(last_state_, air_velocity);
     // The whole curve at the MPC's rate (it reads it once per solve).
     constexpr int kCurveDivider = 8;  // 400 Hz IMU -> 50 Hz
-    if (++curve_counter_ >= kCurveDivider) {
+    if (publish_curve_ && ++curve_counter_ >= kCurveDivider) {
       curve_counter_ = 0;
       publish_slope_curve(last_state_.timestamp);
     }
@@ -357,6 +359,7 @@ class Estimator final : public module::Module, public wq::WorkItem {
   bus::Publication<msg::AeroEstimate> aero_pub_{0};
   bus::Publication<msg::CzSlopeCurve> curve_pub_{0};
   int curve_counter_ = 0;
+  bool publish_curve_ = false;
   bus::Subscription<msg::SensorImu> imu_sub_{0};
   bus::Subscription<msg::SensorGnss> gnss_sub_{0};
   bus::Subscription<msg::SensorBaro> baro_sub_{0};
