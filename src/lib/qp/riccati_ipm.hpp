@@ -387,14 +387,25 @@ class RiccatiIpm {
 
 // ------------------------------------------------------------------------------------------
 
+namespace detail {
+// Every coefficient finite. A NaN or an infinity makes the sum NaN or infinite, so a finite sum
+// proves it with one vectorised reduction; only a sum that overflowed (or a real NaN) needs the
+// coefficient-wise check.
+template <class M>
+bool all_finite(const M& m) {
+  return std::isfinite(m.sum()) || m.allFinite();
+}
+}  // namespace detail
+
 template <int NX, int NU, int NMAX>
 bool RiccatiIpm<NX, NU, NMAX>::validate(const Problem& qp) {
+  using detail::all_finite;
   if (qp.N < 1 || qp.N > NMAX) return false;
-  if (!qp.x0.allFinite()) return false;
+  if (!all_finite(qp.x0)) return false;
   const int N = qp.N;
   for (int k = 0; k < N; ++k) {
-    if (!qp.A[k].allFinite() || !qp.B[k].allFinite() || !qp.b[k].allFinite() ||
-        !qp.S[k].allFinite() || !qp.R[k].allFinite() || !qp.r[k].allFinite()) {
+    if (!all_finite(qp.A[k]) || !all_finite(qp.B[k]) || !all_finite(qp.b[k]) ||
+        !all_finite(qp.S[k]) || !all_finite(qp.R[k]) || !all_finite(qp.r[k])) {
       return false;
     }
     for (int i = 0; i < NU; ++i) {
@@ -407,7 +418,7 @@ bool RiccatiIpm<NX, NU, NMAX>::validate(const Problem& qp) {
     }
   }
   for (int k = 0; k <= N; ++k) {
-    if (!qp.Q[k].allFinite() || !qp.q[k].allFinite()) return false;
+    if (!all_finite(qp.Q[k]) || !all_finite(qp.q[k])) return false;
     if (k == 0) continue;
     for (int i = 0; i < NX; ++i) {
       const double lb = qp.lbx[k](i), ub = qp.ubx[k](i);

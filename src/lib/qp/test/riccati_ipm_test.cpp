@@ -383,6 +383,24 @@ TEST(RiccatiIpm, ConflictingSoftBoundsTradeOffLikeReference) {
   }
 }
 
+// The finiteness check takes one sum when it is finite and looks at every coefficient only when
+// it is not: coefficients whose sum overflows are still finite.
+TEST(RiccatiIpm, FiniteCheckOfLargeCoefficientsWhoseSumOverflows) {
+  using apflight::qp::detail::all_finite;
+  Eigen::Matrix<double, 2, 2> m;
+  m << 1e308, 1e308, 1e308, 1.0;
+  ASSERT_FALSE(std::isfinite(m.sum()));
+  EXPECT_TRUE(all_finite(m));
+  m(1, 1) = kInf;
+  EXPECT_FALSE(all_finite(m));
+  m << 1.0, -kInf, kInf, 1.0;  // the sum is NaN
+  EXPECT_FALSE(all_finite(m));
+  m << 1.0, 2.0, std::numeric_limits<double>::quiet_NaN(), 3.0;
+  EXPECT_FALSE(all_finite(m));
+  m.setConstant(-2.5);
+  EXPECT_TRUE(all_finite(m));
+}
+
 TEST(RiccatiIpm, InvalidInputRejectedAndSolutionUnchanged) {
   static Fixture<3, 2, 6> f;
   random_problem(*f.qp, 6, 1);
@@ -396,6 +414,13 @@ TEST(RiccatiIpm, InvalidInputRejectedAndSolutionUnchanged) {
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   expect_invalid([&](auto& p) { p.A[3](1, 2) = nan; });
+  expect_invalid([&](auto& p) { p.B[1](0, 0) = -kInf; });
+  // Large entries of opposite sign whose sum is still finite hide nothing: the one NaN shows.
+  expect_invalid([&](auto& p) {
+    p.S[2](0, 0) = 1e308;
+    p.S[2](1, 0) = -1e308;
+    p.S[2](0, 1) = nan;
+  });
   expect_invalid([&](auto& p) { p.Q[6](0, 0) = nan; });
   expect_invalid([&](auto& p) { p.x0(1) = kInf; });
   expect_invalid([&](auto& p) { p.r[0](1) = nan; });
