@@ -24,6 +24,7 @@ import json
 import os
 import re
 import shlex
+import shutil
 import signal
 import socket
 import subprocess
@@ -260,7 +261,10 @@ def fly_once(args, sitl_args):
         board_cmd += ["--param", kv]
     if not args.realtime:
         board_cmd.append("--no-realtime")
-    os.makedirs(os.path.join(args.out, "board"), exist_ok=True)
+    # A fresh board log directory: figures of an earlier flight's log must not stand in for
+    # this one's if the board writes none.
+    shutil.rmtree(os.path.join(args.out, "board"), ignore_errors=True)
+    os.makedirs(os.path.join(args.out, "board"))
     board_log = open(os.path.join(args.out, "board.log"), "w")
     board = subprocess.Popen(board_cmd, stdout=board_log, stderr=subprocess.STDOUT)
     try:
